@@ -1,0 +1,6 @@
+find_package(benchmark REQUIRED)
+file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(bench_sources)
+  add_executable(oredem-bench ${bench_sources})
+  target_link_libraries(oredem-bench PRIVATE oredem_kernels oredem_breakage oredem_core benchmark::benchmark oredem_warnings)
+endif()

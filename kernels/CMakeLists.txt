@@ -1,0 +1,2 @@
+# Device code that runs every step.
+oredem_module(oredem_kernels kernels oredem_core oredem_breakage)

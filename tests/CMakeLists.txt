@@ -1,0 +1,24 @@
+find_package(Catch2 2 REQUIRED)
+
+# One test executable per module folder tests/<module>/ (all its test_*.cpp plus tests/main.cpp),
+# registered with ctest twice: OpenMP on 1 and on 2 threads.
+file(GLOB test_modules LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(module ${test_modules})
+  if(NOT IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${module})
+    continue()
+  endif()
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/test_*.cpp)
+  if(NOT sources)
+    continue()
+  endif()
+  set(exe oredem_test_${module})
+  add_executable(${exe} main.cpp ${sources})
+  target_link_libraries(${exe} PRIVATE oredem_io oredem_kernels oredem_breakage oredem_core Catch2::Catch2 oredem_warnings)
+  target_compile_definitions(${exe} PRIVATE OREDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  foreach(threads 1 2)
+    add_test(NAME ${module}.omp${threads} COMMAND ${exe})
+    set_tests_properties(${module}.omp${threads} PROPERTIES
+      ENVIRONMENT "OMP_NUM_THREADS=${threads};OMP_PROC_BIND=false"
+      WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  endforeach()
+endforeach()
