@@ -1,0 +1,77 @@
+#pragma once
+/// \file
+/// \brief Materials files: the `materials:` map and `pairs:` list of a YAML file (or of a case
+/// file that embeds them) read into a MaterialLibrary, with line-numbered errors (CaseError).
+///
+/// Format (the shipped cases/materials.yaml is the full example):
+///
+///     materials:
+///       copper_ore:
+///         density: 2930 kg/m3                # > 0
+///         young_modulus: 5e8 Pa              # > 0
+///         breakage:                          # required
+///           model: tavares                   # tavares | ab_t10 | unbreakable
+///           e_inf: 213.5 J/kg                # > 0
+///           d0: 8.073 mm                     # > 0
+///           phi: 1.219                       # > 0
+///           sigma: 0.799                     # > 0
+///           e_max: none                      # optional: none / empty (no truncation) or > 0 J/kg
+///           gamma: 5.0                       # > 0
+///           A: 67.7 %                        # in (0, 100]; a bare number is percent too
+///           b_prime: 0.029                   # > 0
+///           tn: { t1.2: [0.51, 11.95], ... } # alpha, beta > 0 for each of t1.2 t1.5 t2 t4 t25 t50 t75
+///           min_specific_energy: 0.1 J/kg    # optional, default 0.1 J/kg, > 0
+///           min_breakage_ratio: 0.05         # optional, default 0.05 (1/20), in (0, 1)
+///       steel:
+///         density: 7800 kg/m3
+///         young_modulus: 1e11 Pa
+///         breakage: unbreakable              # or { model: unbreakable }
+///     pairs:                                 # optional; one entry per unordered pair
+///       - materials: [copper_ore, steel]     # known materials; [steel, steel] is allowed
+///         static_friction: 0.5               # >= 0
+///         dynamic_friction: 0.5              # >= 0
+///         tangential_stiffness_ratio: 1      # optional, default 1, > 0
+///         restitution: 0.3                   # in (0, 1]
+///
+/// An Ab-t10 material has `model: ab_t10` with M (percent, in (0, 100]), S (kg/J, > 0), d_ref
+/// (length, > 0) and e_min_ref (J/kg, >= 0); it may also give tn, min_specific_energy and
+/// min_breakage_ratio (stored in the material's TavaresParameters, the progeny description both
+/// models share). Dimensional values need their units. Unknown keys are errors.
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/Material.hpp"
+#include "io/CaseReader.hpp"
+
+namespace oredem::io {
+
+/// \brief The tn keys of a breakage block, in the order of breakage::tn_ratio(k).
+const std::vector<std::string>& tn_keys();
+
+/// \brief Reads one material from its map \p node (the value of `materials.NAME`).
+Material read_material(const std::string& name, const CaseNode& node);
+
+/// \brief Reads the `materials:` map (required) and the `pairs:` sequence (optional) of \p parent,
+/// a map that may hold other keys (a case file); the caller checks \p parent's other keys.
+MaterialLibrary read_material_library(const CaseNode& parent);
+
+/// \brief Reads a materials file: a map of `materials:` and `pairs:` only.
+MaterialLibrary load_materials_file(const std::string& path);
+
+/// \brief The contact parameters of the pair (\p a, \p b) in either order, or nullptr.
+const MaterialPairProperties* find_pair(const MaterialLibrary& library, const std::string& a, const std::string& b);
+
+/// \brief The contact parameters of the pair (\p a, \p b) in either order; throws
+/// std::out_of_range naming both materials when the library has no such pair.
+const MaterialPairProperties& pair_properties(const MaterialLibrary& library, const std::string& a,
+                                              const std::string& b);
+
+/// \brief The same by material index (MaterialLibrary::find); throws std::out_of_range.
+const MaterialPairProperties& pair_properties(const MaterialLibrary& library, int a, int b);
+
+/// \brief The unordered pairs of the library's materials that have no contact parameters.
+std::vector<std::pair<std::string, std::string>> missing_pairs(const MaterialLibrary& library);
+
+}  // namespace oredem::io
