@@ -1,0 +1,58 @@
+#pragma once
+/// \file
+/// \brief Host-side convex polyhedron (vertices, polygon faces, edges) and the 3D convex hull
+/// that builds it from a point cloud.
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "core/Vec3.hpp"
+
+namespace oredem {
+
+/// \brief A convex polyhedron on the host.
+///
+/// Faces are counter-clockwise vertex loops seen from outside, with outward unit normals
+/// n_f and offsets d_f: the solid is { x : n_f . x <= d_f for all f }. Coplanar triangles are
+/// merged into one polygon face; no vertex lies inside a face or an edge. Edges are vertex index
+/// pairs (smaller index first), each shared by exactly two faces.
+struct ConvexPolyhedron {
+  std::vector<Vec3> vertices;
+  std::vector<std::vector<int>> faces;  ///< CCW loops seen from outside
+  std::vector<Vec3> face_normals;       ///< outward unit normals
+  std::vector<double> face_offsets;     ///< d_f = max over the face's vertices of n_f . x
+  std::vector<std::array<int, 2>> edges;
+
+  int num_vertices() const { return static_cast<int>(vertices.size()); }
+  int num_faces() const { return static_cast<int>(faces.size()); }
+  int num_edges() const { return static_cast<int>(edges.size()); }
+
+  /// \brief Applies x -> rotate(q, x) + t to vertices and planes.
+  void transform(const Quat& q, const Vec3& t);
+  /// \brief Applies x -> s x (s > 0).
+  void scale(double s);
+  /// \brief max |vertex| (distance of the farthest vertex from the origin).
+  double bounding_radius() const;
+  /// \brief Length of the diagonal of the axis-aligned bounding box.
+  double bounding_box_diagonal() const;
+  /// \brief Axis-aligned bounding box corners.
+  void bounding_box(Vec3& lo, Vec3& hi) const;
+  /// \brief True if n_f . x <= d_f + tol for every face.
+  bool contains(const Vec3& x, double tol = 0) const;
+  /// \brief Consistency check (Euler, manifold edges, unit outward normals, planar faces, every
+  /// vertex inside every face plane within tol); returns an empty string when all hold, else what
+  /// failed. tol < 0 means 1e-9 times the bounding box diagonal.
+  std::string check(double tol = -1) const;
+};
+
+/// \brief Convex hull of a point cloud (quickhull with a distance tolerance).
+///
+/// Points within \p relative_tolerance times the bounding-box diagonal of a face plane count as
+/// on it: duplicate, interior, coplanar and collinear points are dropped and coplanar triangles
+/// are merged into polygon faces (a cube's corners plus face and edge points give 6 quads).
+/// Throws std::invalid_argument for fewer than 4 points or a flat (coplanar) cloud, and
+/// std::runtime_error if the result fails check().
+ConvexPolyhedron convex_hull(const std::vector<Vec3>& points, double relative_tolerance = 1e-10);
+
+}  // namespace oredem

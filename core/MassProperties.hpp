@@ -1,0 +1,52 @@
+#pragma once
+/// \file
+/// \brief Exact volume, centroid and inertia tensor of polyhedra and spheres (per unit density),
+/// principal moments and axes, and the change to the principal frame.
+
+#include <Eigen/Dense>
+
+#include "core/ConvexPolyhedron.hpp"
+
+namespace oredem {
+
+/// \brief Mass properties per unit density (multiply volume and inertia by the density).
+struct MassProperties {
+  double volume = 0;                              ///< m3
+  Vec3 centroid;                                  ///< m
+  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();  ///< about the centroid, input axes, m5
+};
+
+/// \brief Principal moments (ascending) and axes (columns of a proper rotation, det = +1).
+struct PrincipalAxes {
+  Vec3 moments;
+  Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();
+};
+
+/// \brief How a shape was moved into its principal (body) frame: a point x_b of the body frame
+/// is at x = centroid + rotate(rotation, x_b) in the input frame. A particle of the shape placed
+/// as given in the input therefore has position `centroid` and orientation `rotation`.
+struct PrincipalFrameChange {
+  Vec3 centroid;
+  Quat rotation;
+  Vec3 principal_moments;  ///< per unit density, ascending, along the body x, y, z axes
+  double volume = 0;
+};
+
+/// \brief Exact mass properties of a closed polyhedron (divergence theorem over the fan
+/// triangulation of each face; tetrahedra against an interior reference point).
+MassProperties mass_properties(const ConvexPolyhedron& poly);
+
+/// \brief Mass properties of a sphere of radius r centred at the origin.
+MassProperties sphere_mass_properties(double radius);
+
+/// \brief Principal moments and a right-handed frame of principal axes of an inertia tensor.
+PrincipalAxes principal_axes(const Eigen::Matrix3d& inertia);
+
+/// \brief Moves \p poly into its principal frame (centroid at the origin, x, y, z along the
+/// principal axes of the smallest, middle and largest moment) and says how it was moved.
+PrincipalFrameChange to_principal_frame(ConvexPolyhedron& poly);
+
+/// \brief Quaternion of a proper rotation matrix.
+Quat quat_from_matrix(const Eigen::Matrix3d& rotation);
+
+}  // namespace oredem
