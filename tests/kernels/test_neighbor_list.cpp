@@ -1,0 +1,409 @@
+// Broad phase (kernels/NeighborList.hpp) against O(N^2) brute force on the host.
+#include <catch2/catch.hpp>
+
+#include <Kokkos_Core.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "kernels/NeighborList.hpp"
+
+using namespace oredem;
+
+namespace {
+
+struct Scene {
+  std::vector<Vec3> x;
+  std::vector<double> r;
+  std::vector<int> alive;
+  std::vector<Triangle> tris;
+  double skin = 0;
+};
+
+Triangle makeTriangle(const Vec3& a, const Vec3& b, const Vec3& c) {
+  Triangle t;
+  t.a = a;
+  t.b = b;
+  t.c = c;
+  t.normal = normalized(cross(b - a, c - a));
+  return t;
+}
+
+/// n particles, radii log-uniform over [r_min, ratio * r_min] (or, with \p big_fraction > 0,
+/// that fraction of radius ratio * r_min among fines of r_min), uniform in a cube sized so that
+/// the spheres fill \p fraction of it (overlaps allowed); some dead slots (alive 0, radius 0 or
+/// negative); random triangles of many sizes plus two faces of the cube and a degenerate one.
+Scene randomScene(int n, double ratio, double fraction, unsigned seed, int num_triangles = 0, double big_fraction = 0) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  Scene s;
+  const double r_min = 1e-3;
+  double volume = 0;
+  for (int i = 0; i < n; ++i) {
+    const double r = big_fraction > 0 ? (u(rng) < big_fraction ? ratio * r_min : r_min) : r_min * std::pow(ratio, u(rng));
+    s.r.push_back(r);
+    volume += 4.0 / 3.0 * math::pi * r * r * r;
+  }
+  const double side = std::cbrt(volume / fraction);
+  for (int i = 0; i < n; ++i) s.x.push_back({side * u(rng), side * u(rng), side * u(rng)});
+  s.alive.assign(n, 1);
+  for (int i = 0; i < n; ++i) {
+    const double d = u(rng);
+    if (d < 0.06) s.alive[i] = 0;
+    else if (d < 0.08) s.r[i] = 0.0;
+    else if (d < 0.09) s.r[i] = -1.0;
+  }
+  s.skin = 0.2 * r_min;
+  for (int t = 0; t < num_triangles; ++t) {
+    const Vec3 c{side * u(rng), side * u(rng), side * u(rng)};
+    const double size = r_min * std::pow(200.0, u(rng)) * 0.2;  // 0.2 r_min .. 40 r_min
+    auto corner = [&] { return c + size * Vec3{u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5}; };
+    const Vec3 a = corner(), b = corner(), cc = corner();
+    s.tris.push_back(makeTriangle(a, b, cc));
+  }
+  if (num_triangles > 0) {  // two faces of the cube, and a degenerate (collinear) triangle
+    const Vec3 o{0, 0, 0}, ex{side, 0, 0}, ey{0, side, 0}, exy{side, side, 0};
+    s.tris.push_back(makeTriangle(o, ex, exy));
+    s.tris.push_back(makeTriangle(o, exy, ey));
+    s.tris.push_back(makeTriangle(Vec3{0, 0, 0.5 * side}, Vec3{side, side, 0.5 * side}, Vec3{0.5 * side, 0.5 * side, 0.5 * side}));
+  }
+  return s;
+}
+
+template <class T>
+Kokkos::View<T*, MemorySpace> toDevice(const std::vector<T>& v, const char* label) {
+  Kokkos::View<T*, MemorySpace> d(std::string(label), v.size());
+  auto h = Kokkos::create_mirror_view(d);
+  for (size_t i = 0; i < v.size(); ++i) h(i) = v[i];
+  Kokkos::deep_copy(d, h);
+  return d;
+}
+
+std::vector<int> toHost(const Kokkos::View<int*, MemorySpace>& d) {
+  auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), d);
+  return std::vector<int>(h.data(), h.data() + h.extent(0));
+}
+
+struct DeviceScene {
+  Kokkos::View<Vec3*, MemorySpace> x;
+  Kokkos::View<double*, MemorySpace> r;
+  Kokkos::View<int*, MemorySpace> alive;
+  Kokkos::View<Triangle*, MemorySpace> tris;
+  explicit DeviceScene(const Scene& s)
+      : x(toDevice(s.x, "x")), r(toDevice(s.r, "r")), alive(toDevice(s.alive, "alive")), tris(toDevice(s.tris, "tris")) {}
+};
+
+bool live(const Scene& s, int i) { return s.alive[i] != 0 && s.r[i] > 0; }
+
+/// Brute-force half list (rows of j > i), the same arithmetic as the device test.
+std::vector<std::vector<int>> brutePairs(const Scene& s) {
+  const int n = static_cast<int>(s.x.size());
+  std::vector<std::vector<int>> rows(n);
+  for (int i = 0; i < n; ++i) {
+    if (!live(s, i)) continue;
+    for (int j = i + 1; j < n; ++j) {
+      if (!live(s, j)) continue;
+      const double si = s.r[i] + 0.5 * s.skin, sj = s.r[j] + 0.5 * s.skin;
+      if (norm2(s.x[j] - s.x[i]) <= math::square(si + sj)) rows[i].push_back(j);
+    }
+  }
+  return rows;
+}
+
+std::vector<std::vector<int>> bruteTriangles(const Scene& s) {
+  const int n = static_cast<int>(s.x.size());
+  std::vector<std::vector<int>> rows(n);
+  for (int i = 0; i < n; ++i) {
+    if (!live(s, i)) continue;
+    const double reach = s.r[i] + 0.5 * s.skin + 0.5 * s.skin;
+    for (int t = 0; t < static_cast<int>(s.tris.size()); ++t) {
+      const Triangle& tr = s.tris[t];
+      if (squaredDistancePointTriangle(s.x[i], tr.a, tr.b, tr.c) <= reach * reach) rows[i].push_back(t);
+    }
+  }
+  return rows;
+}
+
+std::vector<std::vector<int>> rowsOf(const std::vector<int>& offsets, const std::vector<int>& items) {
+  std::vector<std::vector<int>> rows(offsets.size() - 1);
+  for (size_t i = 0; i + 1 < offsets.size(); ++i) rows[i].assign(items.begin() + offsets[i], items.begin() + offsets[i + 1]);
+  return rows;
+}
+
+int rowOfEntry(const std::vector<int>& offsets, int k) {
+  return static_cast<int>(std::upper_bound(offsets.begin(), offsets.end(), k) - offsets.begin()) - 1;
+}
+
+bool strictlyAscending(const std::vector<std::vector<int>>& rows) {
+  for (const auto& row : rows)
+    for (size_t k = 1; k < row.size(); ++k)
+      if (!(row[k - 1] < row[k])) return false;
+  return true;
+}
+
+/// Checks every list of \p bp against brute force for the scene.
+void checkAgainstBruteForce(const Scene& s, const BroadPhase& bp) {
+  const int n = static_cast<int>(s.x.size());
+  const int nt = static_cast<int>(s.tris.size());
+  // Half list: rows sorted and equal to brute force.
+  const auto half_off = toHost(bp.particlePairs().offsets);
+  const auto half = rowsOf(half_off, toHost(bp.particlePairs().neighbors));
+  const auto expected = brutePairs(s);
+  REQUIRE(static_cast<int>(half.size()) == n);
+  CHECK(strictlyAscending(half));
+  CHECK(half == expected);
+  // Full list: row i = every j paired with i, ascending; pair ids point at the half entry.
+  std::vector<std::vector<int>> expected_full(n);
+  for (int i = 0; i < n; ++i)
+    for (int j : expected[i]) {
+      expected_full[i].push_back(j);
+      expected_full[j].push_back(i);
+    }
+  for (auto& row : expected_full) std::sort(row.begin(), row.end());
+  const auto full_off = toHost(bp.particleFull().offsets);
+  const auto full_nb = toHost(bp.particleFull().neighbors);
+  const auto full_pairs = toHost(bp.particleFull().pairs);
+  const auto half_nb = toHost(bp.particlePairs().neighbors);
+  CHECK(rowsOf(full_off, full_nb) == expected_full);
+  int bad_pairs = 0;
+  for (int i = 0; i < n; ++i)
+    for (int k = full_off[i]; k < full_off[i + 1]; ++k) {
+      const int j = full_nb[k], p = full_pairs[k];
+      if (p < 0 || p >= static_cast<int>(half_nb.size()) || rowOfEntry(half_off, p) != std::min(i, j) ||
+          half_nb[p] != std::max(i, j))
+        ++bad_pairs;
+    }
+  CHECK(bad_pairs == 0);
+  // Particle-triangle list and its triangle-side view.
+  const auto pt_off = toHost(bp.particleTriangles().offsets);
+  const auto pt_nb = toHost(bp.particleTriangles().neighbors);
+  const auto pt = rowsOf(pt_off, pt_nb);
+  const auto expected_pt = bruteTriangles(s);
+  CHECK(strictlyAscending(pt));
+  CHECK(pt == expected_pt);
+  std::vector<std::vector<int>> expected_tp(nt);
+  for (int i = 0; i < n; ++i)
+    for (int t : expected_pt[i]) expected_tp[t].push_back(i);
+  const auto tp_off = toHost(bp.triangleParticles().offsets);
+  const auto tp_nb = toHost(bp.triangleParticles().neighbors);
+  const auto tp_pairs = toHost(bp.triangleParticles().pairs);
+  REQUIRE(static_cast<int>(tp_off.size()) == nt + 1);
+  CHECK(rowsOf(tp_off, tp_nb) == expected_tp);
+  int bad_wall_pairs = 0;
+  for (int t = 0; t < nt; ++t)
+    for (int k = tp_off[t]; k < tp_off[t + 1]; ++k) {
+      const int p = tp_pairs[k];
+      if (p < 0 || p >= static_cast<int>(pt_nb.size()) || pt_nb[p] != t || rowOfEntry(pt_off, p) != tp_nb[k]) ++bad_wall_pairs;
+    }
+  CHECK(bad_wall_pairs == 0);
+}
+
+long long totalPairs(const std::vector<std::vector<int>>& rows) {
+  long long c = 0;
+  for (const auto& r : rows) c += static_cast<long long>(r.size());
+  return c;
+}
+
+}  // namespace
+
+TEST_CASE("broad phase equals brute force on polydisperse sets (25:1) with dead slots", "[kernels][neighbor]") {
+  struct Case {
+    const char* name;
+    int n;
+    double ratio, fraction;
+    unsigned seed;
+    double big_fraction;
+  };
+  const Case cases[] = {{"dense poly", 3000, 25.0, 0.6, 1u, 0.0},
+                        {"sparse poly", 3000, 25.0, 0.01, 2u, 0.0},
+                        {"dense mono", 2000, 1.0, 0.5, 3u, 0.0},
+                        {"medium poly", 2500, 25.0, 0.2, 4u, 0.0},
+                        {"few big among many fines", 4000, 25.0, 0.5, 5u, 0.002}};
+  for (const Case& c : cases) {
+    SECTION(c.name) {
+      const Scene s = randomScene(c.n, c.ratio, c.fraction, c.seed, 300, c.big_fraction);
+      const DeviceScene d(s);
+      BroadPhase bp(s.skin);
+      bp.build(d.x, d.r, d.alive, d.tris);
+      checkAgainstBruteForce(s, bp);
+      const long long pairs = totalPairs(brutePairs(s));
+      const long long wall_pairs = totalPairs(bruteTriangles(s));
+      INFO("pairs " << pairs << ", particle-triangle pairs " << wall_pairs);
+      CHECK(pairs > 0);
+      CHECK(wall_pairs > 0);
+      CHECK(bp.stats().alive > 0);
+      CHECK(bp.stats().particle_levels == (c.ratio > 1 ? 6 : 1));
+    }
+  }
+}
+
+TEST_CASE("broad phase: a big particle in a shell of fines (long rows, heapsort path)", "[kernels][neighbor]") {
+  std::mt19937_64 rng(31u);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  Scene s;
+  const double r_min = 1e-3, big = 25 * r_min;
+  s.skin = 0.2 * r_min;
+  s.x.push_back({0, 0, 0});
+  s.r.push_back(big);
+  while (s.x.size() < 2500) {
+    const Vec3 p{u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5};
+    const double d = norm(p);
+    if (d > 0.5 || d == 0) continue;
+    s.x.push_back((big + 0.5 * r_min + 4 * r_min * u(rng)) / d * p);
+    s.r.push_back(r_min * (1 + 0.2 * u(rng)));
+  }
+  s.alive.assign(s.x.size(), 1);
+  // A wall mesh around it: a coarse box face and a fine strip of small triangles.
+  const double a = big + 2 * r_min;
+  s.tris.push_back(makeTriangle({-a, -a, -a}, {a, -a, -a}, {a, a, -a}));
+  for (int k = 0; k < 100; ++k) {
+    const double x0 = -a + 2 * a * k / 100.0, x1 = -a + 2 * a * (k + 1) / 100.0;
+    s.tris.push_back(makeTriangle({x0, -r_min, big + 1.5 * r_min}, {x1, -r_min, big + 1.5 * r_min}, {x1, r_min, big + 1.5 * r_min}));
+  }
+  const DeviceScene d(s);
+  BroadPhase bp(s.skin);
+  bp.build(d.x, d.r, d.alive, d.tris);
+  checkAgainstBruteForce(s, bp);
+  CHECK(bp.particleFull().numEntries() > 0);
+  const auto off = toHost(bp.particleFull().offsets);
+  CHECK(off[1] - off[0] > 200);  // the big particle's row
+  const auto tp_off = toHost(bp.triangleParticles().offsets);
+  CHECK(tp_off[1] - tp_off[0] > 24);  // the coarse face's particles
+}
+
+TEST_CASE("broad phase without an alive view and without triangles", "[kernels][neighbor]") {
+  Scene s = randomScene(1500, 25.0, 0.3, 7u, 0);
+  s.alive.assign(s.x.size(), 1);  // radius <= 0 still marks dead slots
+  const DeviceScene d(s);
+  BroadPhase bp(s.skin);
+  bp.build(d.x, d.r, Kokkos::View<int*, MemorySpace>(), d.tris);
+  checkAgainstBruteForce(s, bp);
+  CHECK(bp.particleTriangles().numPairs() == 0);
+  CHECK(bp.triangleParticles().numRows() == 0);
+
+  SECTION("an empty set gives empty lists") {
+    const Scene e;
+    const DeviceScene de(e);
+    BroadPhase empty(1e-3);
+    empty.build(de.x, de.r, de.alive, de.tris);
+    CHECK(empty.particlePairs().numRows() == 0);
+    CHECK(empty.particlePairs().numPairs() == 0);
+    CHECK(empty.particleFull().numEntries() == 0);
+  }
+}
+
+TEST_CASE("broad phase refill path: capacity 1 overflows, the lists are still exact", "[kernels][neighbor]") {
+  const Scene s = randomScene(2000, 25.0, 0.4, 11u, 200);
+  const DeviceScene d(s);
+  BroadPhase bp(s.skin, 1);
+  REQUIRE(bp.capacity() == 1);
+  bp.build(d.x, d.r, d.alive, d.tris);
+  CHECK(bp.stats().refills > 0);
+  CHECK(bp.capacity() > 1);
+  checkAgainstBruteForce(s, bp);
+  // The grown capacity fits the next build of the same state: no refill, same lists.
+  const auto first = toHost(bp.particlePairs().neighbors);
+  bp.build(d.x, d.r, d.alive, d.tris);
+  CHECK(bp.stats().refills == 0);
+  CHECK(toHost(bp.particlePairs().neighbors) == first);
+  checkAgainstBruteForce(s, bp);
+  // Forcing it again with setCapacity.
+  bp.setCapacity(1);
+  bp.build(d.x, d.r, d.alive, d.tris);
+  CHECK(bp.stats().refills > 0);
+  checkAgainstBruteForce(s, bp);
+}
+
+TEST_CASE("broad phase rebuild criterion (Verlet skin)", "[kernels][neighbor]") {
+  Scene s = randomScene(800, 25.0, 0.2, 21u, 50);
+  const double skin = s.skin;
+  const int i = [&] {
+    for (int k = 0; k < static_cast<int>(s.x.size()); ++k)
+      if (live(s, k)) return k;
+    return -1;
+  }();
+  const int dead = [&] {
+    for (int k = 0; k < static_cast<int>(s.x.size()); ++k)
+      if (s.alive[k] == 0 && s.r[k] > 0) return k;
+    return -1;
+  }();
+  REQUIRE(i >= 0);
+  REQUIRE(dead >= 0);
+  BroadPhase bp(skin);
+  {
+    const DeviceScene d(s);
+    CHECK(bp.needsRebuild(d.x, d.r, d.alive, d.tris));  // nothing built yet
+    bp.build(d.x, d.r, d.alive, d.tris);
+    CHECK_FALSE(bp.needsRebuild(d.x, d.r, d.alive, d.tris));
+  }
+  auto check = [&](const Scene& changed) {
+    const DeviceScene d(changed);
+    return bp.needsRebuild(d.x, d.r, d.alive, d.tris);
+  };
+  const Vec3 dir = normalized(Vec3{1, 2, -2});
+  Scene m = s;
+  // Every particle moves a little less than skin/2 (the last one in index order too, so the
+  // Max reduction must see all threads' values).
+  for (auto& x : m.x) x += 0.49 * skin * dir;
+  CHECK_FALSE(check(m));
+  m = s;
+  m.x.back() += 0.51 * skin * dir;
+  if (live(s, static_cast<int>(s.x.size()) - 1)) CHECK(check(m));
+  m = s;
+  m.x[i] += 0.51 * skin * dir;
+  CHECK(check(m));
+  m = s;
+  m.x[dead] += 100.0 * skin * dir;  // a dead slot may move anywhere
+  CHECK_FALSE(check(m));
+  m = s;
+  m.r[i] *= 1.01;  // a radius changed
+  CHECK(check(m));
+  m = s;
+  m.alive[i] = 0;  // a particle died
+  CHECK(check(m));
+  m = s;
+  m.alive[dead] = 1;  // a slot came alive
+  CHECK(check(m));
+  m = s;
+  m.x.push_back(Vec3{});  // the count changed
+  m.r.push_back(1e-3);
+  m.alive.push_back(1);
+  CHECK(check(m));
+  m = s;
+  for (auto& t : m.tris) {  // walls move rigidly by less than skin/2
+    t.a += 0.49 * skin * dir;
+    t.b += 0.49 * skin * dir;
+    t.c += 0.49 * skin * dir;
+  }
+  CHECK_FALSE(check(m));
+  m = s;
+  m.tris[3].b += 0.51 * skin * dir;  // one wall vertex moves more
+  CHECK(check(m));
+}
+
+TEST_CASE("broad phase scaling: candidates per particle stay bounded as N grows", "[kernels][neighbor]") {
+  // Same packing fraction, 8 times more particles: the grid entries looked at per live particle
+  // (an internal counter, not a time) must not grow with N, for mono- and polydisperse sets.
+  struct Mix {
+    double ratio, big_fraction;
+  };
+  for (const Mix mix : {Mix{1.0, 0.0}, Mix{25.0, 0.0}, Mix{25.0, 0.002}}) {
+    const double ratio = mix.ratio;
+    double per_particle[2] = {0, 0};
+    const int sizes[2] = {2000, 16000};
+    for (int k = 0; k < 2; ++k) {
+      const Scene s = randomScene(sizes[k], ratio, 0.3, 100u + k, 0, mix.big_fraction);
+      const DeviceScene d(s);
+      BroadPhase bp(s.skin);
+      bp.build(d.x, d.r, d.alive, d.tris);
+      per_particle[k] = static_cast<double>(bp.stats().particle_candidates) / bp.stats().alive;
+    }
+    INFO("ratio " << ratio << ", big fraction " << mix.big_fraction << ": candidates per particle " << per_particle[0] << " at 2000, " << per_particle[1]
+                  << " at 16000");
+    CHECK(per_particle[1] < 1.25 * per_particle[0]);
+    CHECK(per_particle[1] < (ratio > 1 ? 400.0 : 150.0));
+  }
+}
