@@ -1,12 +1,40 @@
 // oredem command-line program: `oredem <command> [options]`.
 #include <cstdio>
+#include <cstring>
+#include <exception>
 #include <string>
 
+#include "apps/Cli.hpp"
+#include "apps/Commands.hpp"
+
+namespace {
+
+constexpr const char* kUsage =
+    "oredem: DEM of polyhedral particles with Tavares breakage\n"
+    "usage: oredem <command> [options]\n"
+    "commands:\n"
+    "  model   the analytical breakage model of one material and size (CSV + PNG)\n"
+    "run `oredem <command> --help` for its options\n";
+
+}  // namespace
+
 int main(int argc, char* argv[]) {
-  if (argc < 2) {
-    std::fprintf(stderr, "usage: oredem <command> [options]\n");
+  if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h")) {
+    std::fputs(kUsage, argc < 2 ? stderr : stdout);
+    return argc < 2 ? 2 : 0;
+  }
+  const std::string command = argv[1];
+  try {
+    if (command == "model") return oredem::cli::model_command(argc, argv);
+    std::fprintf(stderr, "oredem: unknown command '%s' (commands: model)\n", command.c_str());
+    return 2;
+  } catch (const std::exception& e) {
+    // Every bad input ends here as one line: CliError, case-file errors (file:line: key ...),
+    // unit errors.
+    std::string msg = e.what();
+    for (char& c : msg)
+      if (c == '\n') c = ' ';
+    std::fprintf(stderr, "oredem: %s\n", msg.c_str());
     return 2;
   }
-  std::fprintf(stderr, "oredem: unknown command '%s'\n", argv[1]);
-  return 2;
 }

@@ -1,0 +1,168 @@
+// `oredem model`: the analytical Tavares model of one material and size, as CSV files and plots.
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "apps/Cli.hpp"
+#include "apps/Commands.hpp"
+#include "breakage/FractureEnergy.hpp"
+#include "breakage/Population.hpp"
+#include "breakage/Progeny.hpp"
+#include "breakage/TavaresModel.hpp"
+#include "core/Units.hpp"
+#include "io/MaterialsFile.hpp"
+
+namespace oredem::cli {
+
+namespace {
+
+constexpr const char* kModelUsage =
+    "usage: oredem model --material NAME --size SIZE --out DIR [--impact-energy E] [--impacts N]\n"
+    "                    [--materials FILE] [--min-size X] [--no-plot]\n"
+    "  --material NAME      a material of the materials file (shipped: cases/materials.yaml)\n"
+    "  --size SIZE          particle (sieve) size with its unit, e.g. 5.5mm\n"
+    "  --out DIR            folder for the CSV and PNG files (created)\n"
+    "  --impact-energy E    specific energy of each repeated impact, e.g. 85.6J/kg\n"
+    "                       (default: the energy that breaks 10% of fresh particles)\n"
+    "  --impacts N          number of repeated impacts (default 20)\n"
+    "  --materials FILE     your own materials file\n"
+    "  --min-size X         minimum global size x_min of the progeny (default: none, only r_b d)\n"
+    "  --no-plot            write the CSV files only\n";
+
+void write_rows(const std::filesystem::path& path, const std::string& header, const std::vector<std::vector<double>>& rows) {
+  std::ofstream out(path);
+  if (!out) throw CliError("model: cannot write " + path.string());
+  out << header << '\n';
+  char buf[64];
+  for (const auto& row : rows) {
+    for (std::size_t c = 0; c < row.size(); ++c) {
+      std::snprintf(buf, sizeof buf, "%.10g", row[c]);
+      out << (c ? "," : "") << buf;
+    }
+    out << '\n';
+  }
+  if (!out) throw CliError("model: error writing " + path.string());
+}
+
+std::string python_for_plots() {
+  if (const char* p = std::getenv("OREDEM_PYTHON"); p && *p) return p;
+  // Debian's python3-matplotlib is installed for the system interpreter.
+  if (std::filesystem::exists("/usr/bin/python3")) return "/usr/bin/python3";
+  return "python3";
+}
+
+std::string shell_quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += (c == '\'') ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+}  // namespace
+
+int model_command(int argc, char** argv) {
+  Options opt("model", argc, argv, 2,
+              {"material", "size", "out", "impact-energy", "impacts", "materials", "min-size"}, {"no-plot", "help"});
+  if (opt.flag("help")) {
+    std::fputs(kModelUsage, stdout);
+    return 0;
+  }
+  const std::string name = opt.required("material");
+  const double d = opt.quantity("size", static_cast<int>(Quantity::length));
+  if (!(d > 0)) throw CliError("model: option --size: must be positive");
+  const std::filesystem::path out_dir = opt.required("out");
+  const int impacts = opt.positive_integer("impacts", 20);
+  const std::string materials_path = opt.get("materials", data_dir() + "/cases/materials.yaml");
+
+  const MaterialLibrary library = io::load_materials_file(materials_path);
+  const int index = library.find(name);
+  if (index < 0) {
+    std::string names;
+    for (const auto& m : library.materials) names += " " + m.name;
+    throw CliError("model: no material '" + name + "' in " + materials_path + " (it has:" + names + ")");
+  }
+  const MaterialProperties& props = library.materials[index].props;
+  if (props.model != breakage::BreakageModelKind::tavares)
+    throw CliError("model: material '" + name + "' does not follow the Tavares model (oredem model covers the Tavares model)");
+  const breakage::TavaresParameters& p = props.tavares;
+
+  const double e_lo = breakage::fracture_energy_quantile(p, 0.001, d);
+  const double e_hi = breakage::fracture_energy_quantile(p, 0.999, d);
+  const double ek = opt.has("impact-energy") ? opt.quantity("impact-energy", static_cast<int>(Quantity::specific_energy))
+                                             : breakage::fracture_energy_quantile(p, 0.10, d);
+  if (!(ek > 0)) throw CliError("model: option --impact-energy: must be positive");
+  const double x_min = opt.has("min-size") ? opt.quantity("min-size", static_cast<int>(Quantity::length)) : 0.0;
+  if (x_min < 0) throw CliError("model: option --min-size: must not be negative");
+
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir, ec);
+  if (ec) throw CliError("model: cannot create " + out_dir.string() + ": " + ec.message());
+
+  // Breakage probability and UFRJ t-values over the range where P0 goes from 0.1% to 99.9%.
+  const int n_points = 101;
+  std::vector<std::vector<double>> prob_rows, t_rows;
+  for (int i = 0; i < n_points; ++i) {
+    const double e = e_lo * std::pow(e_hi / e_lo, static_cast<double>(i) / (n_points - 1));
+    prob_rows.push_back({e, breakage::fracture_energy_cdf(p, e, d)});
+    const double t10 = breakage::ufrj_t10(p, e, d);
+    std::vector<double> row{e};
+    for (int k = 0; k < 4; ++k) row.push_back(breakage::tn_from_t10(p, k, t10));  // t1.2 .. t4
+    row.push_back(t10);
+    for (int k = 4; k < breakage::kNumTn; ++k) row.push_back(breakage::tn_from_t10(p, k, t10));  // t25 .. t75
+    t_rows.push_back(row);
+  }
+  write_rows(out_dir / "breakage_probability.csv", "energy_J_per_kg,probability", prob_rows);
+  write_rows(out_dir / "t_values.csv", "energy_J_per_kg,t1.2,t1.5,t2,t4,t10,t25,t50,t75", t_rows);
+
+  // Repeated impacts at ek with damage between them.
+  std::vector<double> broken(impacts);
+  if (!breakage::repeated_impact_broken(breakage::TavaresModel{p}, d, ek, impacts, broken.data()))
+    std::fprintf(stderr, "oredem: model: warning: the damage recursion did not converge for every impact\n");
+  std::vector<std::vector<double>> rep_rows;
+  for (int i = 0; i < impacts; ++i) rep_rows.push_back({static_cast<double>(i + 1), broken[i]});
+  write_rows(out_dir / "repeated_impacts.csv", "impact,cumulative_broken", rep_rows);
+
+  // Primary progeny (3.44 + 3.26), truncated at max(x_min, r_b d) and renormalised.
+  const double t10_primary = breakage::primary_t10(p);
+  const breakage::ProgenyDistribution full = breakage::make_progeny_distribution(p, d, t10_primary);
+  const double trunc = std::fmax(x_min, p.min_breakage_ratio * d);
+  const breakage::TruncatedProgenyDistribution primary = breakage::truncate_progeny(full, trunc);
+  std::vector<std::vector<double>> prog_rows;
+  for (int k = 0; k < breakage::ProgenyDistribution::kNumPoints; ++k) {
+    const double s = full.size[k];
+    prog_rows.push_back({s * 1e3, primary.cumulative_passing(s), full.passing[k]});
+  }
+  write_rows(out_dir / "primary_progeny.csv", "size_mm,cumulative_passing_percent,t_series_percent", prog_rows);
+
+  // What a user reads on the terminal.
+  std::printf("oredem model: %s at %s (materials: %s)\n", name.c_str(), format_quantity(d, Quantity::length).c_str(),
+              materials_path.c_str());
+  std::printf("  median fracture energy Em50(d)   %10.4g J/kg   (3.9)\n", breakage::median_fracture_energy(p, d));
+  std::printf("  P0 = 0.1%% / 50%% / 99.9%% at       %10.4g / %.4g / %.4g J/kg   (3.7)\n", e_lo,
+              breakage::fracture_energy_quantile(p, 0.5, d), e_hi);
+  std::printf("  primary t10 = A(1 - exp(-b'))    %10.4g %%   (3.44)\n", t10_primary);
+  std::printf("  primary progeny truncated at     %10.4g mm  (max(x_min, r_b d), r_b = %g)\n", trunc * 1e3,
+              p.min_breakage_ratio);
+  std::printf("  repeated impacts at %.4g J/kg (P0 = %.4f):\n   ", ek, breakage::fracture_energy_cdf(p, ek, d));
+  for (int i = 0; i < impacts; ++i) std::printf(" %d:%.3f", i + 1, broken[i]);
+  std::printf("\n  wrote %s/{breakage_probability,t_values,repeated_impacts,primary_progeny}.csv\n", out_dir.c_str());
+
+  if (opt.flag("no-plot")) return 0;
+  const std::string script = data_dir() + "/io/plot/plot_model.py";
+  char title[160];
+  std::snprintf(title, sizeof title, "- %s %.4g mm", name.c_str(), d * 1e3);
+  const std::string cmd = python_for_plots() + " " + shell_quote(script) + " " + shell_quote(out_dir.string()) + " " +
+                          shell_quote(title);
+  std::fflush(stdout);
+  if (std::system(cmd.c_str()) != 0) {
+    std::fprintf(stderr, "oredem: model: the CSV files are written, but plotting failed (%s); install python3-matplotlib "
+                         "or pass --no-plot\n", cmd.c_str());
+    return 3;
+  }
+  return 0;
+}
+
+}  // namespace oredem::cli
