@@ -64,9 +64,10 @@ KOKKOS_INLINE_FUNCTION double normal_quantile(double p) {
   return -detail::lower_normal_quantile(1.0 - p);
 }
 
-/// \brief The inverse error function, erfinv(y) = Phi^-1((1 + y)/2) / sqrt(2), y in (-1, 1).
+/// \brief The inverse error function erfinv(y) = Phi^-1((1 + y)/2) / sqrt(2), y in (-1, 1) (named
+/// inverse_erf: CUDA declares a global ::erfinv that `using namespace` would make ambiguous).
 /// For y near -1 the argument (1 + y)/2 keeps all the digits y has, so the lower tail stays exact.
-KOKKOS_INLINE_FUNCTION double erfinv(double y) {
+KOKKOS_INLINE_FUNCTION double inverse_erf(double y) {
   constexpr double inv_sqrt2 = 0.707106781186547524400844362104849039;
   if (y < 0.0) return normal_quantile(0.5 * (1.0 + y)) * inv_sqrt2;
   return -normal_quantile(0.5 * (1.0 - y)) * inv_sqrt2;

@@ -29,7 +29,7 @@ KOKKOS_INLINE_FUNCTION void evaluate_all(const TavaresParameters& p0, const AbT1
   out[1] = fracture_energy_cdf(p, in.e, in.d);
   out[2] = fracture_energy_quantile(p, in.u, in.d);
   out[3] = normal_quantile(in.u);
-  out[4] = erfinv(2.0 * in.u - 1.0);
+  out[4] = inverse_erf(2.0 * in.u - 1.0);
   out[5] = solve_damage(in.r, in.gamma).damage;
   const int k = static_cast<int>(in.u * kNumTn) % kNumTn;
   out[6] = incomplete_beta(p.alpha[k], p.beta[k], in.x);

@@ -91,9 +91,9 @@ TEST_CASE("normal quantile and erfinv match mpmath to double precision", "[break
   for (const auto& row : reference::kErfinv) {
     INFO("y " << row[0]);
     if (row[0] == 0.0)
-      CHECK(erfinv(0.0) == 0.0);
+      CHECK(inverse_erf(0.0) == 0.0);
     else
-      CHECK(rel_diff(erfinv(row[0]), row[1]) < 1e-13);
+      CHECK(rel_diff(inverse_erf(row[0]), row[1]) < 1e-13);
   }
   CHECK(std::isinf(normal_quantile(0.0)));
   CHECK(normal_quantile(0.0) < 0);
@@ -118,7 +118,7 @@ double ks_distance(std::vector<double>& e, const TavaresParameters& p, double d)
   for (std::size_t i = 0; i < e.size(); ++i) {
     const double es = p.e_max > 0 ? p.e_max * e[i] / (p.e_max - e[i]) : e[i];
     const double f = 0.5 * std::erfc(-std::log(es / m50) / (p.sigma * std::sqrt(2.0)));
-    dmax = std::max(dmax, std::max((i + 1) / n - f, f - i / n));
+    dmax = std::max(dmax, std::max(static_cast<double>(i + 1) / n - f, f - static_cast<double>(i) / n));
   }
   return dmax;
 }

@@ -44,6 +44,38 @@ std::vector<double> monte_carlo(const Model& m, double d, double ek, int n, std:
   return cum;
 }
 
+// (3.20) solved here independently of the library: Newton from D = 0. f(D) = D - H(D) is concave
+// and increasing near the root for gamma >= 2.5, so the iterates rise monotonically to it.
+double explicit_damage(double r, double g) {
+  double D = 0.0;
+  for (int it = 0; it < 200; ++it) {
+    const double den = 2 * g + 5 - 5 * D;
+    const double h = std::pow(2 * g / den * r, 2 * g / 5);
+    const double step = (D - h) / (1 - 2 * g * h / den);
+    D -= step;
+    if (std::fabs(step) < 1e-14) break;
+  }
+  return D;
+}
+
+// Monte Carlo for Tavares written out explicitly: E0 drawn from P0, then impact by impact: breaks
+// when Ek >= E, else E <- E (1 - D*(Ek/E)) with the damage solved above.
+std::vector<double> explicit_tavares_monte_carlo(const TavaresParameters& p, double d, double ek, int n,
+                                                 std::uint64_t seed) {
+  std::vector<double> cum(kImpacts, 0.0);
+  for (int i = 0; i < n; ++i) {
+    double e = fracture_energy_quantile(p, counter_uniform(seed, static_cast<std::uint64_t>(i)), d);
+    for (int k = 0; k < kImpacts; ++k) {
+      if (ek >= e) {
+        for (int j = k; j < kImpacts; ++j) cum[j] += 1.0 / n;
+        break;
+      }
+      e *= 1.0 - explicit_damage(ek / e, p.gamma);
+    }
+  }
+  return cum;
+}
+
 TavaresModel model_for(int ore, double gamma) {
   TavaresModel m{ore_parameters(ore)};
   m.params.gamma = gamma;
@@ -92,10 +124,14 @@ TEST_CASE("repeated impacts: exact result agrees with a 1e5-particle Monte Carlo
     const TavaresModel m = model_for(c.ore, ore_parameters(c.ore).gamma);
     double exact[kImpacts];
     REQUIRE(repeated_impact_broken(m, c.d, c.ek, kImpacts, exact));
-    const std::vector<double> mc = monte_carlo(m, c.d, c.ek, 100000, 2024 + c.ore);
+    const std::vector<double> mc = explicit_tavares_monte_carlo(m.params, c.d, c.ek, 100000, 2024 + c.ore);
+    // the same population through the library's common model interface
+    const std::vector<double> mc_interface = monte_carlo(m, c.d, c.ek, 100000, 2024 + c.ore);
     for (int k = 0; k < kImpacts; ++k) {
-      INFO(test::kOreNames[c.ore] << " impact " << k + 1 << " exact " << exact[k] << " MC " << mc[k]);
+      INFO(test::kOreNames[c.ore] << " impact " << k + 1 << " exact " << exact[k] << " MC " << mc[k]
+                                  << " MC (interface) " << mc_interface[k]);
       CHECK(std::fabs(exact[k] - mc[k]) < 0.01);
+      CHECK(std::fabs(exact[k] - mc_interface[k]) < 0.01);
     }
     // the test can fail: without damage the Monte Carlo stays at P0(Ek) after the first impact
     CHECK(exact[kImpacts - 1] - exact[0] > 0.1);
