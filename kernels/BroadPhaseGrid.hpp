@@ -24,11 +24,10 @@ KOKKOS_INLINE_FUNCTION unsigned long long mixBits(unsigned long long z) {
   return z ^ (z >> 31);
 }
 
-/// \brief Hash of the cell (cx, cy, cz) of a level.
+/// \brief Hash of the cell (cx, cy, cz) of a level (one multiply per coordinate, one mix).
 KOKKOS_INLINE_FUNCTION unsigned long long cellHash(int level, long long cx, long long cy, long long cz) {
-  unsigned long long h = mixBits(static_cast<unsigned long long>(cx) + 0x9E3779B97F4A7C15ULL * (static_cast<unsigned long long>(level) + 1));
-  h = mixBits(h ^ static_cast<unsigned long long>(cy));
-  return mixBits(h ^ static_cast<unsigned long long>(cz));
+  return mixBits(static_cast<unsigned long long>(cx) * 0x9E3779B97F4A7C15ULL + static_cast<unsigned long long>(cy) * 0xC2B2AE3D27D4EB4FULL +
+                 static_cast<unsigned long long>(cz) * 0x165667B19E3779F9ULL + static_cast<unsigned long long>(level) * 0x27D4EB2F165667C5ULL);
 }
 
 /// \brief 1 / (h0 * 2^level), computed the same way wherever a cell is computed.
@@ -58,33 +57,49 @@ struct GridHierarchy {
   IntView bucket_items;                            ///< object indices, grouped by bucket
   IntView level;                                   ///< per object; -1 for objects left out
   Kokkos::View<long long* [3], MemorySpace> cell;  ///< per object, in its level
-  Kokkos::View<double*, MemorySpace> level_max_radius;  ///< largest radius per level
+  // Copies of what a query reads, in bucket order, so that scanning a bucket reads contiguous memory.
+  IntView entry_level;
+  Kokkos::View<long long* [3], MemorySpace> entry_cell;
+  Kokkos::View<Vec3*, MemorySpace> entry_centre;
+  Kokkos::View<double*, MemorySpace> entry_radius;
+  Kokkos::View<double*, MemorySpace> level_max_radius;  ///< largest radius per level, -1 if empty
   double h0 = 1;
   unsigned long long mask = 0;  ///< table size - 1 (a power of two)
   int num_levels = 0;
 
   /// \brief Visits every object j of level \p l whose sphere may overlap the sphere (x, s):
-  /// calls f(j) for each object of \p l in the cells that (x, s + largest radius of l) touches,
-  /// each object at most once (an object is visited only from its own cell, so hash
-  /// collisions cost time, never duplicates). Returns the number of table entries looked at.
+  /// calls f(j, centre_j, radius_j, same_cell) for each object of \p l in the cells that
+  /// (x, s + largest radius of l) touches, each object at most once (an object is visited only
+  /// from its own cell, so hash collisions cost time, never duplicates). With \p own_cell (the
+  /// querying object's cell in level l), cells before it in (z, y, x) order are skipped and
+  /// same_cell says the entry shares it: a half stencil, so that each pair of one level is found
+  /// once, by the object in the earlier cell (or, in one cell, as the caller decides).
+  /// Returns the number of table entries looked at.
   template <class F>
-  KOKKOS_INLINE_FUNCTION int query(const Vec3& x, double s, int l, F& f) const {
+  KOKKOS_INLINE_FUNCTION int query(const Vec3& x, double s, int l, F& f, const long long* own_cell = nullptr) const {
+    const double level_radius = level_max_radius(l);
+    if (level_radius < 0) return 0;  // empty level
     const double inv = inverseCellSize(h0, l);
     // Padded a little so that a pair exactly at the contact distance is never missed to rounding.
-    const double reach = (s + level_max_radius(l)) * (1.0 + 1e-12) + 1e-9 / inv;
-    const long long lo0 = cellCoordinate(x.x - reach, inv), hi0 = cellCoordinate(x.x + reach, inv);
-    const long long lo1 = cellCoordinate(x.y - reach, inv), hi1 = cellCoordinate(x.y + reach, inv);
-    const long long lo2 = cellCoordinate(x.z - reach, inv), hi2 = cellCoordinate(x.z + reach, inv);
+    const double reach = (s + level_radius) * (1.0 + 1e-12) + 1e-9 / inv;
+    long long lo2 = cellCoordinate(x.z - reach, inv);
+    const long long hi0 = cellCoordinate(x.x + reach, inv), lo0 = cellCoordinate(x.x - reach, inv);
+    const long long hi1 = cellCoordinate(x.y + reach, inv), lo1 = cellCoordinate(x.y - reach, inv);
+    const long long hi2 = cellCoordinate(x.z + reach, inv);
+    if (own_cell != nullptr) lo2 = own_cell[2];
     int looked_at = 0;
     for (long long c2 = lo2; c2 <= hi2; ++c2) {
-      for (long long c1 = lo1; c1 <= hi1; ++c1) {
-        for (long long c0 = lo0; c0 <= hi0; ++c0) {
+      const bool own_plane = own_cell != nullptr && c2 == own_cell[2];
+      for (long long c1 = own_plane ? own_cell[1] : lo1; c1 <= hi1; ++c1) {
+        const bool own_row = own_plane && c1 == own_cell[1];
+        for (long long c0 = own_row ? own_cell[0] : lo0; c0 <= hi0; ++c0) {
+          const bool same_cell = own_row && c0 == own_cell[0];
           const int b = static_cast<int>(cellHash(l, c0, c1, c2) & mask);
           const int end = bucket_offsets(b + 1);
           for (int k = bucket_offsets(b); k < end; ++k) {
-            const int j = bucket_items(k);
             ++looked_at;
-            if (level(j) == l && cell(j, 0) == c0 && cell(j, 1) == c1 && cell(j, 2) == c2) f(j);
+            if (entry_level(k) == l && entry_cell(k, 0) == c0 && entry_cell(k, 1) == c1 && entry_cell(k, 2) == c2)
+              f(bucket_items(k), entry_centre(k), entry_radius(k), same_cell);
           }
         }
       }
@@ -141,7 +156,7 @@ inline GridHierarchy buildGridHierarchy(const std::string& label, const Kokkos::
           if (level(i) == l) mx = math::max(mx, radii(i));
         },
         Kokkos::Max<double>(m));
-    level_max_radius_host(l) = math::max(m, 0.0);
+    level_max_radius_host(l) = m >= 0.0 ? m : -1.0;  // -1: no object in this level
   }
   Kokkos::deep_copy(g.level_max_radius, level_max_radius_host);
 
@@ -171,6 +186,22 @@ inline GridHierarchy buildGridHierarchy(const std::string& label, const Kokkos::
         if (level(i) < 0) return;
         const int b = bucket_of(i);
         items(offsets(b) + Kokkos::atomic_fetch_add(&counts(b), 1)) = i;
+      });
+  g.entry_level = IntView(Kokkos::view_alloc(Kokkos::WithoutInitializing, label + "::entry_level"), total);
+  g.entry_cell = Kokkos::View<long long* [3], MemorySpace>(Kokkos::view_alloc(Kokkos::WithoutInitializing, label + "::entry_cell"), total);
+  g.entry_centre = Kokkos::View<Vec3*, MemorySpace>(Kokkos::view_alloc(Kokkos::WithoutInitializing, label + "::entry_centre"), total);
+  g.entry_radius = Kokkos::View<double*, MemorySpace>(Kokkos::view_alloc(Kokkos::WithoutInitializing, label + "::entry_radius"), total);
+  auto entry_level = g.entry_level;
+  auto entry_cell = g.entry_cell;
+  auto entry_centre = g.entry_centre;
+  auto entry_radius = g.entry_radius;
+  Kokkos::parallel_for(
+      label + "::entries", Policy(0, total), KOKKOS_LAMBDA(const int k) {
+        const int i = items(k);
+        entry_level(k) = level(i);
+        for (int d = 0; d < 3; ++d) entry_cell(k, d) = cell(i, d);
+        entry_centre(k) = centres(i);
+        entry_radius(k) = radii(i);
       });
   Kokkos::Profiling::popRegion();
   return g;

@@ -8,20 +8,28 @@
 /// search sphere has radius s = r + skin/2, so a pair is a candidate when |xi - xj| <= si + sj
 /// (= ri + rj + skin). Level l has cells h0 * 2^l wide, h0 = 2 s_min; a sphere lives in the
 /// finest level whose cells are at least 2 s wide, so a 25:1 size ratio gives 6 levels. Each
-/// particle queries its own level and every coarser one; there the query box (s + largest s of
-/// that level) spans at most 3 cells per axis, and a cell of a level holds O(1) spheres of that
-/// level, so a build costs O(N * levels) whatever the mix of sizes, with memory O(N) (a hash
-/// table of 2N buckets instead of a dense grid over the domain, so sparse or far-flung particles
-/// cost nothing). A pair is found once, by its finer particle (or, in one level, by the lower
-/// index); the full list is that list merged with its transpose, rows sorted, and the half list
-/// is the upper part of the full list.
-/// Why a grid hierarchy rather than a linear BVH: every query is a fixed 27-cell loop with no
-/// stack and no recursion, construction is count-scan-fill (no Morton sort, no Karras pass), and
-/// the cost per particle does not depend on tree quality; the price is the hash collisions,
-/// which a cell check per entry makes harmless. Wall triangles get their own hierarchy (bounding
-/// sphere of the AABB, radius + skin/2, same h0) and each particle-triangle pair is again found by
-/// its finer side, so a big triangle never scans fine cells nor a big particle fine triangles;
-/// candidates are then kept when the particle centre is within r + skin of the triangle itself.
+/// particle queries its own level (a half stencil: its cell and the later ones, at most 14 of
+/// 27) and every coarser level, where the query box (s + largest s of that level) spans at most
+/// 3 cells per axis. A cell holds O(1) spheres of its level at any packing, so a build costs
+/// O(N * levels) whatever the mix of sizes, and memory is O(N): a hash table of 2N buckets rather
+/// than a dense grid over the domain, so sparse or far-flung particles cost nothing. Each pair
+/// is found once: by its finer particle; in one level by the one in the earlier cell; in one
+/// cell by the lower index. The full list is that list merged with its transpose, rows sorted;
+/// the half list is the upper part (j > i) of each full row.
+///
+/// Why a grid hierarchy rather than a linear BVH: a query is a fixed loop over at most 27 cells
+/// per level, with no stack and no recursion; construction is count-scan-fill (no Morton sort,
+/// no Karras pass); the cost per particle does not depend on tree quality. The price is hash
+/// collisions, which a cell check per entry makes harmless (time, never duplicates), and a few
+/// levels' worth of lookups per particle. A big particle never scans fine cells: pairs across
+/// levels are always searched from the finer side.
+///
+/// Wall triangles get their own hierarchy (bounding sphere of the triangle's AABB, radius +
+/// skin/2, same h0), and each particle-triangle pair is again found from its finer side (a
+/// particle searches triangles of its level and coarser, a triangle searches particles of
+/// strictly coarser levels), so neither a big triangle nor a big particle scans fine cells. A
+/// candidate is kept when the triangle itself (exact point-triangle distance, tighter than its
+/// AABB) comes within r + skin of the particle centre.
 ///
 /// Determinism: the rows are sorted, so every list depends only on the input, not on the thread
 /// count or on the order in which threads found the pairs.
@@ -131,21 +139,10 @@ KOKKOS_INLINE_FUNCTION double squaredDistancePointTriangle(const Vec3& p, const 
   return norm2(ap - v * ab - w * ac);
 }
 
-/// \brief The broad-phase criterion for a particle-particle pair: bounding spheres grown by the
-/// skin overlap, |xi - xj| <= ri + rj + skin.
-KOKKOS_INLINE_FUNCTION bool spheresWithinSkin(const Vec3& xi, double ri, const Vec3& xj, double rj, double skin) {
-  return norm2(xj - xi) <= math::square(ri + rj + skin);
-}
-
-/// \brief The broad-phase criterion for a particle-triangle pair: the triangle comes within
-/// r + skin of the particle centre.
-KOKKOS_INLINE_FUNCTION bool triangleWithinSkin(const Vec3& x, double r, const Triangle& t, double skin) {
-  return squaredDistancePointTriangle(x, t.a, t.b, t.c) <= math::square(r + skin);
-}
-
 namespace broadphase {
 
-/// \brief Pairs (i, j) found from particle i: j in a coarser level, or in i's level with j > i.
+/// \brief Pairs (i, j) found once each from particle i: j in a coarser level, or j in i's level
+/// in a later cell (half stencil), or in i's own cell with j > i.
 struct ParticlePairSearch {
   GridHierarchy grid;
   Kokkos::View<const Vec3*, MemorySpace> x;
@@ -157,14 +154,13 @@ struct ParticlePairSearch {
     if (a < 0) return 0;
     const Vec3 xi = x(i);
     const double si = s(i);
-    int looked_at = 0;
-    for (int l = a; l < grid.num_levels; ++l) {
-      auto visit = [&](int j) {
-        if (l == a && j <= i) return;
-        if (norm2(x(j) - xi) <= math::square(si + s(j))) emit(j);
-      };
-      looked_at += grid.query(xi, si, l, visit);
-    }
+    const long long own[3] = {grid.cell(i, 0), grid.cell(i, 1), grid.cell(i, 2)};
+    auto visit = [&](int j, const Vec3& xj, double sj, bool same_cell) {
+      if (same_cell && j <= i) return;
+      if (norm2(xj - xi) <= math::square(si + sj)) emit(j);
+    };
+    int looked_at = grid.query(xi, si, a, visit, own);
+    for (int l = a + 1; l < grid.num_levels; ++l) looked_at += grid.query(xi, si, l, visit);
     return looked_at;
   }
 };
@@ -187,7 +183,7 @@ struct ParticleToTriangleSearch {
     const double reach2 = math::square(si + 0.5 * skin);  // r + skin
     int looked_at = 0;
     for (int l = a; l < triangle_grid.num_levels; ++l) {
-      auto visit = [&](int t) {
+      auto visit = [&](int t, const Vec3&, double, bool) {
         const Triangle tri = triangles(t);
         if (squaredDistancePointTriangle(xi, tri.a, tri.b, tri.c) <= reach2) emit(t);
       };
@@ -203,8 +199,6 @@ struct TriangleToParticleSearch {
   IntView triangle_level;
   Kokkos::View<const Vec3*, MemorySpace> centre;  ///< triangle bounding-sphere centres
   Kokkos::View<const double*, MemorySpace> rho;   ///< their radii + skin/2
-  Kokkos::View<const Vec3*, MemorySpace> x;
-  Kokkos::View<const double*, MemorySpace> s;
   Kokkos::View<const Triangle*, MemorySpace> triangles;
   double skin = 0;
 
@@ -217,8 +211,8 @@ struct TriangleToParticleSearch {
     const Triangle tri = triangles(t);
     int looked_at = 0;
     for (int l = b + 1; l < particle_grid.num_levels; ++l) {
-      auto visit = [&](int i) {
-        if (squaredDistancePointTriangle(x(i), tri.a, tri.b, tri.c) <= math::square(s(i) + 0.5 * skin)) emit(i);
+      auto visit = [&](int i, const Vec3& xi, double si, bool) {
+        if (squaredDistancePointTriangle(xi, tri.a, tri.b, tri.c) <= math::square(si + 0.5 * skin)) emit(i);
       };
       looked_at += particle_grid.query(c, rt, l, visit);
     }
@@ -252,7 +246,8 @@ class BroadPhase {
 
   /// \brief \p skin: extra distance in every candidate test; \p capacity_hint: expected
   /// candidates found per particle in one search (grown automatically by the refill path).
-  explicit BroadPhase(double skin, int capacity_hint = 16) : skin_(skin), capacity_(capacity_hint) {}
+  explicit BroadPhase(double skin, int capacity_hint = 16)
+      : skin_(skin), capacity_(capacity_hint), triangle_capacity_(capacity_hint) {}
 
   /// \brief Rebuilds both lists from the current state and records it as the reference state.
   void build(const PositionView& x, const RadiusView& radius, const AliveView& alive, const TriangleView& triangles);
@@ -272,16 +267,22 @@ class BroadPhase {
 
   /// \brief Statistics of the last build.
   const BroadPhaseStats& stats() const { return stats_; }
-  /// \brief The current per-search capacity hint (grows when a refill happens).
+  /// \brief The current capacity hint of the particle-particle search (grows when a refill happens).
   int capacity() const { return capacity_; }
-  /// \brief Replaces the capacity hint (a test sets 1 to force the refill path).
-  void setCapacity(int capacity) { capacity_ = capacity; }
+  /// \brief The current capacity hint of the two particle-triangle searches.
+  int triangleCapacity() const { return triangle_capacity_; }
+  /// \brief Replaces both capacity hints (a test sets 1 to force the refill paths).
+  void setCapacity(int capacity) {
+    capacity_ = capacity;
+    triangle_capacity_ = capacity;
+  }
   /// \brief The skin distance.
   double skin() const { return skin_; }
 
  private:
   double skin_;
   int capacity_;
+  int triangle_capacity_;
   BroadPhaseStats stats_;
   NeighborList half_;
   PairIncidenceList full_;
@@ -442,10 +443,10 @@ inline void BroadPhase::build(const PositionView& x, const RadiusView& radius, c
   stats_.triangle_levels = tgrid.num_levels;
   SearchReport pt;
   const CrsRows from_particles = searchRows("oredem::broadphase::particle_triangles", n,
-                                            ParticleToTriangleSearch{tgrid, grid.level, x, s, triangles, skin}, capacity_, pt);
+                                            ParticleToTriangleSearch{tgrid, grid.level, x, s, triangles, skin}, triangle_capacity_, pt);
   const CrsRows from_triangles =
       searchRows("oredem::broadphase::triangle_particles", nt,
-                 TriangleToParticleSearch{grid, tgrid.level, centre, rho, x, s, triangles, skin}, capacity_, pt);
+                 TriangleToParticleSearch{grid, tgrid.level, centre, rho, triangles, skin}, triangle_capacity_, pt);
   const CrsRows merged = mergeWithTranspose("oredem::broadphase::particle_triangle_list", n, from_particles, from_triangles);
   sortRows("oredem::broadphase::sort_particle_triangles", merged);
   particle_triangles_.offsets = merged.offsets;
