@@ -54,7 +54,7 @@ bool ConvexPolyhedron::contains(const Vec3& x, double tol) const {
   return true;
 }
 
-std::string ConvexPolyhedron::check(double tol) const {
+std::string ConvexPolyhedron::check(double tol, bool all_pairs) const {
   std::ostringstream err;
   if (tol < 0) tol = 1e-9 * bounding_box_diagonal();
   const int V = num_vertices(), E = num_edges(), F = num_faces();
@@ -73,10 +73,25 @@ std::string ConvexPolyhedron::check(double tol) const {
       ++vertex_faces[a];
       if (std::abs(dot(face_normals[f], vertices[a]) - face_offsets[f]) > tol) err << "face " << f << " not planar; ";
     }
-    for (int v = 0; v < V; ++v)
+    for (int v = 0; all_pairs && v < V; ++v)
       if (dot(face_normals[f], vertices[v]) > face_offsets[f] + tol) {
         err << "vertex " << v << " outside face " << f << "; ";
         break;
+      }
+  }
+  if (!all_pairs) {
+    std::map<std::pair<int, int>, int> edge_face;
+    for (int f = 0; f < F; ++f)
+      for (std::size_t i = 0; i < faces[f].size(); ++i) edge_face[{faces[f][i], faces[f][(i + 1) % faces[f].size()]}] = f;
+    for (int f = 0; f < F; ++f)
+      for (std::size_t i = 0; i < faces[f].size(); ++i) {
+        const auto it = edge_face.find({faces[f][(i + 1) % faces[f].size()], faces[f][i]});
+        if (it == edge_face.end()) continue;  // reported as not manifold below
+        for (int v : faces[it->second])
+          if (dot(face_normals[f], vertices[v]) > face_offsets[f] + tol) {
+            err << "vertex " << v << " outside face " << f << "; ";
+            break;
+          }
       }
   }
   for (const auto& [e, count] : directed)
@@ -258,7 +273,7 @@ class QuickHull {
 };
 
 /// Merges coplanar triangles into polygons, drops vertices that are no corners, compacts.
-ConvexPolyhedron merge_triangles(const std::vector<Vec3>& p, std::vector<HullFace> tris, double eps) {
+ConvexPolyhedron merge_triangles(const std::vector<Vec3>& p, const std::vector<HullFace>& tris, double eps) {
   const int T = static_cast<int>(tris.size());
   std::unordered_map<std::uint64_t, int> edge_tri;
   std::vector<double> area(T);
@@ -369,12 +384,28 @@ ConvexPolyhedron convex_hull(const std::vector<Vec3>& points, double relative_to
       lo[k] = std::min(lo[k], v[k]);
       hi[k] = std::max(hi[k], v[k]);
     }
-  const double eps = relative_tolerance * norm(hi - lo);
-  QuickHull qh(points, eps);
-  ConvexPolyhedron poly = merge_triangles(points, qh.run(), eps);
-  const std::string problem = poly.check(std::max(1e-9 * norm(hi - lo), 4 * eps));
-  if (!problem.empty()) throw std::runtime_error("convex_hull: inconsistent result: " + problem);
-  return poly;
+  // Noise above the tolerance (e.g. float meshes far from the origin) can leave quickhull's
+  // triangles slightly non-convex; then the tolerance grows tenfold, at most three times.
+  std::string problem;
+  for (int attempt = 0; attempt < 4; ++attempt) {
+    const double eps = relative_tolerance * std::pow(10.0, attempt) * norm(hi - lo);
+    QuickHull qh(points, eps);
+    const std::vector<HullFace> triangles = qh.run();
+    const double check_tol = std::max(1e-9 * norm(hi - lo), 4 * eps);
+    const bool all_pairs = static_cast<double>(triangles.size()) * static_cast<double>(triangles.size()) < 1e7;
+    // Merge coplanar triangles with the hull's tolerance, or failing that smaller ones.
+    for (const double merge_eps : {eps, eps / 16, eps / 256, 1e-15 * norm(hi - lo)}) {
+      try {
+        ConvexPolyhedron poly = merge_triangles(points, triangles, merge_eps);
+        const std::string found = poly.check(check_tol, all_pairs);
+        if (found.empty()) return poly;
+        if (problem.empty()) problem = found;
+      } catch (const std::runtime_error& e) {
+        if (problem.empty()) problem = e.what();
+      }
+    }
+  }
+  throw std::runtime_error("convex_hull: inconsistent result: " + problem);
 }
 
 }  // namespace oredem

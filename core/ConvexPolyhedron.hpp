@@ -42,8 +42,21 @@ struct ConvexPolyhedron {
   bool contains(const Vec3& x, double tol = 0) const;
   /// \brief Consistency check (Euler, manifold edges, unit outward normals, planar faces, every
   /// vertex inside every face plane within tol); returns an empty string when all hold, else what
-  /// failed. tol < 0 means 1e-9 times the bounding box diagonal.
-  std::string check(double tol = -1) const;
+  /// failed. tol < 0 means 1e-9 times the bounding box diagonal. With \p all_pairs false, only the
+  /// vertices of each face's neighbours are tested against it (local convexity at every edge,
+  /// which for a closed polyhedron implies convexity; O(V) instead of O(V F)).
+  std::string check(double tol = -1, bool all_pairs = true) const;
+};
+
+/// \brief How a shape was moved into its principal (body) frame by to_principal_frame
+/// (MassProperties.hpp): a point x_b of the body frame is at x = centroid + rotate(rotation, x_b)
+/// in the input frame. A particle of the shape placed as given in the input therefore has
+/// position `centroid` and orientation `rotation` (body to world).
+struct PrincipalFrameChange {
+  Vec3 centroid;
+  Quat rotation;
+  Vec3 principal_moments;  ///< per unit density, ascending, along the body x, y, z axes
+  double volume = 0;
 };
 
 /// \brief Convex hull of a point cloud (quickhull with a distance tolerance).
@@ -51,8 +64,10 @@ struct ConvexPolyhedron {
 /// Points within \p relative_tolerance times the bounding-box diagonal of a face plane count as
 /// on it: duplicate, interior, coplanar and collinear points are dropped and coplanar triangles
 /// are merged into polygon faces (a cube's corners plus face and edge points give 6 quads).
-/// Throws std::invalid_argument for fewer than 4 points or a flat (coplanar) cloud, and
-/// std::runtime_error if the result fails check().
+/// If the result fails check() (noise well above the tolerance can make quickhull's triangles
+/// slightly non-convex), the hull is rebuilt with a tolerance ten times larger, at most three
+/// times; then std::runtime_error. Throws std::invalid_argument for fewer than 4 points or a
+/// flat (coplanar), collinear or coincident cloud.
 ConvexPolyhedron convex_hull(const std::vector<Vec3>& points, double relative_tolerance = 1e-10);
 
 }  // namespace oredem

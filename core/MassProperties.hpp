@@ -22,16 +22,6 @@ struct PrincipalAxes {
   Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();
 };
 
-/// \brief How a shape was moved into its principal (body) frame: a point x_b of the body frame
-/// is at x = centroid + rotate(rotation, x_b) in the input frame. A particle of the shape placed
-/// as given in the input therefore has position `centroid` and orientation `rotation`.
-struct PrincipalFrameChange {
-  Vec3 centroid;
-  Quat rotation;
-  Vec3 principal_moments;  ///< per unit density, ascending, along the body x, y, z axes
-  double volume = 0;
-};
-
 /// \brief Exact mass properties of a closed polyhedron (divergence theorem over the fan
 /// triangulation of each face; tetrahedra against an interior reference point).
 MassProperties mass_properties(const ConvexPolyhedron& poly);

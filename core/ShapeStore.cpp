@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "core/MassProperties.hpp"
 #include "core/SieveSize.hpp"
 
 namespace oredem {

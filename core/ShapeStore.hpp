@@ -7,7 +7,6 @@
 #include <vector>
 
 #include "core/ConvexPolyhedron.hpp"
-#include "core/MassProperties.hpp"
 #include "core/ShapeView.hpp"
 #include "core/Types.hpp"
 

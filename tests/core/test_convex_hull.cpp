@@ -108,3 +108,31 @@ TEST_CASE("transform moves vertices and planes together", "[core][hull]") {
   p.scale(0.01);
   REQUIRE(p.check().empty());
 }
+
+TEST_CASE("noisy input (a float mesh far from the origin) still gives a valid hull", "[core][hull]") {
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (int trial = 0; trial < 5; ++trial) {
+    const Quat q = random_rotation(rng);
+    std::vector<Vec3> pts;
+    for (int i = 0; i < 8; ++i) pts.push_back({double(i & 1), double((i >> 1) & 1), double((i >> 2) & 1)});
+    for (int i = 0; i < 3000; ++i) {  // points on the faces and edges
+      Vec3 x{u(rng), u(rng), u(rng)};
+      x[i % 3] = (i / 3) % 2;
+      if (i % 7 == 0) x[(i + 1) % 3] = (i / 5) % 2;
+      pts.push_back(x);
+    }
+    // Rounded to float at 1000 m from the origin: noise about 6e-5, far above 1e-7 of the size.
+    for (Vec3& x : pts) {
+      const Vec3 y = rotate(q, x) + Vec3{1e3, -2e3, 5e2};
+      x = {static_cast<float>(y.x), static_cast<float>(y.y), static_cast<float>(y.z)};
+    }
+    const ConvexPolyhedron fine = convex_hull(pts, 1e-7);
+    INFO(fine.check(1e-4));
+    CHECK(fine.check(1e-4).empty());
+    const ConvexPolyhedron coarse = convex_hull(pts, 1e-4);  // a tolerance above the noise
+    CHECK(coarse.num_vertices() == 8);
+    CHECK(coarse.num_faces() == 6);
+    CHECK(coarse.check(1e-3).empty());
+  }
+}

@@ -13,7 +13,7 @@ using namespace oredem;
 namespace oredem_test_shape_store {
 
 /// Per-shape fingerprint computed the same way on both sides (sequential loops per shape).
-constexpr int num_fields = 12;
+enum : int { num_fields = 12 };  // an enumerator, usable in device code
 
 KOKKOS_INLINE_FUNCTION void fingerprint(const ConvexShapeView& v, double* out) {
   Vec3 vs{}, ns{};
