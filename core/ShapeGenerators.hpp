@@ -31,8 +31,10 @@ struct ParticleShapeParams {
 ParticleShapeParams spec_particle_shape(int number);
 
 /// \brief A generated particle: the convex hull of `corners` points on the scaled superquadric,
-/// reproducible from \p seed (same seed, same shape on every platform). The hull has exactly
-/// `corners` vertices for degree >= 1 (more points are added if some fall inside, up to a limit).
+/// reproducible from \p seed (std::mt19937_64; the same shape wherever libm's sin/cos/pow agree).
+/// For degree > 1 the surface is strictly convex and the hull has exactly `corners` vertices
+/// (seeded points are added if some merge within the hull tolerance). Degree <= 1 (flat or
+/// concave superquadrics) cannot give that in general: degree 1 yields the 6-corner octahedron.
 /// Units: x semi-axis 1 (scale it, e.g. with scale_to_sieve_size). Not in its principal frame.
 ConvexPolyhedron generate_particle_shape(const ParticleShapeParams& params, std::uint64_t seed);
 
