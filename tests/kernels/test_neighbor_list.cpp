@@ -407,3 +407,83 @@ TEST_CASE("broad phase scaling: candidates per particle stay bounded as N grows"
     CHECK(per_particle[1] < (ratio > 1 ? 400.0 : 150.0));
   }
 }
+
+TEST_CASE("broad phase lists drive a deterministic per-particle sum on the device", "[kernels][neighbor]") {
+  // The documented pattern: one value per pair from the half list, then each particle sums its
+  // pairs in the fixed order of its full row; compared with the same sum on the host.
+  const Scene s = randomScene(2000, 25.0, 0.5, 41u, 100);
+  const DeviceScene d(s);
+  BroadPhase bp(s.skin);
+  bp.build(d.x, d.r, d.alive, d.tris);
+  const NeighborList half = bp.particlePairs();
+  const PairIncidenceList full = bp.particleFull();
+  const NeighborList wall = bp.particleTriangles();
+  const PairIncidenceList wall_side = bp.triangleParticles();
+  const int n = half.numRows();
+  const int nt = wall_side.numRows();
+  Kokkos::View<Vec3*, MemorySpace> pair_force("pair_force", half.numPairs());
+  Kokkos::parallel_for(
+      "test::pair_forces", Kokkos::RangePolicy<ExecutionSpace>(0, n), KOKKOS_LAMBDA(const int i) {
+        for (int m = 0; m < half.numNeighbor(i); ++m) {
+          const int j = half.getNeighbor(i, m);
+          // A value whose sum depends on the order (z) but with no room for contraction into
+          // FMAs, so host and device (also CUDA) agree bitwise.
+          pair_force(half.getPair(i, m)) = Vec3{static_cast<double>(i), static_cast<double>(j), 1.0 / (1.0 + i + j)};
+        }
+      });
+  Kokkos::View<Vec3*, MemorySpace> force("force", n);
+  Kokkos::View<double*, MemorySpace> wall_load("wall_load", nt);
+  Kokkos::parallel_for(
+      "test::sum_forces", Kokkos::RangePolicy<ExecutionSpace>(0, n), KOKKOS_LAMBDA(const int i) {
+        Vec3 f{};
+        for (int m = 0; m < full.numNeighbor(i); ++m) {
+          const int j = full.getNeighbor(i, m);
+          f += (i < j ? 1.0 : -1.0) * pair_force(full.getPair(i, m));
+        }
+        force(i) = f;
+      });
+  Kokkos::parallel_for(
+      "test::sum_wall", Kokkos::RangePolicy<ExecutionSpace>(0, nt), KOKKOS_LAMBDA(const int t) {
+        double load = 0;
+        for (int m = 0; m < wall_side.numNeighbor(t); ++m) {
+          const int p = wall_side.getPair(t, m);  // the pair's entry in the per-particle list
+          load += 1.0 + 1e-3 * (wall_side.getNeighbor(t, m) + p % 7);
+        }
+        wall_load(t) = load;
+      });
+  auto force_h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), force);
+  auto load_h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), wall_load);
+  // Host: the same sums, pairs in ascending neighbour order, from brute force.
+  const auto pairs = brutePairs(s);
+  std::vector<std::vector<int>> nb(n);
+  for (int i = 0; i < n; ++i)
+    for (int j : pairs[i]) {
+      nb[i].push_back(j);
+      nb[j].push_back(i);
+    }
+  int mismatches = 0;
+  for (int i = 0; i < n; ++i) {
+    std::sort(nb[i].begin(), nb[i].end());
+    Vec3 f{};
+    for (int j : nb[i]) {
+      const int a = std::min(i, j), b = std::max(i, j);
+      const Vec3 fa{static_cast<double>(a), static_cast<double>(b), 1.0 / (1.0 + a + b)};
+      f += (i < j ? 1.0 : -1.0) * fa;
+    }
+    if (!(f.x == force_h(i).x && f.y == force_h(i).y && f.z == force_h(i).z)) ++mismatches;
+  }
+  CHECK(mismatches == 0);
+  // Wall side: pair p of triangle t's m-th particle i is i's entry for t in the per-particle list.
+  const auto tri_rows = bruteTriangles(s);
+  const auto wall_off = toHost(wall.offsets);
+  std::vector<double> load(nt, 0.0);
+  for (int i = 0; i < n; ++i)
+    for (size_t m = 0; m < tri_rows[i].size(); ++m) {
+      const int t = tri_rows[i][m];
+      load[t] += 1.0 + 1e-3 * (i + (wall_off[i] + static_cast<int>(m)) % 7);
+    }
+  int wall_mismatches = 0;
+  for (int t = 0; t < nt; ++t)
+    if (load[t] != load_h(t)) ++wall_mismatches;
+  CHECK(wall_mismatches == 0);
+}
