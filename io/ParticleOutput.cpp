@@ -68,39 +68,40 @@ void write_time_attribute(hid_t g, double time_s) {
   check(status, "write attribute time_s");
 }
 
-/// An HDF5 file opened for appending one group, closed (and so complete on disk) on scope exit.
-class FrameGroup {
+/// One frame's HDF5 file, written as PATH.tmp and renamed by commit(): a reader (ParaView) never
+/// sees a half-written file, and a file it holds open is never written to again.
+class FrameFile {
  public:
-  FrameGroup(const std::string& path, const std::string& group) {
-    file_ = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
-    if (file_ < 0) throw std::runtime_error("ParticleOutput: cannot open " + path + " for writing");
-    group_ = H5Gcreate2(file_, group.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    if (group_ < 0) {
+  explicit FrameFile(const std::string& path) : path_(path), tmp_(path + ".tmp") {
+    file_ = H5Fcreate(tmp_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    if (file_ < 0) throw std::runtime_error("ParticleOutput: cannot create " + tmp_);
+  }
+  ~FrameFile() {
+    if (file_ >= 0) {
       H5Fclose(file_);
-      throw std::runtime_error("ParticleOutput: cannot create group " + group + " in " + path);
+      std::error_code ec;
+      std::filesystem::remove(tmp_, ec);
     }
   }
-  ~FrameGroup() {
-    H5Gclose(group_);
-    H5Fclose(file_);
+  FrameFile(const FrameFile&) = delete;
+  FrameFile& operator=(const FrameFile&) = delete;
+  hid_t id() const { return file_; }
+  void commit() {
+    const herr_t status = H5Fclose(file_);
+    file_ = -1;
+    check(status, "close " + tmp_);
+    std::filesystem::rename(tmp_, path_);
   }
-  FrameGroup(const FrameGroup&) = delete;
-  FrameGroup& operator=(const FrameGroup&) = delete;
-  hid_t id() const { return group_; }
 
  private:
-  hid_t file_ = -1, group_ = -1;
+  std::string path_, tmp_;
+  hid_t file_ = -1;
 };
 
-void create_file(const std::string& path) {
-  const hid_t file = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-  if (file < 0) throw std::runtime_error("ParticleOutput: cannot create " + path);
-  H5Fclose(file);
-}
-
-std::string frame_name(int frame) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "frame_%06d", frame);
+/// "particles_000012.h5"
+std::string frame_file(const char* stem, int frame) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%s_%06d.h5", stem, frame);
   return buf;
 }
 
@@ -138,17 +139,17 @@ struct XdmfAttribute {
   int precision;
 };
 
-std::string attribute(const XdmfAttribute& a, long long n, const std::string& h5file, const std::string& group) {
+std::string attribute(const XdmfAttribute& a, long long n, const std::string& h5file) {
   const std::string dims = std::to_string(n) + (std::string(a.type) == "Vector" ? " 3" : "");
-  return std::string("      <Attribute Name=\"") + a.name + "\" AttributeType=\"" + a.type + "\" Center=\"" + a.center +
-         "\">\n        " + data_item(dims, a.number_type, a.precision, h5file, "/" + group + "/" + a.name) +
-         "\n      </Attribute>\n";
+  return std::string("        <Attribute Name=\"") + a.name + "\" AttributeType=\"" + a.type + "\" Center=\"" + a.center +
+         "\">\n          " + data_item(dims, a.number_type, a.precision, h5file, std::string("/") + a.name) +
+         "\n        </Attribute>\n";
 }
 
 const char* xdmf_head =
     "<?xml version=\"1.0\" ?>\n"
     "<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n"
-    "<Xdmf Version=\"2.0\" xmlns:xi=\"http://www.w3.org/2001/XInclude\">\n";
+    "<Xdmf Version=\"2.0\">\n";
 
 std::string collection_head(const std::string& name, const std::string& comment) {
   return std::string(xdmf_head) + "  <!-- " + comment + " -->\n  <Domain>\n    <Grid Name=\"" + name +
@@ -156,13 +157,13 @@ std::string collection_head(const std::string& name, const std::string& comment)
 }
 const char* collection_tail = "    </Grid>\n  </Domain>\n</Xdmf>\n";
 
-std::string frame_head(const std::string& group, double time) {
-  return "    <Grid Name=\"" + group + "\" GridType=\"Uniform\">\n      <Time Value=\"" + number(time) + "\"/>\n";
+std::string frame_head(int frame, double time) {
+  return "      <Grid Name=\"frame_" + std::to_string(frame) + "\" GridType=\"Uniform\">\n        <Time Value=\"" +
+         number(time) + "\"/>\n";
 }
-std::string geometry(long long points, const std::string& h5file, const std::string& group) {
-  return "      <Geometry GeometryType=\"XYZ\">\n        " +
-         data_item(std::to_string(points) + " 3", "Float", 8, h5file, "/" + group + "/points_m") +
-         "\n      </Geometry>\n";
+std::string geometry(long long points, const std::string& h5file, const char* dataset = "/points_m") {
+  return "        <Geometry GeometryType=\"XYZ\">\n          " +
+         data_item(std::to_string(points) + " 3", "Float", 8, h5file, dataset) + "\n        </Geometry>\n";
 }
 
 /// In-place exclusive scan of \p counts; returns the total.
@@ -219,8 +220,6 @@ ParticleOutput::ParticleOutput(const std::string& dir) : dir_(dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir_, ec);
   if (!std::filesystem::is_directory(dir_)) throw std::runtime_error("ParticleOutput: cannot create folder " + dir_);
-  create_file(dir_ + "/particles.h5");
-  create_file(dir_ + "/walls.h5");
 
   std::vector<Vec3> v;
   std::vector<int> t;
@@ -330,10 +329,9 @@ void ParticleOutput::write_particles(double time_s, const ParticleStore& particl
         p_speed(p) = speed;
       });
 
-  // One named copy per array to the host, then the HDF5 group.
-  const std::string group = frame_name(num_particle_frames());
+  // One named copy per array to the host, then the frame's HDF5 file.
   {
-    FrameGroup g(dir_ + "/particles.h5", group);
+    FrameFile g(dir_ + "/" + frame_file("particles", num_particle_frames()));
     write_time_attribute(g.id(), time_s);
     write_vec3s(g.id(), "points_m", to_host(points).data(), num_points);
     write_dataset(g.id(), "topology", to_host(topology).data(), num_conn);
@@ -351,6 +349,7 @@ void ParticleOutput::write_particles(double time_s, const ParticleStore& particl
     write_dataset(g.id(), "particle_material", to_host(p_material).data(), num_live);
     write_dataset(g.id(), "particle_size_m", to_host(p_size).data(), num_live);
     write_dataset(g.id(), "particle_speed_m_per_s", to_host(p_speed).data(), num_live);
+    g.commit();
   }
   particle_frames_.push_back({time_s, num_points, num_faces, num_conn, num_live});
   write_particle_xdmf();
@@ -376,14 +375,14 @@ void ParticleOutput::write_walls(double time_s, const HostTriangles& triangles, 
     normals[t] = triangles(t).normal;
     for (int j = 0; j < 3; ++j) topology[3 * t + j] = static_cast<Int64>(3 * t + j);
   }
-  const std::string group = frame_name(num_wall_frames());
   {
-    FrameGroup g(dir_ + "/walls.h5", group);
+    FrameFile g(dir_ + "/" + frame_file("walls", num_wall_frames()));
     write_time_attribute(g.id(), time_s);
     write_vec3s(g.id(), "points_m", points.data(), 3 * n);
     write_dataset(g.id(), "topology", topology.data(), n, 3);
     write_dataset(g.id(), "wall_id", wall_ids.data(), n);
     write_vec3s(g.id(), "normal", normals.data(), n);
+    g.commit();
   }
   wall_frames_.push_back({time_s, static_cast<long long>(n)});
   write_wall_xdmf();
@@ -399,18 +398,17 @@ void ParticleOutput::write_particle_xdmf() const {
   std::string x = collection_head("particles",
                                   "oredem particles: convex polyhedra in world coordinates, one polygon cell per face. "
                                   "SI units: each attribute name ends with its unit (m, m/s); ids and material are "
-                                  "numbers. Data in particles.h5, one group per frame.");
+                                  "numbers. Data in particles_NNNNNN.h5, one file per frame.");
   for (int i = 0; i < num_particle_frames(); ++i) {
     const ParticleFrame& f = particle_frames_[i];
-    const std::string group = frame_name(i);
-    x += frame_head(group, f.time);
-    x += "      <Topology TopologyType=\"Mixed\" NumberOfElements=\"" + std::to_string(f.faces) + "\">\n        " +
-         data_item(std::to_string(f.connectivity), "Int", 8, "particles.h5", "/" + group + "/topology") +
-         "\n      </Topology>\n";
-    x += geometry(f.points, "particles.h5", group);
-    for (const XdmfAttribute& a : cell) x += attribute(a, f.faces, "particles.h5", group);
-    x += attribute(node, f.points, "particles.h5", group);
-    x += "    </Grid>\n";
+    const std::string file = frame_file("particles", i);
+    x += frame_head(i, f.time);
+    x += "        <Topology TopologyType=\"Mixed\" NumberOfElements=\"" + std::to_string(f.faces) + "\">\n          " +
+         data_item(std::to_string(f.connectivity), "Int", 8, file, "/topology") + "\n        </Topology>\n";
+    x += geometry(f.points, file);
+    for (const XdmfAttribute& a : cell) x += attribute(a, f.faces, file);
+    x += attribute(node, f.points, file);
+    x += "      </Grid>\n";
   }
   replace_file(dir_ + "/particles.xmf", x + collection_tail);
 }
@@ -425,18 +423,16 @@ void ParticleOutput::write_centre_xdmf() const {
                                        {"particle_angular_velocity_rad_per_s", "Node", "Vector", "Float", 8}};
   std::string x = collection_head("centres",
                                   "oredem particle centres (one vertex per live particle). SI units: each attribute "
-                                  "name ends with its unit (m, m/s, rad/s, world frame). Data in particles.h5.");
+                                  "name ends with its unit (m, m/s, rad/s, world frame). Data in particles_NNNNNN.h5.");
   for (int i = 0; i < num_particle_frames(); ++i) {
     const ParticleFrame& f = particle_frames_[i];
-    const std::string group = frame_name(i);
-    x += frame_head(group, f.time);
-    x += "      <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" + std::to_string(f.particles) +
+    const std::string file = frame_file("particles", i);
+    x += frame_head(i, f.time);
+    x += "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" + std::to_string(f.particles) +
          "\" NodesPerElement=\"1\"/>\n";
-    x += "      <Geometry GeometryType=\"XYZ\">\n        " +
-         data_item(std::to_string(f.particles) + " 3", "Float", 8, "particles.h5", "/" + group + "/particle_position_m") +
-         "\n      </Geometry>\n";
-    for (const XdmfAttribute& a : node) x += attribute(a, f.particles, "particles.h5", group);
-    x += "    </Grid>\n";
+    x += geometry(f.particles, file, "/particle_position_m");
+    for (const XdmfAttribute& a : node) x += attribute(a, f.particles, file);
+    x += "      </Grid>\n";
   }
   replace_file(dir_ + "/centres.xmf", x + collection_tail);
 }
@@ -445,17 +441,16 @@ void ParticleOutput::write_wall_xdmf() const {
   static const XdmfAttribute cell[] = {{"wall_id", "Cell", "Scalar", "Int", 4}, {"normal", "Cell", "Vector", "Float", 8}};
   std::string x = collection_head("walls",
                                   "oredem walls: triangles in world coordinates (m), wall_id per triangle, unit "
-                                  "normals. Data in walls.h5, one group per frame.");
+                                  "normals. Data in walls_NNNNNN.h5, one file per frame.");
   for (int i = 0; i < num_wall_frames(); ++i) {
     const WallFrame& f = wall_frames_[i];
-    const std::string group = frame_name(i);
-    x += frame_head(group, f.time);
-    x += "      <Topology TopologyType=\"Triangle\" NumberOfElements=\"" + std::to_string(f.triangles) + "\">\n        " +
-         data_item(std::to_string(f.triangles) + " 3", "Int", 8, "walls.h5", "/" + group + "/topology") +
-         "\n      </Topology>\n";
-    x += geometry(3 * f.triangles, "walls.h5", group);
-    for (const XdmfAttribute& a : cell) x += attribute(a, f.triangles, "walls.h5", group);
-    x += "    </Grid>\n";
+    const std::string file = frame_file("walls", i);
+    x += frame_head(i, f.time);
+    x += "        <Topology TopologyType=\"Triangle\" NumberOfElements=\"" + std::to_string(f.triangles) + "\">\n          " +
+         data_item(std::to_string(f.triangles) + " 3", "Int", 8, file, "/topology") + "\n        </Topology>\n";
+    x += geometry(3 * f.triangles, file);
+    for (const XdmfAttribute& a : cell) x += attribute(a, f.triangles, file);
+    x += "      </Grid>\n";
   }
   replace_file(dir_ + "/walls.xmf", x + collection_tail);
 }

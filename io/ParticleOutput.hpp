@@ -1,11 +1,13 @@
 #pragma once
 /// \file
 /// \brief Results for ParaView: particles as polyhedra in world coordinates and wall triangles,
-/// one HDF5 group per output frame, with XDMF 2 sidecars (Temporal collections, rewritten after
+/// one HDF5 file per output frame, with XDMF 2 sidecars (Temporal collections, rewritten after
 /// every frame so that a run still going can be opened).
 ///
-/// Run folder DIR (SI units everywhere; each dataset's name ends with its unit):
-///   DIR/particles.h5  /frame_NNNNNN/ (attribute time_s)
+/// Run folder DIR (SI units everywhere; each dataset's name ends with its unit). A frame's file is
+/// written as NAME.tmp and renamed once complete, and never opened again by the writer, so
+/// ParaView may hold earlier frames open while the run goes on.
+///   DIR/particles_NNNNNN.h5   (root attribute time_s)
 ///       points_m                     [V][3] float64  world vertex positions of all live particles
 ///       topology                     [C]    int64    XDMF Mixed: per face 3, n, v_0 .. v_{n-1}
 ///       face_particle_id             [F]    int64    cell data (one value per polygon face)
@@ -21,11 +23,11 @@
 ///       particle_size_m, particle_speed_m_per_s [P] float64
 ///   DIR/particles.xmf  the polyhedra (cell and point data above)
 ///   DIR/centres.xmf    the particle centres as a Polyvertex grid (glyphs, tables)
-///   DIR/walls.h5       /frame_NNNNNN/ points_m [3T][3], topology [T][3] int64, wall_id [T] int32,
-///                      normal [T][3]
+///   DIR/walls_NNNNNN.h5 (root attribute time_s) points_m [3T][3], topology [T][3] int64,
+///                      wall_id [T] int32, normal [T][3]
 ///   DIR/walls.xmf      the wall triangles
-/// Spheres are drawn as icospheres (42 vertices, 80 triangles, radius-scaled, rotated with the
-/// particle so that spin shows).
+/// Live particles appear in slot order. Spheres are drawn as icospheres (42 vertices,
+/// 80 triangles, radius-scaled, rotated with the particle so that spin shows).
 
 #include <string>
 #include <vector>
@@ -44,11 +46,12 @@ class ParticleOutput {
  public:
   using HostTriangles = Kokkos::View<const Triangle*, HostSpace>;
 
-  /// \brief Creates \p dir if needed and starts new (truncated) particles.h5 and walls.h5.
+  /// \brief Creates \p dir if needed; frames are numbered from 0 (files of an earlier run in
+  /// \p dir are overwritten frame by frame; the sidecars list only this writer's frames).
   explicit ParticleOutput(const std::string& dir);
 
   /// \brief Writes one frame of the live particles at simulation time \p time_s: world vertices
-  /// computed on the device, one named copy per array to the host, then the HDF5 group; rewrites
+  /// computed on the device, one named copy per array to the host, then the frame's file; rewrites
   /// particles.xmf and centres.xmf. The shape store must be uploaded.
   void write_particles(double time_s, const ParticleStore& particles, const ShapeStore& shapes);
 

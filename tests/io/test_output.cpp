@@ -97,14 +97,14 @@ TEST_CASE("output: particle polyhedra in world coordinates, read back with HDF5"
   Scene scene;
   ParticleOutput out(dir.path.string() + "/run");
   out.write_particles(0.0, scene.particles, scene.shapes);
-  const std::string h5 = dir / "run/particles.h5";
+  const std::string h5 = dir / "run/particles_000000.h5";
 
-  const Dataset points = read_dataset(h5, "/frame_000000/points_m");
-  const Dataset topology = read_dataset(h5, "/frame_000000/topology");
+  const Dataset points = read_dataset(h5, "/points_m");
+  const Dataset topology = read_dataset(h5, "/topology");
   const int nv = 8 + ParticleOutput::sphere_vertices + 8, nf = 6 + ParticleOutput::sphere_faces + 6;
   REQUIRE(points.dims == std::vector<hsize_t>{hsize_t(nv), 3});
   REQUIRE(topology.dims == std::vector<hsize_t>{hsize_t(6 * 6 + 5 * ParticleOutput::sphere_faces + 6 * 6)});
-  CHECK(read_double_attribute(h5, "/frame_000000", "time_s") == 0.0);
+  CHECK(read_double_attribute(h5, "/", "time_s") == 0.0);
 
   SECTION("cube vertices: (1,2,3) + (+-0.5)^3, each corner once, x + rotate(q, body vertex)") {
     std::set<int> corners;
@@ -167,11 +167,11 @@ TEST_CASE("output: particle polyhedra in world coordinates, read back with HDF5"
     for (int i = 8; i < 8 + ParticleOutput::sphere_vertices; ++i) CHECK((uses[i] == 5 || uses[i] == 6));
   }
   SECTION("cell data per face and particle data per live particle") {
-    const Dataset id = read_dataset(h5, "/frame_000000/face_particle_id");
-    const Dataset origin = read_dataset(h5, "/frame_000000/face_origin_id");
-    const Dataset material = read_dataset(h5, "/frame_000000/face_material");
-    const Dataset size = read_dataset(h5, "/frame_000000/face_size_m");
-    const Dataset speed = read_dataset(h5, "/frame_000000/face_speed_m_per_s");
+    const Dataset id = read_dataset(h5, "/face_particle_id");
+    const Dataset origin = read_dataset(h5, "/face_origin_id");
+    const Dataset material = read_dataset(h5, "/face_material");
+    const Dataset size = read_dataset(h5, "/face_size_m");
+    const Dataset speed = read_dataset(h5, "/face_speed_m_per_s");
     REQUIRE(id.dims == std::vector<hsize_t>{hsize_t(nf)});
     for (int f = 0; f < nf; ++f) {
       const int p = f < 6 ? 0 : (f < 6 + ParticleOutput::sphere_faces ? 1 : 2);
@@ -183,23 +183,23 @@ TEST_CASE("output: particle polyhedra in world coordinates, read back with HDF5"
       CHECK(size.doubles[f] == sizes[p]);
       CHECK(speed.doubles[f] == Approx(speeds[p]).margin(1e-15));
     }
-    const Dataset pv = read_dataset(h5, "/frame_000000/point_velocity_m_per_s");
+    const Dataset pv = read_dataset(h5, "/point_velocity_m_per_s");
     REQUIRE(pv.dims == points.dims);
     for (int i = 0; i < 8; ++i) {  // v + w x r with w = 2 e_z
       const Vec3 r = point(points, i) - Vec3{1, 2, 3};
       CHECK(norm(point(pv, i) - (Vec3{3, 4, 0} + cross(Vec3{0, 0, 2}, r))) < 1e-12);
     }
-    CHECK(read_dataset(h5, "/frame_000000/particle_id").ints == std::vector<std::int64_t>{0, 2, 3});
-    CHECK(read_dataset(h5, "/frame_000000/particle_origin_id").ints == std::vector<std::int64_t>{0, 7, 3});
-    const Dataset pos = read_dataset(h5, "/frame_000000/particle_position_m");
+    CHECK(read_dataset(h5, "/particle_id").ints == std::vector<std::int64_t>{0, 2, 3});
+    CHECK(read_dataset(h5, "/particle_origin_id").ints == std::vector<std::int64_t>{0, 7, 3});
+    const Dataset pos = read_dataset(h5, "/particle_position_m");
     REQUIRE(pos.dims == std::vector<hsize_t>{3, 3});
     CHECK(norm(point(pos, 0) - Vec3{1, 2, 3}) < 1e-15);
     CHECK(norm(point(pos, 1) - Vec3{-1, 0, 0}) == 0);
-    const Dataset vel = read_dataset(h5, "/frame_000000/particle_velocity_m_per_s");
+    const Dataset vel = read_dataset(h5, "/particle_velocity_m_per_s");
     CHECK(norm(point(vel, 0) - Vec3{3, 4, 0}) == 0);
-    const Dataset w = read_dataset(h5, "/frame_000000/particle_angular_velocity_rad_per_s");
+    const Dataset w = read_dataset(h5, "/particle_angular_velocity_rad_per_s");
     CHECK(norm(point(w, 0) - Vec3{0, 0, 2}) == 0);
-    CHECK(read_dataset(h5, "/frame_000000/particle_speed_m_per_s").doubles[0] == 5.0);
+    CHECK(read_dataset(h5, "/particle_speed_m_per_s").doubles[0] == 5.0);
   }
 }
 
@@ -227,11 +227,13 @@ TEST_CASE("output: XDMF sidecars are well-formed, list every frame and name the 
   out.write_walls(0.25, moved_view, wall_ids);
   CHECK(out.num_particle_frames() == 2);
   CHECK(out.num_wall_frames() == 2);
+  for (const auto& entry : std::filesystem::directory_iterator(dir.path))  // no temporary left behind
+    CHECK(entry.path().extension() != ".tmp");
 
-  const Dataset p1 = read_dataset(dir / "particles.h5", "/frame_000001/points_m");
-  const Dataset p0 = read_dataset(dir / "particles.h5", "/frame_000000/points_m");
+  const Dataset p1 = read_dataset(dir / "particles_000001.h5", "/points_m");
+  const Dataset p0 = read_dataset(dir / "particles_000000.h5", "/points_m");
   for (int i = 0; i < 8; ++i) CHECK(norm(point(p1, i) - point(p0, i) - Vec3{0, 0, 1}) < 1e-12);
-  CHECK(read_double_attribute(dir / "particles.h5", "/frame_000001", "time_s") == 0.25);
+  CHECK(read_double_attribute(dir / "particles_000001.h5", "/", "time_s") == 0.25);
 
   SECTION("particles.xmf") {
     const auto root = parse_xml_file(dir / "particles.xmf");
@@ -241,17 +243,17 @@ TEST_CASE("output: XDMF sidecars are well-formed, list every frame and name the 
     const int nv = 8 + ParticleOutput::sphere_vertices + 8, nf = 6 + ParticleOutput::sphere_faces + 6;
     for (int k = 0; k < 2; ++k) {
       const XmlElement& g = *frames[k];
-      const std::string group = k == 0 ? "frame_000000" : "frame_000001";
-      CHECK(g.at("Name") == group);
+      const std::string file = k == 0 ? "particles_000000.h5" : "particles_000001.h5";
+      CHECK(g.at("Name") == "frame_" + std::to_string(k));
       CHECK(std::stod(g.one("Time").at("Value")) == times[k]);
       const XmlElement& topo = g.one("Topology");
       CHECK(topo.at("TopologyType") == "Mixed");
       CHECK(topo.at("NumberOfElements") == std::to_string(nf));
-      CHECK(trim(topo.one("DataItem").text) == "particles.h5:/" + group + "/topology");
+      CHECK(trim(topo.one("DataItem").text) == file + ":/topology");
       const XmlElement& geo = g.one("Geometry");
       CHECK(geo.at("GeometryType") == "XYZ");
       CHECK(geo.one("DataItem").at("Dimensions") == std::to_string(nv) + " 3");
-      CHECK(trim(geo.one("DataItem").text) == "particles.h5:/" + group + "/points_m");
+      CHECK(trim(geo.one("DataItem").text) == file + ":/points_m");
       std::map<std::string, std::string> centers;
       for (const XmlElement* a : g.all("Attribute")) centers[a->at("Name")] = a->at("Center");
       for (const char* name : {"face_particle_id", "face_origin_id", "face_material", "face_size_m", "face_speed_m_per_s"})
@@ -273,7 +275,7 @@ TEST_CASE("output: XDMF sidecars are well-formed, list every frame and name the 
     check_data_items(*root, dir.path.string(), items);
     CHECK(items == 2 * (1 + 7));
   }
-  SECTION("walls.xmf and walls.h5") {
+  SECTION("walls.xmf and walls_NNNNNN.h5") {
     const auto root = parse_xml_file(dir / "walls.xmf");
     const auto frames = temporal(*root).all("Grid");
     REQUIRE(frames.size() == 2);
@@ -284,12 +286,12 @@ TEST_CASE("output: XDMF sidecars are well-formed, list every frame and name the 
     int items = 0;
     check_data_items(*root, dir.path.string(), items);
     CHECK(items == 2 * 4);
-    const Dataset pts = read_dataset(dir / "walls.h5", "/frame_000001/points_m");
+    const Dataset pts = read_dataset(dir / "walls_000001.h5", "/points_m");
     REQUIRE(pts.dims == std::vector<hsize_t>{9, 3});
     CHECK(norm(point(pts, 6) - Vec3{0, 0, 2.5}) == 0);
     CHECK(norm(point(pts, 4) - Vec3{1, 1, 0}) == 0);
-    CHECK(read_dataset(dir / "walls.h5", "/frame_000000/wall_id").ints == std::vector<std::int64_t>{0, 0, 5});
-    const Dataset tri = read_dataset(dir / "walls.h5", "/frame_000000/topology");
+    CHECK(read_dataset(dir / "walls_000000.h5", "/wall_id").ints == std::vector<std::int64_t>{0, 0, 5});
+    const Dataset tri = read_dataset(dir / "walls_000000.h5", "/topology");
     CHECK(tri.dims == std::vector<hsize_t>{3, 3});
     CHECK(tri.ints == std::vector<std::int64_t>{0, 1, 2, 3, 4, 5, 6, 7, 8});
   }
