@@ -285,6 +285,14 @@ struct GyrationWithFreeSpin {
   KOKKOS_INLINE_FUNCTION Vec3 velocity_at(const Vec3& p, double t) const { return kinematics(t).velocity_at(p); }
 };
 
+/// \brief When a wall takes part in contacts: on_time <= t < off_time (the hexagonal ring of
+/// the bed tests is switched off 5 ms before impact; a plate removed between drops).
+struct ActiveWindow {
+  double on_time;
+  double off_time;
+  KOKKOS_INLINE_FUNCTION bool active(double t) const { return on_time <= t && t < off_time; }
+};
+
 /// \brief Which motion a WallMotion holds.
 enum class MotionKind : int { fixed, constant_velocity, tabulated_translation, rotation, gyration, free_spin, gyration_free_spin };
 

@@ -101,7 +101,7 @@ void WallStore::compute_states(double t) {
         WallState s;
         s.kinematics = m.kinematics(t);
         m.spin_axis(t, s.spin_point, s.spin_direction);
-        s.active = (on(w) <= t && t < off(w)) ? 1 : 0;
+        s.active = ActiveWindow{on(w), off(w)}.active(t) ? 1 : 0;
         state(w) = s;
       });
 }

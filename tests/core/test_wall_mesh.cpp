@@ -8,6 +8,8 @@
 #include <fstream>
 #include <string>
 
+#include <unistd.h>
+
 #include "core/TriangleMesh.hpp"
 
 using namespace oredem;
@@ -20,7 +22,8 @@ namespace fs = std::filesystem;
 struct TempDir {
   fs::path path;
   explicit TempDir(const std::string& tag) {
-    path = fs::temp_directory_path() / ("oredem_test_wall_" + tag + "_" + std::to_string(std::rand()));
+    // The process id keeps concurrent runs (ctest runs this executable on 1 and 2 threads) apart.
+    path = fs::temp_directory_path() / ("oredem_test_wall_" + tag + "_" + std::to_string(::getpid()));
     fs::create_directories(path);
   }
   ~TempDir() {

@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <limits>
 #include <type_traits>
 #include <vector>
 
@@ -267,4 +268,15 @@ TEST_CASE("WallMotion dispatches each kind and holds still before its start time
   spin.spin_axis(7, point, direction);
   CHECK(norm(direction - Vec3{0, 1, 0}) == 0);
   CHECK(norm(spin.velocity_at({1, 0, 1}, 7) - Vec3{3, 0, 0}) < 1e-15);
+}
+
+TEST_CASE("active windows switch walls on and off at set times", "[wall][motion]") {
+  const ActiveWindow w{0.2, 0.6};
+  CHECK_FALSE(w.active(0.1999));
+  CHECK(w.active(0.2));
+  CHECK(w.active(0.5999));
+  CHECK_FALSE(w.active(0.6));
+  const double inf = std::numeric_limits<double>::infinity();
+  CHECK(ActiveWindow{-inf, inf}.active(-1e30));
+  CHECK_FALSE(ActiveWindow{-inf, 0.0}.active(0.0));
 }
