@@ -34,7 +34,9 @@ KOKKOS_INLINE_FUNCTION constexpr int index_of(int code) { return code & ((1 << 2
 struct ContactGeometry {
   bool touching = false;  ///< true when the bodies overlap by more than a round-off threshold
   double overlap = 0;     ///< penetration depth along `normal` (> 0 when touching), m
-  Vec3 normal;            ///< unit, from A to B
+  /// Unit, from A to B. Not touching: for two polyhedra whose bounding spheres overlap, the
+  /// separating direction GJK found (pass it back as the next step's warm start); else zero.
+  Vec3 normal;
   Vec3 point;             ///< mid-way between the two surfaces
   int feature_a = feature::encode(feature::none, 0);  ///< feature of A, `type << 28 | index`
   int feature_b = feature::encode(feature::none, 0);  ///< feature of B
@@ -61,7 +63,16 @@ inline constexpr int epa_max_vertices = 64;
 inline constexpr int epa_max_faces = 2 * epa_max_vertices;
 inline constexpr int epa_max_horizon = 3 * epa_max_vertices;
 
-/// \brief Index of the vertex of a polyhedron (body frame) farthest along d.
+/// \brief A 3-vector without default initialisation, for the algorithms' local arrays (Vec3
+/// zero-initialises, which would cost a memset of the whole EPA polytope per call).
+struct Raw3 {
+  double x, y, z;
+  Raw3() = default;
+  KOKKOS_INLINE_FUNCTION Raw3(const Vec3& v) : x(v.x), y(v.y), z(v.z) {}
+  KOKKOS_INLINE_FUNCTION operator Vec3() const { return {x, y, z}; }
+};
+
+/// \brief Index of the vertex of a polyhedron (body frame) farthest along d (the first on ties).
 KOKKOS_INLINE_FUNCTION int support_index(const ConvexShapeView& s, const Vec3& d) {
   int best = 0;
   double best_h = dot(s.vertices[0], d);
@@ -75,13 +86,30 @@ KOKKOS_INLINE_FUNCTION int support_index(const ConvexShapeView& s, const Vec3& d
   return best;
 }
 
+/// \brief Rotation matrix of a unit quaternion (rows r0, r1, r2): cheaper than the quaternion
+/// for the many rotations of one support search.
+struct Rotation {
+  Raw3 r0, r1, r2;
+  KOKKOS_INLINE_FUNCTION explicit Rotation(const Quat& q)
+      : r0(Vec3{1 - 2 * (q.y * q.y + q.z * q.z), 2 * (q.x * q.y - q.w * q.z), 2 * (q.x * q.z + q.w * q.y)}),
+        r1(Vec3{2 * (q.x * q.y + q.w * q.z), 1 - 2 * (q.x * q.x + q.z * q.z), 2 * (q.y * q.z - q.w * q.x)}),
+        r2(Vec3{2 * (q.x * q.z - q.w * q.y), 2 * (q.y * q.z + q.w * q.x), 1 - 2 * (q.x * q.x + q.y * q.y)}) {}
+  KOKKOS_INLINE_FUNCTION Vec3 apply(const Vec3& v) const { return {dot(r0, v), dot(r1, v), dot(r2, v)}; }
+  KOKKOS_INLINE_FUNCTION Vec3 apply_inverse(const Vec3& v) const {
+    return {r0.x * v.x + r1.x * v.y + r2.x * v.z, r0.y * v.x + r1.y * v.y + r2.y * v.z, r0.z * v.x + r1.z * v.y + r2.z * v.z};
+  }
+};
+
 /// \brief Body B seen in the body frame of A: a polyhedron with a relative pose.
 struct PolyhedronInFrame {
   const ConvexShapeView* shape;
   Quat q;  ///< B's body frame to A's body frame
   Vec3 x;  ///< B's centre in A's body frame
+  Rotation m;
+  KOKKOS_INLINE_FUNCTION PolyhedronInFrame(const ConvexShapeView* s, const Quat& q_, const Vec3& x_)
+      : shape(s), q(q_), x(x_), m(q_) {}
   KOKKOS_INLINE_FUNCTION Vec3 support(const Vec3& d) const {
-    return x + rotate(q, shape->vertices[support_index(*shape, rotate_inverse(q, d))]);
+    return x + m.apply(shape->vertices[support_index(*shape, m.apply_inverse(d))]);
   }
 };
 
@@ -97,14 +125,14 @@ struct TriangleInFrame {
 
 /// \brief A point of the Minkowski difference D = A - B with its witness on A (on B: a - w).
 struct SupportPoint {
-  Vec3 w, a;
+  Raw3 w, a;
 };
 
 template <class BodyB>
 KOKKOS_INLINE_FUNCTION SupportPoint support_difference(const ConvexShapeView& A, const BodyB& B, const Vec3& d) {
   const Vec3 a = A.vertices[support_index(A, d)];
   const Vec3 b = B.support(-d);
-  return {a - b, a};
+  return {Raw3(a - b), Raw3(a)};
 }
 
 /// \brief Some unit vector perpendicular to v (v non-zero).
@@ -186,12 +214,15 @@ KOKKOS_INLINE_FUNCTION bool gjk_tetrahedron(Simplex& s, Vec3& d) {
 /// \brief GJK overlap test of A (body frame) and B. Returns true and a tetrahedron of D = A - B
 /// enclosing the origin when the depth exceeds `eps` (a length); false when separated or
 /// when the depth is provably below eps (or, in a degenerate case, undecided after the cap).
+/// On return \p d is the last search direction: when separated, it points from A to B and
+/// separates them.
 template <class BodyB>
-KOKKOS_INLINE_FUNCTION bool gjk_overlap(const ConvexShapeView& A, const BodyB& B, Vec3 d, double eps, Simplex& s) {
+KOKKOS_INLINE_FUNCTION bool gjk_overlap(const ConvexShapeView& A, const BodyB& B, Vec3& d, double eps, Simplex& s) {
   if (norm2(d) == 0) d = Vec3{1, 0, 0};
   s.p[0] = support_difference(A, B, d);
   s.n = 1;
-  d = -s.p[0].w;
+  if (dot(s.p[0].w, d) < eps * norm(d)) return false;  // d separates (a warm start's usual exit)
+  d = -Vec3(s.p[0].w);
   for (int it = 0; it < gjk_max_iterations; ++it) {
     const double dn = norm(d);
     if (!(dn > 0)) return false;  // origin is a point of D's boundary (zero depth)
@@ -213,7 +244,7 @@ KOKKOS_INLINE_FUNCTION bool gjk_overlap(const ConvexShapeView& A, const BodyB& B
 /// outward unit normal and distance of its plane from the origin.
 struct EpaFace {
   int v[3];
-  Vec3 n;
+  Raw3 n;
   double dist;
 };
 
@@ -353,25 +384,39 @@ KOKKOS_INLINE_FUNCTION EpaResult epa(const ConvexShapeView& A, const BodyB& B, c
   return r;
 }
 
-/// \brief The feature of a polyhedron (body frame) supporting it along d: a vertex, an edge
-/// (two tied vertices joined by an edge) or a face (three or more tied vertices).
+/// \brief The feature of a polyhedron (body frame) supporting it along the unit direction d: a
+/// vertex, an edge (two vertices tied within feature_tol * R, joined by an edge) or a face
+/// (three or more tied vertices; the face whose normal is closest to d). One pass over the
+/// vertices.
 KOKKOS_INLINE_FUNCTION int supporting_feature(const ConvexShapeView& s, const Vec3& d) {
-  const int top = support_index(s, d);
-  const double h = dot(s.vertices[top], d);
-  const double tol = feature_tol * s.bounding_radius * norm(d);
-  int count = 0, second = -1;
+  const double tol = feature_tol * s.bounding_radius;
+  int count = 0, first = 0, second = -1;
+  double hmax = -1e300;
   for (int i = 0; i < s.num_vertices; ++i) {
-    if (i == top || dot(s.vertices[i], d) < h - tol) continue;
-    ++count;
-    second = i;
+    const double x = dot(s.vertices[i], d);
+    if (x > hmax + tol) {
+      hmax = x;
+      first = i;
+      second = -1;
+      count = 1;
+    } else if (x >= hmax - tol) {
+      ++count;
+      if (x > hmax) {
+        second = first;
+        first = i;
+        hmax = x;
+      } else {
+        second = i;
+      }
+    }
   }
-  if (count == 0) return feature::encode(feature::vertex, top);
-  if (count == 1) {
+  if (count == 1) return feature::encode(feature::vertex, first);
+  if (count == 2) {
     for (int e = 0; e < s.num_edges; ++e) {
       const int i = s.edges[2 * e], j = s.edges[2 * e + 1];
-      if ((i == top && j == second) || (i == second && j == top)) return feature::encode(feature::edge, e);
+      if ((i == first && j == second) || (i == second && j == first)) return feature::encode(feature::edge, e);
     }
-    return feature::encode(feature::vertex, top);
+    return feature::encode(feature::vertex, first);
   }
   int best = 0;
   double best_c = -2;
@@ -476,9 +521,12 @@ KOKKOS_INLINE_FUNCTION ContactGeometry polyhedra_ordered(const ConvexShapeView& 
   const double L = A.bounding_radius + B.bounding_radius;
   if (norm2(dx) >= L * L) return c;
   PolyhedronInFrame body_b{&B, conj(qa) * qb, rotate_inverse(qa, dx)};
-  const Vec3 d0 = norm2(guess) > 0 ? rotate_inverse(qa, guess) : body_b.x;
+  Vec3 d = norm2(guess) > 0 ? rotate_inverse(qa, guess) : body_b.x;
   Simplex s;
-  if (!gjk_overlap(A, body_b, d0, touch_tol * L, s)) return c;
+  if (!gjk_overlap(A, body_b, d, touch_tol * L, s)) {
+    c.normal = rotate(qa, normalized(d));  // the separating direction: next step's warm start
+    return c;
+  }
   const EpaResult e = epa(A, body_b, s, L);
   if (!(e.depth > touch_tol * L)) return c;
   c.touching = true;
@@ -486,7 +534,7 @@ KOKKOS_INLINE_FUNCTION ContactGeometry polyhedra_ordered(const ConvexShapeView& 
   c.normal = rotate(qa, e.normal);
   c.point = xa + rotate(qa, e.witness_a - 0.5 * e.depth * e.normal);
   c.feature_a = supporting_feature(A, e.normal);
-  c.feature_b = supporting_feature(B, rotate_inverse(body_b.q, -e.normal));
+  c.feature_b = supporting_feature(B, body_b.m.apply_inverse(-e.normal));
   return c;
 }
 
@@ -564,7 +612,8 @@ KOKKOS_INLINE_FUNCTION ContactGeometry contact_polyhedron_triangle(const ConvexS
   TriangleInFrame body_b{{rotate_inverse(qa, t.a - xa), rotate_inverse(qa, t.b - xa), rotate_inverse(qa, t.c - xa)}};
   const double L = R + math::sqrt(math::max(norm2(t.b - t.a), math::max(norm2(t.c - t.b), norm2(t.a - t.c))));
   Simplex s;
-  if (!gjk_overlap(A, body_b, rotate_inverse(qa, q - xa), touch_tol * L, s)) return c;
+  Vec3 d = rotate_inverse(qa, q - xa);
+  if (!gjk_overlap(A, body_b, d, touch_tol * L, s)) return c;
   const EpaResult e = epa(A, body_b, s, L);
   if (!(e.depth > touch_tol * L) || !(dot(e.normal, nb) <= feature_tol)) return c;
   // The triangle's feature supporting the contact (along -normal).
