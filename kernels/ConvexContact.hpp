@@ -266,8 +266,7 @@ KOKKOS_INLINE_FUNCTION bool make_face(const SupportPoint* P, int i, int j, int k
     return false;
   }
   f.n = n / len;
-  // Mean over the three vertices: independent of the cyclic order of the vertices.
-  f.dist = (dot(f.n, P[i].w) + dot(f.n, P[j].w) + dot(f.n, P[k].w)) / 3.0;
+  f.dist = dot(f.n, P[i].w);
   return true;
 }
 

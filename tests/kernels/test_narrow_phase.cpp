@@ -152,6 +152,25 @@ TEST_CASE("narrow phase: warm start gives the same answer", "[narrow_phase]") {
   }
 }
 
+TEST_CASE("narrow phase: a separated pair returns a separating direction to warm-start with", "[narrow_phase]") {
+  std::mt19937_64 rng(17);
+  const HostShape a = test::make_random_hull(25, rng), b = test::make_random_hull(12, rng);
+  int separated = 0;
+  for (int k = 0; k < 500; ++k) {
+    const Quat qa = test::random_quat(rng), qb = test::random_quat(rng);
+    const Vec3 xa{1, 2, 3}, xb = xa + (0.7 + 0.3 * (k % 10) / 10.0) * 2 * test::random_unit(rng);
+    const ContactGeometry g = narrow_phase(a.view(), xa, qa, b.view(), xb, qb);
+    if (g.touching || norm(xb - xa) >= a.bounding_radius() + b.bounding_radius()) continue;
+    ++separated;
+    REQUIRE(std::abs(norm(g.normal) - 1) < 1e-12);
+    // h_A(n) + h_B(-n) < 0: the plane normal to n separates them.
+    CHECK(test::support_overlap(a, xa, qa, b, xb, qb, g.normal) < 0);
+    const ContactGeometry w = narrow_phase(a.view(), xa, qa, b.view(), xb, qb, g.normal);
+    CHECK_FALSE(w.touching);
+  }
+  CHECK(separated > 50);
+}
+
 TEST_CASE("narrow phase: polyhedron against a wall triangle", "[narrow_phase][wall]") {
   const HostShape cube = test::make_box(0.5, 0.5, 0.5);
   const ConvexShapeView c = cube.view();
