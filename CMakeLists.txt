@@ -19,6 +19,14 @@ find_package(Kokkos REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 message(STATUS "oredem: Kokkos ${Kokkos_VERSION}, devices: ${Kokkos_DEVICES}")
+# CUDA: configure with the host compiler (-DCMAKE_CXX_COMPILER=g++). For a CUDA Kokkos,
+# find_package(Kokkos) then sets Kokkos' launcher (kokkos_compilation(GLOBAL)): compile and link
+# commands of targets that depend on Kokkos::kokkos go to nvcc_wrapper; host-only targets (CGAL,
+# Boost; they must not link Kokkos, directly or through oredem_core) stay with the host compiler.
+if(Kokkos_ENABLE_CUDA AND CMAKE_CXX_COMPILER MATCHES "nvcc")
+  message(WARNING "oredem: CMAKE_CXX_COMPILER is ${CMAKE_CXX_COMPILER}: every target, host-only ones "
+    "included, goes through nvcc. Configure with -DCMAKE_CXX_COMPILER=g++ (scripts/check-cuda-build does).")
+endif()
 
 # Warnings for our own targets only (Kokkos and other imported headers are system headers).
 add_library(oredem_warnings INTERFACE)
