@@ -14,6 +14,7 @@ struct ContactHistory {
   double normal_force = 0;  ///< F_n of the previous step, N (>= 0)
   double overlap = 0;       ///< s_n of the previous step, m
   Vec3 tangential_force;    ///< F_t of the previous step (world frame), N
+  Vec3 normal;              ///< contact normal of the previous step (warm start of the narrow phase)
   int sliding = 0;          ///< 1 if the contact slid on the previous step
 };
 

@@ -1,0 +1,260 @@
+#pragma once
+/// \file
+/// \brief The contact loops of a step: per particle-particle pair (half list) and per particle's
+/// wall triangles, narrow phase + contact law, into per-pair arrays; then each particle sums
+/// its pairs in the fixed order of its rows (no floating-point atomics: bit-reproducible for a
+/// given input, whatever the thread count).
+///
+/// Sign convention: a pair (i, j) stores the force on j (f_j = F_n n + F_t, n from i to j) and
+/// the contact point; i receives -f_j. A wall contact treats the wall as j.
+
+#include <Kokkos_Core.hpp>
+
+#include "core/Material.hpp"
+#include "core/ShapeStore.hpp"
+#include "core/Types.hpp"
+#include "kernels/ContactLaw.hpp"
+#include "kernels/NarrowPhase.hpp"
+#include "kernels/NeighborList.hpp"
+
+namespace oredem {
+
+/// \brief Per-pair arrays of one contact list (particle-particle or particle-triangle).
+struct PairArrays {
+  Kokkos::View<Vec3*, MemorySpace> force;  ///< force on the pair's second body (j or the wall), N
+  Kokkos::View<Vec3*, MemorySpace> point;  ///< contact point, m
+  Kokkos::View<ContactHistory*, MemorySpace> history;
+  Kokkos::View<double*, MemorySpace> absorbed;  ///< work absorbed by the contact this step, J
+
+  void resize(int n) {
+    force = Kokkos::View<Vec3*, MemorySpace>(Kokkos::view_alloc(Kokkos::WithoutInitializing, std::string("oredem::pair_force")), n);
+    point = Kokkos::View<Vec3*, MemorySpace>(Kokkos::view_alloc(Kokkos::WithoutInitializing, std::string("oredem::pair_point")), n);
+    history = Kokkos::View<ContactHistory*, MemorySpace>("oredem::pair_history", n);
+    absorbed = Kokkos::View<double*, MemorySpace>("oredem::pair_absorbed", n);
+  }
+};
+
+/// \brief Read-only particle state the contact loops need.
+struct ParticleState {
+  Kokkos::View<const Vec3*, MemorySpace> x, v, w;
+  Kokkos::View<const Quat*, MemorySpace> q;
+  Kokkos::View<const double*, MemorySpace> size;
+  Kokkos::View<const int*, MemorySpace> shape, material, alive;
+};
+
+/// \brief One contact's force from its geometry, the two sides' velocities at the contact
+/// point, and its history (updated in place). Returns the force on side j.
+template <class NormalLaw, class TangentialLaw>
+KOKKOS_INLINE_FUNCTION Vec3 contact_force(const ContactGeometry& g, const Vec3& vi_at_c, const Vec3& vj_at_c,
+                                          const ContactStiffness& k, const MaterialPairProperties& pp, double dt,
+                                          ContactHistory& h, double& absorbed) {
+  const Vec3 n = g.normal;
+  const double fn = NormalLaw::normal_force(g.overlap, h.overlap, h.normal_force, k.kc, k.kd);
+  const Vec3 v_rel = vj_at_c - vi_at_c;
+  const Vec3 dst = dt * tangential_part(v_rel, n);
+  int sliding = 0;
+  const Vec3 ft = TangentialLaw::force(rotate_tangential_force(h.tangential_force, n), dst,
+                                       pp.tangential_stiffness_ratio * k.kc, fn, pp.static_friction,
+                                       pp.dynamic_friction, h.sliding, sliding);
+  const Vec3 fj = fn * n + ft;
+  absorbed = -dot(fj, v_rel) * dt;
+  h.normal_force = fn;
+  h.overlap = g.overlap;
+  h.tangential_force = ft;
+  h.normal = n;
+  h.sliding = sliding;
+  return fj;
+}
+
+/// \brief Particle-particle contacts over the half list.
+template <class NormalLaw = HystereticLinearSpring, class TangentialLaw = CoulombTangentialSpring>
+struct ParticlePairForces {
+  ParticleState p;
+  DeviceShapeAccessor shapes;
+  Kokkos::View<const MaterialProperties*, MemorySpace> materials;
+  Kokkos::View<const MaterialPairProperties**, MemorySpace> pairs;
+  NeighborList list;  ///< half list: row i, neighbours j > i
+  Kokkos::View<const int*, MemorySpace> pair_row;  ///< row i of each pair
+  PairArrays out;
+  double dt = 0;
+
+  KOKKOS_INLINE_FUNCTION void operator()(const int pair) const {
+    const int i = pair_row(pair), j = list.neighbors(pair);
+    ContactHistory h = out.history(pair);
+    out.absorbed(pair) = 0.0;
+    if (!p.alive(i) || !p.alive(j)) {
+      out.force(pair) = Vec3{};
+      out.point(pair) = Vec3{};
+      out.history(pair) = ContactHistory{};
+      return;
+    }
+    const Vec3 xi = p.x(i), xj = p.x(j);
+    const ContactGeometry g =
+        narrow_phase(shapes.view(p.shape(i)), xi, p.q(i), shapes.view(p.shape(j)), xj, p.q(j), h.normal);
+    if (!g.touching) {
+      out.force(pair) = Vec3{};
+      out.point(pair) = Vec3{};
+      out.history(pair) = ContactHistory{};
+      return;
+    }
+    const int mi = p.material(i), mj = p.material(j);
+    const MaterialPairProperties pp = pairs(mi, mj);
+    const ContactStiffness k = contact_stiffness(materials(mi).young_modulus, p.size(i), materials(mj).young_modulus,
+                                                 p.size(j), pp.restitution);
+    const Vec3 vi = p.v(i) + cross(p.w(i), g.point - xi);
+    const Vec3 vj = p.v(j) + cross(p.w(j), g.point - xj);
+    double absorbed = 0;
+    out.force(pair) = contact_force<NormalLaw, TangentialLaw>(g, vi, vj, k, pp, dt, h, absorbed);
+    out.point(pair) = g.point;
+    out.history(pair) = h;
+    out.absorbed(pair) = absorbed;
+  }
+};
+
+/// \brief What the contact loops know of the walls: world triangles, their wall, the wall's
+/// material and motion (velocity at a world point), and which triangle edges are sharp.
+template <class WallKinematics>
+struct WallContactInput {
+  Kokkos::View<const Triangle*, MemorySpace> triangles;
+  Kokkos::View<const int*, MemorySpace> triangle_wall;
+  Kokkos::View<const int*, MemorySpace> sharp_edges;  ///< bit e: edge e of the triangle may carry edge contacts
+  Kokkos::View<const int*, MemorySpace> wall_material;
+  WallKinematics kinematics;  ///< velocity_at(wall, point), active(wall)
+};
+
+/// \brief Particle-wall contacts, one particle (row of the particle-triangle list) per thread.
+/// Of several contacts of one particle with coplanar triangles of the same wall (a flat wall
+/// made of several triangles), only the deepest acts, so a particle on a triangle boundary
+/// does not feel the wall twice.
+template <class WallKinematics, class NormalLaw = HystereticLinearSpring, class TangentialLaw = CoulombTangentialSpring>
+struct ParticleWallForces {
+  static constexpr int kMaxWallContacts = 48;
+  ParticleState p;
+  DeviceShapeAccessor shapes;
+  Kokkos::View<const MaterialProperties*, MemorySpace> materials;
+  Kokkos::View<const MaterialPairProperties**, MemorySpace> pairs;
+  NeighborList list;  ///< row = particle, neighbours = triangles
+  WallContactInput<WallKinematics> walls;
+  PairArrays out;
+  Kokkos::View<int*, MemorySpace> overflow;  ///< candidates beyond kMaxWallContacts (one counter)
+  double dt = 0;
+  double coplanar_cos = 0.9999;
+
+  KOKKOS_INLINE_FUNCTION void operator()(const int i) const {
+    const int begin = list.offsets(i), end = list.offsets(i + 1);
+    for (int pair = begin; pair < end; ++pair) {
+      out.force(pair) = Vec3{};
+      out.point(pair) = Vec3{};  // every pair is summed: no stale point may meet a zero force
+      out.absorbed(pair) = 0.0;
+    }
+    if (!p.alive(i)) {
+      for (int pair = begin; pair < end; ++pair) out.history(pair) = ContactHistory{};
+      return;
+    }
+    const ConvexShapeView shape = shapes.view(p.shape(i));
+    const Vec3 xi = p.x(i);
+    const Quat qi = p.q(i);
+    // Geometry of every candidate; keep the deepest of coplanar contacts with the same wall.
+    // Candidates beyond kMaxWallContacts are counted in `overflow` (the run reports it).
+    ContactGeometry geo[kMaxWallContacts];
+    bool keep[kMaxWallContacts];
+    const int n = end - begin;
+    const int m = n < kMaxWallContacts ? n : kMaxWallContacts;
+    if (n > kMaxWallContacts) Kokkos::atomic_add(&overflow(0), n - kMaxWallContacts);
+    for (int k = 0; k < m; ++k) {
+      const int t = list.neighbors(begin + k);
+      keep[k] = false;
+      if (!walls.kinematics.active(walls.triangle_wall(t))) continue;
+      geo[k] = narrow_phase_wall(shape, xi, qi, walls.triangles(t), walls.sharp_edges(t));
+      keep[k] = geo[k].touching;
+    }
+    for (int a = 0; a < m; ++a) {
+      if (!keep[a]) continue;
+      const int wa = walls.triangle_wall(list.neighbors(begin + a));
+      for (int b = 0; b < m; ++b) {
+        if (b == a || !keep[b] || walls.triangle_wall(list.neighbors(begin + b)) != wa) continue;
+        if (dot(geo[a].normal, geo[b].normal) < coplanar_cos) continue;
+        // b is coplanar with a: the shallower one (or the later one on a tie) yields.
+        if (geo[b].overlap > geo[a].overlap || (geo[b].overlap == geo[a].overlap && b < a)) {
+          keep[a] = false;
+          break;
+        }
+      }
+    }
+    const int mi = p.material(i);
+    for (int k = 0; k < n; ++k) {
+      const int pair = begin + k;
+      if (k >= m || !geo[k].touching) {
+        out.history(pair) = ContactHistory{};
+        continue;
+      }
+      if (!keep[k]) continue;  // a yielding coplanar contact: its group's kept one writes its history
+      const int t = list.neighbors(pair);
+      const int w = walls.triangle_wall(t);
+      const int mw = walls.wall_material(w);
+      const MaterialPairProperties pp = pairs(mi, mw);
+      // Both sides of a particle-wall contact use the particle's size (spec section 7).
+      const ContactStiffness kk = contact_stiffness(materials(mi).young_modulus, p.size(i),
+                                                    materials(mw).young_modulus, p.size(i), pp.restitution);
+      const ContactGeometry& g = geo[k];
+      const Vec3 vi = p.v(i) + cross(p.w(i), g.point - xi);
+      const Vec3 vw = walls.kinematics.velocity_at(w, g.point);
+      // The group of coplanar contacts with this wall shares one history: the latest of them
+      // (a particle sliding across a triangle boundary keeps its tangential spring).
+      ContactHistory h = out.history(pair);
+      for (int b = 0; b < m; ++b) {
+        if (b == k || !geo[b].touching || walls.triangle_wall(list.neighbors(begin + b)) != w) continue;
+        if (dot(g.normal, geo[b].normal) < coplanar_cos) continue;
+        const ContactHistory hb = out.history(begin + b);
+        if (h.normal_force == 0.0 && hb.normal_force > 0.0) h = hb;
+      }
+      double absorbed = 0;
+      out.force(pair) = contact_force<NormalLaw, TangentialLaw>(g, vi, vw, kk, pp, dt, h, absorbed);
+      out.point(pair) = g.point;
+      out.absorbed(pair) = absorbed;
+      for (int b = 0; b < m; ++b) {
+        if (b != k && geo[b].touching && walls.triangle_wall(list.neighbors(begin + b)) == w &&
+            dot(g.normal, geo[b].normal) >= coplanar_cos)
+          out.history(begin + b) = h;
+      }
+      out.history(pair) = h;
+    }
+  }
+};
+
+/// \brief Each particle sums its particle-particle pairs (full row, ascending neighbours) and
+/// its wall pairs (its particle-triangle row) into force and torque, in a fixed order.
+struct AccumulateContactForces {
+  Kokkos::View<const Vec3*, MemorySpace> x;
+  Kokkos::View<const int*, MemorySpace> alive;
+  PairIncidenceList full;
+  Kokkos::View<const Vec3*, MemorySpace> pp_force, pp_point;
+  NeighborList walls;
+  Kokkos::View<const Vec3*, MemorySpace> pw_force, pw_point;
+  Kokkos::View<Vec3*, MemorySpace> force, torque;
+
+  KOKKOS_INLINE_FUNCTION void operator()(const int i) const {
+    Vec3 f{}, t{};
+    if (alive(i)) {
+      const Vec3 xi = x(i);
+      for (int n = 0; n < full.numNeighbor(i); ++n) {
+        const int j = full.getNeighbor(i, n);
+        const int pair = full.getPair(i, n);
+        // pp_force is the force on the pair's higher particle; the lower one gets its opposite.
+        const Vec3 fi = j > i ? -pp_force(pair) : pp_force(pair);
+        f += fi;
+        t += cross(pp_point(pair) - xi, fi);
+      }
+      for (int n = 0; n < walls.numNeighbor(i); ++n) {
+        const int pair = walls.getPair(i, n);
+        const Vec3 fi = -pw_force(pair);
+        f += fi;
+        t += cross(pw_point(pair) - xi, fi);
+      }
+    }
+    force(i) = f;
+    torque(i) = t;
+  }
+};
+
+}  // namespace oredem

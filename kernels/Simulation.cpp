@@ -1,0 +1,330 @@
+#include "kernels/Simulation.hpp"
+
+#include <algorithm>
+#include <array>
+#include <limits>
+#include <cmath>
+#include <map>
+#include <set>
+#include <stdexcept>
+#include <utility>
+
+#include "core/Timestep.hpp"
+#include "kernels/RigidBody.hpp"
+
+namespace oredem {
+
+namespace {
+using Policy = Kokkos::RangePolicy<ExecutionSpace>;
+
+template <class T>
+Kokkos::View<T*, MemorySpace> upload_vector(const std::string& label, const std::vector<T>& v) {
+  Kokkos::View<T*, MemorySpace> d(Kokkos::view_alloc(Kokkos::WithoutInitializing, label), v.size());
+  Kokkos::View<const T*, HostSpace, Kokkos::MemoryTraits<Kokkos::Unmanaged>> h(v.data(), v.size());
+  Kokkos::deep_copy(d, h);
+  return d;
+}
+}  // namespace
+
+Simulation::Simulation(MaterialLibrary materials, SimulationSettings settings)
+    : library_(std::move(materials)), settings_(settings) {
+  overflow_ = Kokkos::View<int*, MemorySpace>("oredem::wall_contact_overflow", 1);
+}
+
+std::vector<int> Simulation::add_particles(const std::vector<ParticleSpec>& specs) {
+  const HostShapeAccessor shapes = shapes_.host_accessor();
+  std::vector<ParticleInit> batch;
+  batch.reserve(specs.size());
+  for (const ParticleSpec& s : specs) {
+    if (s.shape < 0 || s.shape >= shapes_.num_shapes())
+      throw std::invalid_argument("add_particles: no shape with index " + std::to_string(s.shape));
+    if (s.material < 0 || s.material >= static_cast<int>(library_.materials.size()))
+      throw std::invalid_argument("add_particles: no material with index " + std::to_string(s.material));
+    const double rho = library_.materials[s.material].props.density;
+    ParticleInit p;
+    p.position = s.position;
+    p.velocity = s.velocity;
+    p.angular_velocity = s.angular_velocity;
+    p.orientation = normalized(s.orientation);
+    p.mass = rho * shapes.volume(s.shape);
+    p.inertia = rho * shapes.principal_inertia(s.shape);
+    p.size = shapes.sieve_size(s.shape);
+    p.shape = s.shape;
+    p.material = s.material;
+    batch.push_back(p);
+  }
+  return particles_.insert(batch);
+}
+
+int Simulation::add_fixed_wall(const std::vector<Triangle>& triangles, int material) {
+  if (material < 0 || material >= static_cast<int>(library_.materials.size()))
+    throw std::invalid_argument("add_fixed_wall: no material with index " + std::to_string(material));
+  const int wall = static_cast<int>(host_wall_material_.size());
+  host_wall_material_.push_back(material);
+  for (const Triangle& t : triangles) {
+    host_triangles_.push_back(t);
+    host_triangle_wall_.push_back(wall);
+  }
+  return wall;
+}
+
+void Simulation::upload_tables() {
+  const int nm = static_cast<int>(library_.materials.size());
+  auto h_mat = Kokkos::View<MaterialProperties*, HostSpace>("oredem::materials_host", nm);
+  for (int m = 0; m < nm; ++m) h_mat(m) = library_.materials[m].props;
+  materials_ = Kokkos::View<MaterialProperties*, MemorySpace>("oredem::materials", nm);
+  Kokkos::deep_copy(materials_, h_mat);
+
+  auto h_pairs = Kokkos::View<MaterialPairProperties**, HostSpace>("oredem::material_pairs_host", nm, nm);
+  std::vector<std::vector<bool>> known(nm, std::vector<bool>(nm, false));
+  for (const MaterialPair& p : library_.pairs) {
+    const int a = library_.find(p.first), b = library_.find(p.second);
+    if (a < 0 || b < 0) throw std::invalid_argument("material pair " + p.first + "/" + p.second + ": unknown material");
+    h_pairs(a, b) = h_pairs(b, a) = p.props;
+    known[a][b] = known[b][a] = true;
+  }
+  // Every pair of materials that can meet must be defined.
+  std::set<int> used(host_wall_material_.begin(), host_wall_material_.end());
+  if (particles_.num_slots() > 0) {
+    auto material = Kokkos::create_mirror_view_and_copy(HostSpace(), particles_.material);
+    auto alive = Kokkos::create_mirror_view_and_copy(HostSpace(), particles_.alive);
+    for (int s = 0; s < particles_.num_slots(); ++s)
+      if (alive(s)) used.insert(material(s));
+  }
+  for (int a : used)
+    for (int b : used)
+      if (!known[a][b])
+        throw std::invalid_argument("no contact parameters for the material pair " + library_.materials[a].name + " / " +
+                                    library_.materials[b].name + " (add it under pairs:)");
+  pair_table_ = Kokkos::View<MaterialPairProperties**, MemorySpace>("oredem::material_pairs", nm, nm);
+  Kokkos::deep_copy(pair_table_, h_pairs);
+}
+
+double Simulation::rule_timestep() const {
+  const int n = particles_.num_slots();
+  auto mass = Kokkos::create_mirror_view_and_copy(HostSpace(), particles_.mass);
+  auto size = Kokkos::create_mirror_view_and_copy(HostSpace(), particles_.size);
+  auto material = Kokkos::create_mirror_view_and_copy(HostSpace(), particles_.material);
+  auto alive = Kokkos::create_mirror_view_and_copy(HostSpace(), particles_.alive);
+  std::set<int> particle_materials, wall_materials(host_wall_material_.begin(), host_wall_material_.end());
+  for (int s = 0; s < n; ++s)
+    if (alive(s)) particle_materials.insert(material(s));
+  // Contact types: each (material, size) class of particle against every particle material
+  // (reduced mass m/2, the partner taken at the same size: the stiffest and lightest case) and
+  // every wall material (whole mass, both sides at the particle's size).
+  std::map<std::pair<int, double>, double> lightest;  // (material, size) -> smallest mass
+  for (int s = 0; s < n; ++s) {
+    if (!alive(s)) continue;
+    auto key = std::make_pair(material(s), size(s));
+    auto it = lightest.find(key);
+    if (it == lightest.end() || mass(s) < it->second) lightest[key] = mass(s);
+  }
+  double dt = std::numeric_limits<double>::infinity();
+  auto pair_of = [&](int a, int b) -> const MaterialPairProperties* {
+    for (const MaterialPair& p : library_.pairs) {
+      const int pa = library_.find(p.first), pb = library_.find(p.second);
+      if ((pa == a && pb == b) || (pa == b && pb == a)) return &p.props;
+    }
+    return nullptr;
+  };
+  for (const auto& [key, m] : lightest) {
+    const auto& [mi, d] = key;
+    const double yi = library_.materials[mi].props.young_modulus;
+    for (int mj : particle_materials) {
+      const MaterialPairProperties* pp = pair_of(mi, mj);
+      if (!pp) continue;
+      const ContactStiffness k = contact_stiffness(yi, d, library_.materials[mj].props.young_modulus, d, pp->restitution);
+      dt = std::min(dt, contact_timestep(0.5 * m, k.kc, pp->restitution, settings_.loading_steps));
+    }
+    for (int mw : wall_materials) {
+      const MaterialPairProperties* pp = pair_of(mi, mw);
+      if (!pp) continue;
+      const ContactStiffness k = contact_stiffness(yi, d, library_.materials[mw].props.young_modulus, d, pp->restitution);
+      dt = std::min(dt, contact_timestep(m, k.kc, pp->restitution, settings_.loading_steps));
+    }
+  }
+  return dt;
+}
+
+void Simulation::prepare() {
+  shapes_.upload();
+  upload_tables();
+  triangles_ = upload_vector("oredem::wall_triangles", host_triangles_);
+  triangle_wall_ = upload_vector("oredem::triangle_wall", host_triangle_wall_);
+  sharp_edges_ = upload_vector("oredem::triangle_sharp_edges", sharp_edge_flags(host_triangles_));
+  wall_material_ = upload_vector("oredem::wall_material", host_wall_material_);
+
+  const int n = particles_.num_slots();
+  if (n > 0) {
+    dt_ = settings_.timestep > 0 ? settings_.timestep : rule_timestep();
+    if (!(dt_ > 0) || !std::isfinite(dt_)) throw std::invalid_argument("cannot derive a timestep: no contact type present");
+    auto size = particles_.size;
+    auto alive = particles_.alive;
+    double min_size = 0;
+    Kokkos::parallel_reduce(
+        "oredem::smallest_size", Policy(0, n),
+        KOKKOS_LAMBDA(const int i, double& m) {
+          if (alive(i)) m = math::min(m, size(i));
+        },
+        Kokkos::Min<double>(min_size));
+    skin_ = settings_.skin > 0 ? settings_.skin : 0.2 * min_size;
+  }
+  broad_ = BroadPhase(skin_, broad_.capacity());
+  lists_built_ = false;
+  build_lists();
+}
+
+void Simulation::build_lists() {
+  Kokkos::Profiling::pushRegion("oredem::build_lists");
+  const int n = particles_.num_slots();
+  radius_ = Kokkos::View<double*, MemorySpace>(Kokkos::view_alloc(Kokkos::WithoutInitializing, std::string("oredem::bounding_radius")), n);
+  {
+    auto radius = radius_;
+    auto alive = particles_.alive;
+    auto shape = particles_.shape;
+    const DeviceShapeAccessor shapes = shapes_.device_accessor();
+    Kokkos::parallel_for(
+        "oredem::bounding_radii", Policy(0, n),
+        KOKKOS_LAMBDA(const int i) { radius(i) = alive(i) ? shapes.bounding_radius(shape(i)) : -1.0; });
+  }
+  const NeighborList old_pp = broad_.particlePairs(), old_pw = broad_.particleTriangles();
+  const auto old_pp_keys = pp_keys_, old_pw_keys = pw_keys_;
+  const PairArrays old_pp_arrays = pp_, old_pw_arrays = pw_;
+
+  broad_.build(particles_.position, radius_, particles_.alive, triangles_);
+  ++rebuilds_;
+  const NeighborList& pp = broad_.particlePairs();
+  const NeighborList& pw = broad_.particleTriangles();
+
+  pp_row_ = Kokkos::View<int*, MemorySpace>(Kokkos::view_alloc(Kokkos::WithoutInitializing, std::string("oredem::pp_row")), pp.numPairs());
+  pw_row_ = Kokkos::View<int*, MemorySpace>(Kokkos::view_alloc(Kokkos::WithoutInitializing, std::string("oredem::pw_row")), pw.numPairs());
+  fill_pair_rows(pp, pp_row_);
+  fill_pair_rows(pw, pw_row_);
+  pp_keys_ = Kokkos::View<ContactKey*, MemorySpace>(Kokkos::view_alloc(Kokkos::WithoutInitializing, std::string("oredem::pp_keys")), pp.numPairs());
+  pw_keys_ = Kokkos::View<ContactKey*, MemorySpace>(Kokkos::view_alloc(Kokkos::WithoutInitializing, std::string("oredem::pw_keys")), pw.numPairs());
+  fill_contact_keys(pp, pp_row_, particles_.id, true, pp_keys_);
+  fill_contact_keys(pw, pw_row_, particles_.id, false, pw_keys_);
+  pp_.resize(pp.numPairs());
+  pw_.resize(pw.numPairs());
+  if (lists_built_) {
+    remap_contact_history(old_pp, old_pp_keys, old_pp_arrays.history, pp, pp_row_, pp_keys_, pp_.history);
+    remap_contact_history(old_pw, old_pw_keys, old_pw_arrays.history, pw, pw_row_, pw_keys_, pw_.history);
+  }
+  lists_built_ = true;
+  Kokkos::Profiling::popRegion();
+}
+
+void Simulation::compute_forces() {
+  Kokkos::Profiling::pushRegion("oredem::contact_forces");
+  const int n = particles_.num_slots();
+  const ParticleState state{particles_.position, particles_.velocity, particles_.angular_velocity,
+                            particles_.orientation, particles_.size, particles_.shape, particles_.material,
+                            particles_.alive};
+  const DeviceShapeAccessor shapes = shapes_.device_accessor();
+
+  ParticlePairForces<> pair_forces{state, shapes, materials_, pair_table_, broad_.particlePairs(), pp_row_, pp_, dt_};
+  Kokkos::parallel_for("oredem::particle_pair_forces", Policy(0, broad_.particlePairs().numPairs()), pair_forces);
+
+  WallContactInput<FixedWallKinematics> walls{triangles_, triangle_wall_, sharp_edges_, wall_material_, FixedWallKinematics{}};
+  ParticleWallForces<FixedWallKinematics> wall_forces{state, shapes, materials_, pair_table_, broad_.particleTriangles(),
+                                                      walls, pw_, overflow_, dt_};
+  Kokkos::parallel_for("oredem::particle_wall_forces", Policy(0, n), wall_forces);
+
+  AccumulateContactForces sum{particles_.position, particles_.alive, broad_.particleFull(), pp_.force, pp_.point,
+                              broad_.particleTriangles(), pw_.force, pw_.point, particles_.force, particles_.torque};
+  Kokkos::parallel_for("oredem::accumulate_contact_forces", Policy(0, n), sum);
+  Kokkos::Profiling::popRegion();
+}
+
+void Simulation::integrate() {
+  const int n = particles_.num_slots();
+  auto x = particles_.position, v = particles_.velocity, w = particles_.angular_velocity;
+  auto q = particles_.orientation;
+  auto f = particles_.force, t = particles_.torque, inertia = particles_.inertia;
+  auto mass = particles_.mass;
+  auto alive = particles_.alive;
+  const Vec3 g = settings_.gravity;
+  const double dt = dt_;
+  Kokkos::parallel_for(
+      "oredem::integrate", Policy(0, n), KOKKOS_LAMBDA(const int i) {
+        if (!alive(i)) return;
+        Vec3 xi = x(i), vi = v(i), wi = w(i);
+        Quat qi = q(i);
+        advance_translation(xi, vi, f(i), mass(i), g, dt);
+        advance_rotation(qi, wi, t(i), inertia(i), dt);
+        x(i) = xi;
+        v(i) = vi;
+        w(i) = wi;
+        q(i) = qi;
+      });
+}
+
+void Simulation::step(int n) {
+  if (!lists_built_) throw std::logic_error("Simulation::step: call prepare() first");
+  for (int s = 0; s < n; ++s) {
+    if (broad_.needsRebuild(particles_.position, radius_, particles_.alive, triangles_)) build_lists();
+    compute_forces();
+    integrate();
+    time_ += dt_;
+    ++steps_;
+  }
+}
+
+int Simulation::wall_contact_overflow() const {
+  auto h = Kokkos::create_mirror_view_and_copy(HostSpace(), overflow_);
+  return h(0);
+}
+
+EnergyReport Simulation::energies() const {
+  EnergyReport e;
+  const int n = particles_.num_slots();
+  auto x = particles_.position, v = particles_.velocity, w = particles_.angular_velocity;
+  auto q = particles_.orientation;
+  auto inertia = particles_.inertia;
+  auto mass = particles_.mass;
+  auto alive = particles_.alive;
+  const Vec3 g = settings_.gravity;
+  Kokkos::parallel_reduce(
+      "oredem::energy_translational", Policy(0, n),
+      KOKKOS_LAMBDA(const int i, double& s) { s += alive(i) ? 0.5 * mass(i) * norm2(v(i)) : 0.0; }, e.translational);
+  Kokkos::parallel_reduce(
+      "oredem::energy_rotational", Policy(0, n),
+      KOKKOS_LAMBDA(const int i, double& s) { s += alive(i) ? rotational_energy(q(i), inertia(i), w(i)) : 0.0; },
+      e.rotational);
+  Kokkos::parallel_reduce(
+      "oredem::energy_potential", Policy(0, n),
+      KOKKOS_LAMBDA(const int i, double& s) { s += alive(i) ? -mass(i) * dot(g, x(i)) : 0.0; }, e.potential);
+  return e;
+}
+
+std::vector<int> sharp_edge_flags(const std::vector<Triangle>& triangles, double cos_flat) {
+  // Edges matched by their end points (exact coordinates: meshes share vertices).
+  auto key = [](const Vec3& a, const Vec3& b) {
+    std::array<double, 6> k{a.x, a.y, a.z, b.x, b.y, b.z};
+    std::array<double, 6> r{b.x, b.y, b.z, a.x, a.y, a.z};
+    return std::min(k, r);
+  };
+  std::map<std::array<double, 6>, std::vector<std::pair<int, int>>> edges;
+  const int nt = static_cast<int>(triangles.size());
+  auto vertex = [&](int t, int e) { return e == 0 ? triangles[t].a : e == 1 ? triangles[t].b : triangles[t].c; };
+  for (int t = 0; t < nt; ++t)
+    for (int e = 0; e < 3; ++e) edges[key(vertex(t, e), vertex(t, (e + 1) % 3))].push_back({t, e});
+  std::vector<int> flags(nt, 0);
+  for (const auto& [k, uses] : edges) {
+    for (const auto& [t, e] : uses) {
+      bool sharp = uses.size() < 2;  // a boundary edge
+      for (const auto& [u, f] : uses) {
+        if (u == t) continue;
+        const Vec3 opposite = vertex(u, (f + 2) % 3);
+        const bool flat = dot(triangles[t].normal, triangles[u].normal) >= cos_flat;
+        // Convex when the neighbour bends away behind this triangle's plane.
+        const bool convex = dot(triangles[t].normal, opposite - triangles[t].a) < 0;
+        if (!flat && convex) sharp = true;
+      }
+      if (sharp) flags[t] |= 1 << e;
+    }
+  }
+  return flags;
+}
+
+}  // namespace oredem

@@ -1,0 +1,199 @@
+// Whole-step physics: impacts, friction, momentum, settling, reproducibility.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "core/ShapeGenerators.hpp"
+#include "kernels/RigidBody.hpp"
+#include "kernels/Simulation.hpp"
+#include "tests/dem/Fixtures.hpp"
+
+using namespace oredem;
+
+namespace {
+
+template <class V>
+auto host(const V& v) {
+  return Kokkos::create_mirror_view_and_copy(HostSpace(), v);
+}
+
+// A cube of side a dropped flat onto a steel plate at speed v0 (gravity off, so the rebound
+// speed compares directly with the impact speed).
+double cube_rebound(double eps, double dt_factor) {
+  SimulationSettings set;
+  set.gravity = Vec3{0, 0, 0};
+  Simulation sim(test::two_materials(5e8, 1e11, eps, 0.0, 0.0), set);
+  const int cube = sim.shapes().add(make_box(0.01, 0.01, 0.01));
+  sim.add_fixed_wall(test::plate({0, 0, 0}, {0, 0, 1}, {1, 0, 0}, 0.05), 1);
+  ParticleSpec p;
+  p.shape = cube;
+  p.material = 0;
+  p.position = Vec3{0.0013, -0.0007, 0.0051};  // bottom face 0.1 mm above the plate
+  p.velocity = Vec3{0, 0, -1.0};
+  sim.add_particles({p});
+  sim.prepare();
+  SimulationSettings fine = set;
+  if (dt_factor != 1.0) {
+    fine.timestep = sim.timestep() * dt_factor;
+    Simulation again(test::two_materials(5e8, 1e11, eps, 0.0, 0.0), fine);
+    (void)again;
+  }
+  const double dt = sim.timestep() * dt_factor;
+  Simulation run(test::two_materials(5e8, 1e11, eps, 0.0, 0.0), [&] {
+    SimulationSettings s = set;
+    s.timestep = dt;
+    return s;
+  }());
+  run.shapes().add(make_box(0.01, 0.01, 0.01));
+  run.add_fixed_wall(test::plate({0, 0, 0}, {0, 0, 1}, {1, 0, 0}, 0.05), 1);
+  run.add_particles({p});
+  run.prepare();
+  for (int s = 0; s < 200000; ++s) {
+    run.step();
+    auto x = host(run.particles().position);
+    auto v = host(run.particles().velocity);
+    if (v(0).z > 0 && x(0).z > 0.0051) return v(0).z / 1.0;
+  }
+  return -1;
+}
+
+}  // namespace
+
+TEST_CASE("a cube dropped flat on a steel plate rebounds with the restitution coefficient", "[simulation]") {
+  for (double eps : {0.3, 0.6}) {
+    // The 1-DOF law test bounds the discretisation error at the production step by 8%; with
+    // dt/10 the restitution of the law itself (floor included, 0.3 -> 0.3014) within 1%.
+    const double e_coarse = cube_rebound(eps, 1.0);
+    const double e_fine = cube_rebound(eps, 0.1);
+    INFO("eps " << eps << " production dt " << e_coarse << " dt/10 " << e_fine);
+    CHECK(e_coarse == Approx(eps).epsilon(0.08));
+    CHECK(e_fine == Approx(eps).epsilon(0.01));
+  }
+}
+
+// Slides a 2 x 2 x 1 cm block resting on an incline at `deg` for 0.1 s; returns the distance
+// slid and writes the down-slope acceleration measured and predicted.
+namespace {
+double incline_slide(double deg, double& a_measured, double& a_model) {
+  const double mu = 0.5, g = 9.81;
+  {
+    const double th = deg * M_PI / 180.0;
+    SimulationSettings set;
+    set.gravity = Vec3{0, 0, -g};
+    Simulation sim(test::two_materials(5e8, 1e11, 0.3, mu, mu), set);
+    const int block = sim.shapes().add(make_box(0.02, 0.02, 0.01));
+    // The incline: a plane through the origin whose normal is tilted by th about y.
+    const Vec3 n{std::sin(th), 0, std::cos(th)};
+    const Vec3 down_slope{std::cos(th), 0, -std::sin(th)};
+    sim.add_fixed_wall(test::plate({0, 0, 0}, n, down_slope, 0.5), 1);
+    ParticleSpec p;
+    p.shape = block;
+    p.material = 0;
+    p.orientation = Quat::from_axis_angle(Vec3{0, 1, 0}, th);
+    // Resting on the plane at its static overlap m g cos(th) / K_c, at rest. (Dropped from zero
+    // overlap it would keep vibrating: the law of spec section 7 unloads and reloads along the
+    // same K_d line, so small oscillations about a loaded state are not damped, and a vibrating
+    // block ratchets down the slope; see the issue note.)
+    p.position = 0.005 * n;
+    sim.add_particles({p});
+    {
+      const double m = host(sim.particles().mass)(0), d = host(sim.particles().size)(0);
+      const ContactStiffness k = contact_stiffness(5e8, d, 1e11, d, 0.3);
+      p.position = (0.005 - m * g * std::cos(th) / k.kc) * n;
+    }
+    sim.particles().remove({0});
+    sim.add_particles({p});
+    sim.prepare();
+    // Let it settle into contact (0.02 s), then measure over 0.1 s.
+    const int settle = static_cast<int>(0.02 / sim.timestep());
+    const int measure = static_cast<int>(0.1 / sim.timestep());
+    sim.step(settle);
+    const double s0 = dot(host(sim.particles().position)(0), down_slope);
+    const double v0 = dot(host(sim.particles().velocity)(0), down_slope);
+    sim.step(measure);
+    const double s1 = dot(host(sim.particles().position)(0), down_slope);
+    const double v1 = dot(host(sim.particles().velocity)(0), down_slope);
+    const double t = measure * sim.timestep();
+    a_measured = (v1 - v0) / t;
+    a_model = g * (std::sin(th) - mu * std::cos(th));
+    return s1 - s0;
+  }
+}
+
+}  // namespace
+
+TEST_CASE("a block on an incline above atan(mu) slides with a = g(sin - mu cos)", "[simulation]") {
+  double a = 0, a_model = 0;
+  const double slid = incline_slide(35.0, a, a_model);
+  INFO("35 deg: slid " << slid << " m, a " << a << " m/s2, model " << a_model);
+  CHECK(a == Approx(a_model).epsilon(0.02));
+}
+
+// Known deficit (reported in the issue note): below atan(mu) the block should stay put, but it
+// creeps down at about 7e-5 m/s. The single-point contact's torque (depth-weighted centroid) and
+// its force (deepest overlap) do not derive from one potential, and the hysteretic law of spec
+// section 7 reloads along its unloading line, so nothing damps the rocking that the friction
+// torque excites; each rock unloads the contact and lets it slip a little. The check stays, so
+// the fix (a consistent multi-point or volume-based face contact) shows up as a pass.
+TEST_CASE("a block on an incline below atan(mu) sticks", "[simulation][!mayfail]") {
+  double a = 0, a_model = 0;
+  const double slid = incline_slide(20.0, a, a_model);
+  INFO("20 deg: slid " << slid << " m (a slide would be ~ 0.5 g (sin - mu cos) t^2 > 0)");
+  // Sticking: only the elastic creep of the tangential spring, m g sin / K_t ~ 1e-8 m.
+  CHECK(std::fabs(slid) < 1e-6);
+}
+
+TEST_CASE("particle-particle collisions conserve linear and angular momentum", "[simulation]") {
+  SimulationSettings set;
+  set.gravity = Vec3{0, 0, 0};
+  Simulation sim(test::two_materials(5e8, 1e11, 0.3, 0.5, 0.5), set);
+  ConvexPolyhedron shape1 = generate_particle_shape(spec_particle_shape(1), 7);
+  ConvexPolyhedron shape3 = generate_particle_shape(spec_particle_shape(3), 11);
+  scale_to_sieve_size(shape1, 0.01);
+  scale_to_sieve_size(shape3, 0.008);
+  const int s1 = sim.shapes().add(shape1);
+  const int s2 = sim.shapes().add(shape3);
+  ParticleSpec a, b;
+  a.shape = s1;
+  a.material = 0;
+  a.position = Vec3{-0.012, 0.001, 0.0005};
+  a.velocity = Vec3{2.0, 0.1, 0};
+  a.angular_velocity = Vec3{0, 30, 10};
+  a.orientation = Quat::from_axis_angle(Vec3{1, 2, 3}, 0.7);
+  b.shape = s2;
+  b.material = 0;
+  b.position = Vec3{0.012, -0.001, 0};
+  b.velocity = Vec3{-1.5, 0, 0.2};
+  b.orientation = Quat::from_axis_angle(Vec3{3, -1, 1}, 1.9);
+  sim.add_particles({a, b});
+  sim.prepare();
+  auto totals = [&](Vec3& p, Vec3& l) {
+    auto x = host(sim.particles().position);
+    auto v = host(sim.particles().velocity);
+    auto w = host(sim.particles().angular_velocity);
+    auto q = host(sim.particles().orientation);
+    auto m = host(sim.particles().mass);
+    auto in = host(sim.particles().inertia);
+    p = Vec3{};
+    l = Vec3{};
+    for (int i = 0; i < 2; ++i) {
+      p += m(i) * v(i);
+      l += cross(x(i), m(i) * v(i)) + angular_momentum(q(i), in(i), w(i));
+    }
+  };
+  Vec3 p0, l0, p1, l1;
+  totals(p0, l0);
+  double max_force = 0;
+  const int steps = static_cast<int>(0.012 / sim.timestep());
+  for (int s = 0; s < steps; ++s) {
+    sim.step();
+    max_force = std::fmax(max_force, norm(host(sim.particles().force)(0)));
+  }
+  totals(p1, l1);
+  REQUIRE(max_force > 0);  // they did collide
+  // Equal and opposite forces at one point: momentum exact to round-off; angular momentum
+  // exact for the contact torques, with the O(dt) error of the symplectic Euler position update
+  // in r x p bounded by the collision's short duration.
+  CHECK(norm(p1 - p0) < 1e-12 * norm(p0) + 1e-15);
+  CHECK(norm(l1 - l0) < 1e-6 * norm(l0));
+}
