@@ -24,13 +24,11 @@ struct PairArrays {
   Kokkos::View<Vec3*, MemorySpace> force;  ///< force on the pair's second body (j or the wall), N
   Kokkos::View<Vec3*, MemorySpace> point;  ///< contact point, m
   Kokkos::View<ContactHistory*, MemorySpace> history;
-  Kokkos::View<double*, MemorySpace> absorbed;  ///< work absorbed by the contact this step, J
 
   void resize(int n) {
     force = Kokkos::View<Vec3*, MemorySpace>(Kokkos::view_alloc(Kokkos::WithoutInitializing, std::string("oredem::pair_force")), n);
     point = Kokkos::View<Vec3*, MemorySpace>(Kokkos::view_alloc(Kokkos::WithoutInitializing, std::string("oredem::pair_point")), n);
     history = Kokkos::View<ContactHistory*, MemorySpace>("oredem::pair_history", n);
-    absorbed = Kokkos::View<double*, MemorySpace>("oredem::pair_absorbed", n);
   }
 };
 
@@ -47,7 +45,7 @@ struct ParticleState {
 template <class NormalLaw, class TangentialLaw>
 KOKKOS_INLINE_FUNCTION Vec3 contact_force(const ContactGeometry& g, const Vec3& vi_at_c, const Vec3& vj_at_c,
                                           const ContactStiffness& k, const MaterialPairProperties& pp, double dt,
-                                          ContactHistory& h, double& absorbed) {
+                                          ContactHistory& h) {
   const Vec3 n = g.normal;
   const double fn = NormalLaw::normal_force(g.overlap, h.overlap, h.normal_force, k.kc, k.kd);
   const Vec3 v_rel = vj_at_c - vi_at_c;
@@ -57,7 +55,6 @@ KOKKOS_INLINE_FUNCTION Vec3 contact_force(const ContactGeometry& g, const Vec3& 
                                        pp.tangential_stiffness_ratio * k.kc, fn, pp.static_friction,
                                        pp.dynamic_friction, h.sliding, sliding);
   const Vec3 fj = fn * n + ft;
-  absorbed = -dot(fj, v_rel) * dt;
   h.normal_force = fn;
   h.overlap = g.overlap;
   h.tangential_force = ft;
@@ -81,7 +78,6 @@ struct ParticlePairForces {
   KOKKOS_INLINE_FUNCTION void operator()(const int pair) const {
     const int i = pair_row(pair), j = list.neighbors(pair);
     ContactHistory h = out.history(pair);
-    out.absorbed(pair) = 0.0;
     if (!p.alive(i) || !p.alive(j)) {
       out.force(pair) = Vec3{};
       out.point(pair) = Vec3{};
@@ -103,11 +99,9 @@ struct ParticlePairForces {
                                                  p.size(j), pp.restitution);
     const Vec3 vi = p.v(i) + cross(p.w(i), g.point - xi);
     const Vec3 vj = p.v(j) + cross(p.w(j), g.point - xj);
-    double absorbed = 0;
-    out.force(pair) = contact_force<NormalLaw, TangentialLaw>(g, vi, vj, k, pp, dt, h, absorbed);
+    out.force(pair) = contact_force<NormalLaw, TangentialLaw>(g, vi, vj, k, pp, dt, h);
     out.point(pair) = g.point;
     out.history(pair) = h;
-    out.absorbed(pair) = absorbed;
   }
 };
 
@@ -145,7 +139,6 @@ struct ParticleWallForces {
     for (int pair = begin; pair < end; ++pair) {
       out.force(pair) = Vec3{};
       out.point(pair) = Vec3{};  // every pair is summed: no stale point may meet a zero force
-      out.absorbed(pair) = 0.0;
     }
     if (!p.alive(i)) {
       for (int pair = begin; pair < end; ++pair) out.history(pair) = ContactHistory{};
@@ -208,10 +201,8 @@ struct ParticleWallForces {
         const ContactHistory hb = out.history(begin + b);
         if (h.normal_force == 0.0 && hb.normal_force > 0.0) h = hb;
       }
-      double absorbed = 0;
-      out.force(pair) = contact_force<NormalLaw, TangentialLaw>(g, vi, vw, kk, pp, dt, h, absorbed);
+      out.force(pair) = contact_force<NormalLaw, TangentialLaw>(g, vi, vw, kk, pp, dt, h);
       out.point(pair) = g.point;
-      out.absorbed(pair) = absorbed;
       for (int b = 0; b < m; ++b) {
         if (b != k && geo[b].touching && walls.triangle_wall(list.neighbors(begin + b)) == w &&
             dot(g.normal, geo[b].normal) >= coplanar_cos)

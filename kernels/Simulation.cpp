@@ -56,16 +56,40 @@ std::vector<int> Simulation::add_particles(const std::vector<ParticleSpec>& spec
   return particles_.insert(batch);
 }
 
+int Simulation::add_wall(Wall wall) {
+  if (wall.material < 0 || wall.material >= static_cast<int>(library_.materials.size()))
+    throw std::invalid_argument("wall '" + wall.name + "': no material with index " + std::to_string(wall.material));
+  const int w = walls_.add(std::move(wall));
+  // Sharp edges from the body-frame mesh: a rigid motion keeps them.
+  const TriangleMesh& mesh = walls_.wall(w).mesh;
+  std::vector<Triangle> body(mesh.triangles.size());
+  for (std::size_t t = 0; t < body.size(); ++t) body[t] = mesh.triangle(static_cast<int>(t));
+  const std::vector<int> flags = sharp_edge_flags(body);
+  host_sharp_edges_.insert(host_sharp_edges_.end(), flags.begin(), flags.end());
+  return w;
+}
+
 int Simulation::add_fixed_wall(const std::vector<Triangle>& triangles, int material) {
-  if (material < 0 || material >= static_cast<int>(library_.materials.size()))
-    throw std::invalid_argument("add_fixed_wall: no material with index " + std::to_string(material));
-  const int wall = static_cast<int>(host_wall_material_.size());
-  host_wall_material_.push_back(material);
+  Wall wall;
+  wall.name = "wall" + std::to_string(walls_.num_walls());
   for (const Triangle& t : triangles) {
-    host_triangles_.push_back(t);
-    host_triangle_wall_.push_back(wall);
+    const int v = static_cast<int>(wall.mesh.vertices.size());
+    wall.mesh.vertices.insert(wall.mesh.vertices.end(), {t.a, t.b, t.c});
+    wall.mesh.triangles.push_back({v, v + 1, v + 2});
   }
-  return wall;
+  wall.mesh.weld_vertices();
+  wall.mesh.update_normals();
+  wall.motion = WallMotion::fixed();
+  wall.material = material;
+  return add_wall(std::move(wall));
+}
+
+std::vector<WallReport> Simulation::wall_reports() const {
+  std::vector<WallReport> out(walls_.num_walls());
+  if (out.empty() || wall_reports_.extent(0) == 0) return out;
+  auto h = Kokkos::create_mirror_view_and_copy(HostSpace(), wall_reports_);
+  for (std::size_t w = 0; w < out.size(); ++w) out[w] = h(w);
+  return out;
 }
 
 void Simulation::upload_tables() {
@@ -84,7 +108,8 @@ void Simulation::upload_tables() {
     known[a][b] = known[b][a] = true;
   }
   // Every pair of materials that can meet must be defined.
-  std::set<int> used(host_wall_material_.begin(), host_wall_material_.end());
+  std::set<int> used;
+  for (int w = 0; w < walls_.num_walls(); ++w) used.insert(walls_.wall(w).material);
   if (particles_.num_slots() > 0) {
     auto material = Kokkos::create_mirror_view_and_copy(HostSpace(), particles_.material);
     auto alive = Kokkos::create_mirror_view_and_copy(HostSpace(), particles_.alive);
@@ -106,7 +131,8 @@ double Simulation::rule_timestep() const {
   auto size = Kokkos::create_mirror_view_and_copy(HostSpace(), particles_.size);
   auto material = Kokkos::create_mirror_view_and_copy(HostSpace(), particles_.material);
   auto alive = Kokkos::create_mirror_view_and_copy(HostSpace(), particles_.alive);
-  std::set<int> particle_materials, wall_materials(host_wall_material_.begin(), host_wall_material_.end());
+  std::set<int> particle_materials, wall_materials;
+  for (int w = 0; w < walls_.num_walls(); ++w) wall_materials.insert(walls_.wall(w).material);
   for (int s = 0; s < n; ++s)
     if (alive(s)) particle_materials.insert(material(s));
   // Contact types: each (material, size) class of particle against every particle material
@@ -149,10 +175,21 @@ double Simulation::rule_timestep() const {
 void Simulation::prepare() {
   shapes_.upload();
   upload_tables();
-  triangles_ = upload_vector("oredem::wall_triangles", host_triangles_);
-  triangle_wall_ = upload_vector("oredem::triangle_wall", host_triangle_wall_);
-  sharp_edges_ = upload_vector("oredem::triangle_sharp_edges", sharp_edge_flags(host_triangles_));
-  wall_material_ = upload_vector("oredem::wall_material", host_wall_material_);
+  walls_.update(time_);
+  sharp_edges_ = upload_vector("oredem::triangle_sharp_edges", host_sharp_edges_);
+  std::vector<int> wall_material(walls_.num_walls()), triangle_begin(walls_.num_walls() + 1);
+  for (int w = 0; w < walls_.num_walls(); ++w) wall_material[w] = walls_.wall(w).material;
+  for (int w = 0; w <= walls_.num_walls(); ++w) triangle_begin[w] = walls_.triangle_begin(w);
+  wall_material_ = upload_vector("oredem::wall_material", wall_material);
+  wall_triangle_begin_ = upload_vector("oredem::wall_triangle_begin", triangle_begin);
+  if (static_cast<int>(wall_reports_.extent(0)) != walls_.num_walls()) {
+    // Keep the accumulated work of the walls that were there before.
+    if (wall_reports_.data() == nullptr)
+      wall_reports_ = Kokkos::View<WallReport*, MemorySpace>("oredem::wall_reports", walls_.num_walls());
+    else
+      Kokkos::resize(wall_reports_, walls_.num_walls());
+    spin_torque_ = Kokkos::View<double*, MemorySpace>("oredem::wall_spin_torque", walls_.num_walls());
+  }
 
   const int n = particles_.num_slots();
   if (n > 0) {
@@ -191,7 +228,7 @@ void Simulation::build_lists() {
   const auto old_pp_keys = pp_keys_, old_pw_keys = pw_keys_;
   const PairArrays old_pp_arrays = pp_, old_pw_arrays = pw_;
 
-  broad_.build(particles_.position, radius_, particles_.alive, triangles_);
+  broad_.build(particles_.position, radius_, particles_.alive, walls_.triangles());
   ++rebuilds_;
   const NeighborList& pp = broad_.particlePairs();
   const NeighborList& pw = broad_.particleTriangles();
@@ -225,8 +262,9 @@ void Simulation::compute_forces() {
   ParticlePairForces<> pair_forces{state, shapes, materials_, pair_table_, broad_.particlePairs(), pp_row_, pp_, dt_};
   Kokkos::parallel_for("oredem::particle_pair_forces", Policy(0, broad_.particlePairs().numPairs()), pair_forces);
 
-  WallContactInput<FixedWallKinematics> walls{triangles_, triangle_wall_, sharp_edges_, wall_material_, FixedWallKinematics{}};
-  ParticleWallForces<FixedWallKinematics> wall_forces{state, shapes, materials_, pair_table_, broad_.particleTriangles(),
+  WallContactInput<DeviceWallAccessor> walls{walls_.triangles(), walls_.triangle_wall(), sharp_edges_, wall_material_,
+                                             walls_.accessor()};
+  ParticleWallForces<DeviceWallAccessor> wall_forces{state, shapes, materials_, pair_table_, broad_.particleTriangles(),
                                                       walls, pw_, overflow_, dt_};
   Kokkos::parallel_for("oredem::particle_wall_forces", Policy(0, n), wall_forces);
 
@@ -234,6 +272,79 @@ void Simulation::compute_forces() {
                               broad_.particleTriangles(), pw_.force, pw_.point, particles_.force, particles_.torque};
   Kokkos::parallel_for("oredem::accumulate_contact_forces", Policy(0, n), sum);
   Kokkos::Profiling::popRegion();
+}
+
+void Simulation::account_energy() {
+  // Contact work of this step with the step-averaged velocities of the particles (so that the
+  // work received by a particle is exactly its kinetic energy change under symplectic Euler) and
+  // the walls' velocities at the contact points: absorbed = -f_j . (v_j - v_i) dt.
+  const int n = particles_.num_slots();
+  auto x0 = x_prev_, v0 = v_prev_, w0 = w_prev_;
+  auto v1 = particles_.velocity, w1 = particles_.angular_velocity;
+  const double dt = dt_;
+  auto average_velocity_at = [=] KOKKOS_FUNCTION(int i, const Vec3& c) {
+    return 0.5 * (v0(i) + v1(i)) + cross(0.5 * (w0(i) + w1(i)), c - x0(i));
+  };
+  double absorbed_pp = 0, absorbed_pw = 0;
+  {
+    auto row = pp_row_;
+    auto nbr = broad_.particlePairs().neighbors;
+    auto force = pp_.force, point = pp_.point;
+    Kokkos::parallel_reduce(
+        "oredem::absorbed_particle_pairs", Policy(0, broad_.particlePairs().numPairs()),
+        KOKKOS_LAMBDA(const int p, double& s) {
+          const Vec3 f = force(p);
+          if (f.x == 0 && f.y == 0 && f.z == 0) return;
+          const Vec3 c = point(p);
+          s -= dot(f, average_velocity_at(nbr(p), c) - average_velocity_at(row(p), c)) * dt;
+        },
+        absorbed_pp);
+  }
+  const int nw = walls_.num_walls();
+  const DeviceWallAccessor kin = walls_.accessor();
+  if (nw > 0) {
+    auto row = pw_row_;
+    auto nbr = broad_.particleTriangles().neighbors;
+    auto tri_wall = walls_.triangle_wall();
+    auto force = pw_.force, point = pw_.point;
+    Kokkos::parallel_reduce(
+        "oredem::absorbed_wall_pairs", Policy(0, broad_.particleTriangles().numPairs()),
+        KOKKOS_LAMBDA(const int p, double& s) {
+          const Vec3 f = force(p);
+          if (f.x == 0 && f.y == 0 && f.z == 0) return;
+          const Vec3 c = point(p);
+          s -= dot(f, kin.velocity_at(tri_wall(nbr(p)), c) - average_velocity_at(row(p), c)) * dt;
+        },
+        absorbed_pw);
+  }
+  absorbed_ += absorbed_pp + absorbed_pw;
+  (void)n;
+  if (nw == 0) return;
+
+  // Each wall sums its triangles' pairs in the fixed order of the triangle-side list.
+  const PairIncidenceList tp = broad_.triangleParticles();
+  auto force = pw_.force, point = pw_.point;
+  auto begin = wall_triangle_begin_;
+  auto reports = wall_reports_;
+  auto spin = spin_torque_;
+  Kokkos::parallel_for(
+      "oredem::wall_reports", Policy(0, nw), KOKKOS_LAMBDA(const int w) {
+        WallReport r;
+        r.work = reports(w).work;
+        for (int t = begin(w); t < begin(w + 1); ++t) {
+          for (int k = 0; k < tp.numNeighbor(t); ++k) {
+            const int pair = tp.getPair(t, k);
+            const Vec3 f = force(pair), c = point(pair);  // force on the wall
+            r.force += f;
+            r.torque += cross(c, f);
+            r.spin_torque += kin.torque_about_spin_axis(w, c, f);
+            r.power -= dot(f, kin.velocity_at(w, c));
+          }
+        }
+        r.work += r.power * dt;
+        reports(w) = r;
+        spin(w) = r.spin_torque;
+      });
 }
 
 void Simulation::integrate() {
@@ -245,10 +356,19 @@ void Simulation::integrate() {
   auto alive = particles_.alive;
   const Vec3 g = settings_.gravity;
   const double dt = dt_;
+  if (static_cast<int>(x_prev_.extent(0)) < n) {
+    x_prev_ = Kokkos::View<Vec3*, MemorySpace>("oredem::position_previous", n);
+    v_prev_ = Kokkos::View<Vec3*, MemorySpace>("oredem::velocity_previous", n);
+    w_prev_ = Kokkos::View<Vec3*, MemorySpace>("oredem::angular_velocity_previous", n);
+  }
+  auto x0 = x_prev_, v0 = v_prev_, w0 = w_prev_;
   Kokkos::parallel_for(
       "oredem::integrate", Policy(0, n), KOKKOS_LAMBDA(const int i) {
-        if (!alive(i)) return;
         Vec3 xi = x(i), vi = v(i), wi = w(i);
+        x0(i) = xi;
+        v0(i) = vi;
+        w0(i) = wi;
+        if (!alive(i)) return;
         Quat qi = q(i);
         advance_translation(xi, vi, f(i), mass(i), g, dt);
         advance_rotation(qi, wi, t(i), inertia(i), dt);
@@ -262,11 +382,14 @@ void Simulation::integrate() {
 void Simulation::step(int n) {
   if (!lists_built_) throw std::logic_error("Simulation::step: call prepare() first");
   for (int s = 0; s < n; ++s) {
-    if (broad_.needsRebuild(particles_.position, radius_, particles_.alive, triangles_)) build_lists();
+    if (broad_.needsRebuild(particles_.position, radius_, particles_.alive, walls_.triangles())) build_lists();
     compute_forces();
     integrate();
+    account_energy();
+    if (walls_.num_walls() > 0) walls_.advance_free_spin(spin_torque_, dt_);
     time_ += dt_;
     ++steps_;
+    walls_.update(time_);
   }
 }
 
@@ -294,6 +417,8 @@ EnergyReport Simulation::energies() const {
   Kokkos::parallel_reduce(
       "oredem::energy_potential", Policy(0, n),
       KOKKOS_LAMBDA(const int i, double& s) { s += alive(i) ? -mass(i) * dot(g, x(i)) : 0.0; }, e.potential);
+  e.absorbed = absorbed_;
+  for (const WallReport& r : wall_reports()) e.wall_work += r.work;
   return e;
 }
 

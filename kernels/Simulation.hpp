@@ -15,6 +15,7 @@
 #include "core/Material.hpp"
 #include "core/ParticleStore.hpp"
 #include "core/ShapeStore.hpp"
+#include "core/WallStore.hpp"
 #include "core/Types.hpp"
 #include "kernels/ContactForces.hpp"
 #include "kernels/ContactHistory.hpp"
@@ -30,16 +31,20 @@ struct SimulationSettings {
   double skin = 0;            ///< Verlet skin, m; 0: 0.2 x the smallest particle size
 };
 
-/// \brief Walls as the contact loop sees them for now: fixed triangles (velocity 0, always on).
-struct FixedWallKinematics {
-  KOKKOS_INLINE_FUNCTION Vec3 velocity_at(int, const Vec3&) const { return Vec3{}; }
-  KOKKOS_INLINE_FUNCTION bool active(int) const { return true; }
-};
-
 /// \brief Energies of the system (J), summed on the device.
 struct EnergyReport {
   double translational = 0, rotational = 0, potential = 0;  ///< potential: -m g . x
-  double absorbed = 0;  ///< work absorbed by contacts since the start (dissipated + stored)
+  double absorbed = 0;    ///< work absorbed by all contacts since the start (dissipated + stored), J
+  double wall_work = 0;   ///< work done by all walls on the particles since the start, J
+};
+
+/// \brief What one wall felt on the last step.
+struct WallReport {
+  Vec3 force;                ///< force of the particles on the wall, N
+  Vec3 torque;               ///< its torque about the world origin, N m
+  double spin_torque = 0;    ///< torque about the wall's free-spin axis, N m (0 without free spin)
+  double power = 0;          ///< power the wall delivers to the particles, W (sum of F . v_wall)
+  double work = 0;           ///< that power integrated since the start, J
 };
 
 /// \brief A particle to add, placed by the centroid and body orientation of a stored shape;
@@ -64,8 +69,14 @@ class Simulation {
   /// \brief Adds particles of stored shapes (one batch); returns their slots.
   std::vector<int> add_particles(const std::vector<ParticleSpec>& specs);
 
+  /// \brief Adds a wall (mesh, motion, material, on/off times); returns its index.
+  int add_wall(Wall wall);
   /// \brief Adds a fixed wall made of world triangles, of material \p material; returns its index.
   int add_fixed_wall(const std::vector<Triangle>& triangles, int material);
+  WallStore& walls() { return walls_; }
+  const WallStore& walls() const { return walls_; }
+  /// \brief Force, torque, power and work of every wall on the last step (small host copy).
+  std::vector<WallReport> wall_reports() const;
 
   /// \brief Uploads shapes, materials and walls, sets the timestep and builds the lists. Call
   /// after adding particles and walls, and again after adding more.
@@ -88,11 +99,14 @@ class Simulation {
   /// \brief The timestep the Loading N-Steps rule gives for the particles and walls present.
   double rule_timestep() const;
 
- private:
+  // Stages of a step, public because nvcc refuses device lambdas in private members.
   void upload_tables();
   void build_lists();
   void compute_forces();
+  void account_energy();
   void integrate();
+
+ private:
 
   MaterialLibrary library_;
   SimulationSettings settings_;
@@ -102,10 +116,12 @@ class Simulation {
   Kokkos::View<MaterialProperties*, MemorySpace> materials_;
   Kokkos::View<MaterialPairProperties**, MemorySpace> pair_table_;
 
-  std::vector<Triangle> host_triangles_;
-  std::vector<int> host_triangle_wall_, host_wall_material_;
-  Kokkos::View<Triangle*, MemorySpace> triangles_;
-  Kokkos::View<int*, MemorySpace> triangle_wall_, sharp_edges_, wall_material_;
+  WallStore walls_;
+  std::vector<int> host_sharp_edges_;
+  Kokkos::View<int*, MemorySpace> sharp_edges_, wall_material_, wall_triangle_begin_;
+  Kokkos::View<WallReport*, MemorySpace> wall_reports_;
+  Kokkos::View<double*, MemorySpace> spin_torque_;
+  Kokkos::View<Vec3*, MemorySpace> x_prev_, v_prev_, w_prev_;  ///< state at the start of the step
 
   Kokkos::View<double*, MemorySpace> radius_;  ///< bounding radius per slot (-1: dead)
   BroadPhase broad_{0.0};
@@ -116,6 +132,7 @@ class Simulation {
   Kokkos::View<int*, MemorySpace> overflow_;
   Kokkos::View<double*, MemorySpace> absorbed_total_;  ///< one value, accumulated every step
 
+  double absorbed_ = 0;  ///< contact work absorbed since the start, J
   double dt_ = 0, skin_ = 0, time_ = 0;
   std::int64_t steps_ = 0;
   int rebuilds_ = 0;
