@@ -14,6 +14,18 @@
 
 namespace oredem {
 
+namespace detail {
+
+/// \brief Velocity of particle i's material point at c, averaged over the step.
+struct StepAveragedVelocity {
+  Kokkos::View<const Vec3*, MemorySpace> x0, v0, w0, v1, w1;
+  KOKKOS_INLINE_FUNCTION Vec3 operator()(int i, const Vec3& c) const {
+    return 0.5 * (v0(i) + v1(i)) + cross(0.5 * (w0(i) + w1(i)), c - x0(i));
+  }
+};
+
+}  // namespace detail
+
 namespace {
 using Policy = Kokkos::RangePolicy<ExecutionSpace>;
 
@@ -279,12 +291,9 @@ void Simulation::account_energy() {
   // work received by a particle is exactly its kinetic energy change under symplectic Euler) and
   // the walls' velocities at the contact points: absorbed = -f_j . (v_j - v_i) dt.
   const int n = particles_.num_slots();
-  auto x0 = x_prev_, v0 = v_prev_, w0 = w_prev_;
-  auto v1 = particles_.velocity, w1 = particles_.angular_velocity;
+  const detail::StepAveragedVelocity average_velocity_at{x_prev_, v_prev_, w_prev_, particles_.velocity,
+                                                        particles_.angular_velocity};
   const double dt = dt_;
-  auto average_velocity_at = [=] KOKKOS_FUNCTION(int i, const Vec3& c) {
-    return 0.5 * (v0(i) + v1(i)) + cross(0.5 * (w0(i) + w1(i)), c - x0(i));
-  };
   double absorbed_pp = 0, absorbed_pw = 0;
   {
     auto row = pp_row_;
@@ -420,6 +429,99 @@ EnergyReport Simulation::energies() const {
   e.absorbed = absorbed_;
   for (const WallReport& r : wall_reports()) e.wall_work += r.work;
   return e;
+}
+
+namespace detail {
+
+// Host copies of the touching contacts of one list.
+void touching_contacts(const Kokkos::View<ContactKey*, MemorySpace>& keys, const PairArrays& pairs,
+                       std::vector<ContactKey>& out_keys, std::vector<ContactHistory>& out_history) {
+  auto k = Kokkos::create_mirror_view_and_copy(HostSpace(), keys);
+  auto h = Kokkos::create_mirror_view_and_copy(HostSpace(), pairs.history);
+  out_keys.clear();
+  out_history.clear();
+  for (std::size_t p = 0; p < k.extent(0); ++p) {
+    if (!(h(p).overlap > 0)) continue;
+    out_keys.push_back(k(p));
+    out_history.push_back(h(p));
+  }
+}
+
+// History of the pairs of a fresh list from keyed host data (binary search in sorted keys).
+void assign_history(const std::vector<ContactKey>& keys, const std::vector<ContactHistory>& history,
+                    const Kokkos::View<ContactKey*, MemorySpace>& pair_keys, const PairArrays& pairs) {
+  std::vector<int> order(keys.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+  auto less = [](const ContactKey& x, const ContactKey& y) { return x.a < y.a || (x.a == y.a && x.b < y.b); };
+  std::sort(order.begin(), order.end(), [&](int x, int y) { return less(keys[x], keys[y]); });
+  std::vector<ContactKey> sorted_keys(keys.size());
+  std::vector<ContactHistory> sorted_history(keys.size());
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    sorted_keys[i] = keys[order[i]];
+    sorted_history[i] = history[order[i]];
+  }
+  auto d_keys = upload_vector("oredem::restore_keys", sorted_keys);
+  auto d_history = upload_vector("oredem::restore_history", sorted_history);
+  const int n = static_cast<int>(sorted_keys.size());
+  auto out = pairs.history;
+  Kokkos::parallel_for(
+      "oredem::restore_contact_history", Policy(0, static_cast<int>(pair_keys.extent(0))), KOKKOS_LAMBDA(const int p) {
+        const ContactKey k = pair_keys(p);
+        int lo = 0, hi = n;
+        while (lo < hi) {
+          const int mid = (lo + hi) / 2;
+          const ContactKey m = d_keys(mid);
+          if (m.a < k.a || (m.a == k.a && m.b < k.b))
+            lo = mid + 1;
+          else
+            hi = mid;
+        }
+        out(p) = (lo < n && d_keys(lo) == k) ? d_history(lo) : ContactHistory{};
+      });
+}
+
+}  // namespace detail
+
+SimulationSnapshot Simulation::snapshot() const {
+  SimulationSnapshot s;
+  s.time = time_;
+  s.timestep = dt_;
+  s.skin = skin_;
+  s.absorbed = absorbed_;
+  s.steps = steps_;
+  s.rebuilds = rebuilds_;
+  detail::touching_contacts(pp_keys_, pp_, s.pp_keys, s.pp_history);
+  detail::touching_contacts(pw_keys_, pw_, s.pw_keys, s.pw_history);
+  for (int w = 0; w < walls_.num_walls(); ++w) s.wall_spins.push_back(walls_.spin_state(w));
+  s.wall_reports = wall_reports();
+  return s;
+}
+
+void Simulation::restore(const SimulationSnapshot& s) {
+  if (!lists_built_) throw std::logic_error("Simulation::restore: call prepare() first");
+  if (static_cast<int>(s.wall_spins.size()) != walls_.num_walls() ||
+      static_cast<int>(s.wall_reports.size()) != walls_.num_walls())
+    throw std::invalid_argument("restore: the checkpoint has " + std::to_string(s.wall_spins.size()) +
+                                " walls, the case " + std::to_string(walls_.num_walls()));
+  time_ = s.time;
+  dt_ = s.timestep;
+  skin_ = s.skin;
+  absorbed_ = s.absorbed;
+  steps_ = s.steps;
+  for (int w = 0; w < walls_.num_walls(); ++w)
+    if (walls_.wall(w).motion.has_free_spin()) walls_.set_spin_state(w, s.wall_spins[w]);
+  if (walls_.num_walls() > 0) {
+    auto h = Kokkos::create_mirror_view(wall_reports_);
+    for (int w = 0; w < walls_.num_walls(); ++w) h(w) = s.wall_reports[w];
+    Kokkos::deep_copy(wall_reports_, h);
+  }
+  walls_.update(time_);
+  broad_ = BroadPhase(skin_, broad_.capacity());
+  lists_built_ = false;
+  build_lists();
+  rebuilds_ = s.rebuilds;
+  detail::assign_history(s.pp_keys, s.pp_history, pp_keys_, pp_);
+  detail::assign_history(s.pw_keys, s.pw_history, pw_keys_, pw_);
 }
 
 std::vector<int> sharp_edge_flags(const std::vector<Triangle>& triangles, double cos_flat) {

@@ -47,6 +47,18 @@ struct WallReport {
   double work = 0;           ///< that power integrated since the start, J
 };
 
+/// \brief The simulation's own state beyond particles, shapes and wall geometry, as host data
+/// for a checkpoint: with it, a restarted run continues bit-identically.
+struct SimulationSnapshot {
+  double time = 0, timestep = 0, skin = 0, absorbed = 0;
+  std::int64_t steps = 0;
+  int rebuilds = 0;
+  std::vector<ContactKey> pp_keys, pw_keys;  ///< the touching contacts, keyed by identity
+  std::vector<ContactHistory> pp_history, pw_history;
+  std::vector<FreeSpin> wall_spins;      ///< per wall (the initial state for walls without free spin)
+  std::vector<WallReport> wall_reports;  ///< per wall, with the work done so far
+};
+
 /// \brief A particle to add, placed by the centroid and body orientation of a stored shape;
 /// mass, inertia and size follow from the shape and the material's density.
 struct ParticleSpec {
@@ -96,6 +108,12 @@ class Simulation {
 
   /// \brief Energies, summed on the device.
   EnergyReport energies() const;
+
+  /// \brief The state a checkpoint needs besides particles, shapes and walls (host copies).
+  SimulationSnapshot snapshot() const;
+  /// \brief Continues from a snapshot: call after the particles, shapes and walls of the
+  /// checkpoint are in place and after prepare(); keeps the snapshot's timestep and skin.
+  void restore(const SimulationSnapshot& snapshot);
   /// \brief The timestep the Loading N-Steps rule gives for the particles and walls present.
   double rule_timestep() const;
 
