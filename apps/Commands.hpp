@@ -8,4 +8,9 @@ namespace oredem::cli {
 /// \brief `oredem model`: the analytical Tavares model of one material and size.
 int model_command(int argc, char** argv);
 
+/// \brief `oredem run`: a DEM run of a case file (frames, series.csv, checkpoints, restart).
+/// Initialises Kokkos itself (the other commands do not need it). Returns 0, or 130 when a
+/// signal stopped the run (a checkpoint is written first).
+int run_command(int argc, char** argv);
+
 }  // namespace oredem::cli

@@ -14,6 +14,7 @@ constexpr const char* kUsage =
     "usage: oredem <command> [options]\n"
     "commands:\n"
     "  model   the analytical breakage model of one material and size (CSV + PNG)\n"
+    "  run     a DEM run of a case file (frames for ParaView, series.csv, checkpoints)\n"
     "run `oredem <command> --help` for its options\n";
 
 }  // namespace
@@ -26,7 +27,8 @@ int main(int argc, char* argv[]) {
   const std::string command = argv[1];
   try {
     if (command == "model") return oredem::cli::model_command(argc, argv);
-    std::fprintf(stderr, "oredem: unknown command '%s' (commands: model)\n", command.c_str());
+    if (command == "run") return oredem::cli::run_command(argc, argv);
+    std::fprintf(stderr, "oredem: unknown command '%s' (commands: model, run)\n", command.c_str());
     return 2;
   } catch (const std::exception& e) {
     // Every bad input ends here as one line: CliError, case-file errors (file:line: key ...),

@@ -44,9 +44,7 @@ void ShapeStore::push_shape_scalars(ShapeKind kind, double bounding_radius, doub
   edge_begin_.push_back(static_cast<int>(edges_.size() / 2));
 }
 
-int ShapeStore::add(const ConvexPolyhedron& shape, PrincipalFrameChange* frame) {
-  ConvexPolyhedron body = shape;
-  const PrincipalFrameChange change = to_principal_frame(body);
+void ShapeStore::push_polyhedron_arrays(const ConvexPolyhedron& body) {
   for (const Vec3& v : body.vertices) vertices_.push_back(v);
   int local = 0;
   for (int f = 0; f < body.num_faces(); ++f) {
@@ -61,10 +59,27 @@ int ShapeStore::add(const ConvexPolyhedron& shape, PrincipalFrameChange* frame) 
     edges_.push_back(e[0]);
     edges_.push_back(e[1]);
   }
+}
+
+int ShapeStore::add(const ConvexPolyhedron& shape, PrincipalFrameChange* frame) {
+  ConvexPolyhedron body = shape;
+  const PrincipalFrameChange change = to_principal_frame(body);
+  push_polyhedron_arrays(body);
   push_shape_scalars(ShapeKind::polyhedron, body.bounding_radius(), 0.0, change.volume, change.principal_moments,
                      sieve_size(body));
   frames_.push_back(change);
   if (frame) *frame = change;
+  return num_shapes_++;
+}
+
+int ShapeStore::add_in_body_frame(const ConvexPolyhedron& body, double volume, const Vec3& principal_inertia,
+                                  double sieve, const PrincipalFrameChange& frame) {
+  if (body.num_vertices() < 4 || body.num_faces() < 4)
+    throw std::invalid_argument("ShapeStore::add_in_body_frame: not a polyhedron (fewer than 4 vertices or faces)");
+  if (!(volume > 0)) throw std::invalid_argument("ShapeStore::add_in_body_frame: volume must be positive");
+  push_polyhedron_arrays(body);
+  push_shape_scalars(ShapeKind::polyhedron, body.bounding_radius(), 0.0, volume, principal_inertia, sieve);
+  frames_.push_back(frame);
   return num_shapes_++;
 }
 

@@ -130,6 +130,12 @@ class ShapeStore {
   /// \brief Appends a polyhedron (moved into its principal frame) and returns its shape id.
   /// If \p frame is given, it receives how the input was moved (see PrincipalFrameChange).
   int add(const ConvexPolyhedron& shape, PrincipalFrameChange* frame = nullptr);
+  /// \brief Appends a polyhedron exactly as given, already in its body (principal) frame, with its
+  /// stored mass properties (a shape read back from a checkpoint: nothing is recomputed, so a
+  /// restart is bit-exact). \p frame is recorded as the shape's frame_change. Returns its id.
+  /// Throws std::invalid_argument for an empty polyhedron or a non-positive volume.
+  int add_in_body_frame(const ConvexPolyhedron& body, double volume, const Vec3& principal_inertia, double sieve_size,
+                        const PrincipalFrameChange& frame);
   /// \brief Appends a sphere of radius r and returns its shape id.
   int add_sphere(double radius);
   /// \brief Reserves host room for \p shapes more shapes of about \p vertices_per_shape vertices.
@@ -150,6 +156,7 @@ class ShapeStore {
   const PrincipalFrameChange& frame_change(int s) const { return frames_.at(s); }
 
  private:
+  void push_polyhedron_arrays(const ConvexPolyhedron& body);
   void push_shape_scalars(ShapeKind kind, double bounding_radius, double radius, double volume, const Vec3& inertia,
                           double sieve);
 

@@ -163,6 +163,21 @@ FreeSpin WallStore::spin_state(int w) const {
   return m.spin;
 }
 
+void WallStore::set_spin_state(int w, const FreeSpin& spin) {
+  if (w < 0 || w >= num_walls()) throw std::out_of_range("WallStore::set_spin_state: no wall " + std::to_string(w));
+  if (!walls_[w].motion.has_free_spin())
+    throw std::invalid_argument("WallStore::set_spin_state: wall '" + walls_[w].name + "' has no free spin");
+  if (!uploaded_) {
+    walls_[w].motion.spin = spin;
+    return;
+  }
+  WallMotion m;
+  const Kokkos::View<WallMotion, Kokkos::HostSpace, Kokkos::MemoryTraits<Kokkos::Unmanaged>> host(&m);
+  Kokkos::deep_copy(host, Kokkos::subview(motions_, w));
+  m.spin = spin;
+  Kokkos::deep_copy(Kokkos::subview(motions_, w), host);
+}
+
 void WallStore::mark_displacement_reference() {
   if (!uploaded_) return;
   const auto state = state_;

@@ -111,6 +111,11 @@ class WallStore {
   void advance_free_spin(Kokkos::View<const double*, MemorySpace> torque_per_wall, double dt);
   /// \brief Wall \p w's current free-spin state (explicit device-to-host copy).
   FreeSpin spin_state(int w) const;
+  /// \brief Replaces wall \p w's free-spin state (angle, speed, axis, inertia) with \p spin, e.g.
+  /// from a checkpoint (explicit host-to-device copy of that wall's motion; before the first
+  /// upload the host copy is changed). Throws std::out_of_range for a bad index and
+  /// std::invalid_argument for a wall without free spin. Takes effect at the next update.
+  void set_spin_state(int w, const FreeSpin& spin);
 
   /// \brief Records every wall's current pose as the displacement reference.
   void mark_displacement_reference();

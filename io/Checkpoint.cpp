@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "core/SieveSize.hpp"
+
 namespace oredem {
 
 namespace {
@@ -218,6 +220,11 @@ std::vector<CheckpointShape> read_shapes(const Place& at, hid_t file) {
   const auto rotation = read_quats(at, g.get(), "frame_rotation", s);
   const auto moments = read_vec3s(at, g.get(), "frame_moments", s);
   const auto volume = read_array<double>(at, g.get(), "frame_volume", s);
+  // Stored mass properties (files written before they were added fall back to the frame's).
+  const bool has_mass = exists(g.get(), "volume") && exists(g.get(), "principal_inertia") && exists(g.get(), "sieve_size");
+  const auto stored_volume = has_mass ? read_array<double>(at, g.get(), "volume", s) : volume;
+  const auto stored_inertia = has_mass ? read_vec3s(at, g.get(), "principal_inertia", s) : moments;
+  const auto stored_sieve = has_mass ? read_array<double>(at, g.get(), "sieve_size", s) : std::vector<double>(s, -1.0);
 
   std::vector<CheckpointShape> shapes(s);
   for (int k = 0; k < s; ++k) {
@@ -227,6 +234,9 @@ std::vector<CheckpointShape> read_shapes(const Place& at, hid_t file) {
     c.kind = static_cast<ShapeKind>(kind[k]);
     c.radius = radius[k];
     c.frame = {centroid[k], rotation[k], moments[k], volume[k]};
+    c.volume = stored_volume[k];
+    c.principal_inertia = stored_inertia[k];
+    c.sieve_size = stored_sieve[k];
     const bool ordered = vertex_begin[k] <= vertex_begin[k + 1] && face_begin[k] <= face_begin[k + 1] &&
                          face_vertex_begin[k] <= face_vertex_begin[k + 1] && edge_begin[k] <= edge_begin[k + 1] &&
                          vertex_begin[0] == 0 && face_begin[0] == 0 && face_vertex_begin[0] == 0 && edge_begin[0] == 0;
@@ -248,6 +258,7 @@ std::vector<CheckpointShape> read_shapes(const Place& at, hid_t file) {
       p.face_offsets.push_back(face_offsets[face_begin[k] + f]);
     }
     for (int e = edge_begin[k]; e < edge_begin[k + 1]; ++e) p.edges.push_back({edges[2 * e], edges[2 * e + 1]});
+    if (c.sieve_size < 0) c.sieve_size = oredem::sieve_size(p);
   }
   return shapes;
 }
@@ -378,6 +389,16 @@ void write_checkpoint(const std::string& path, const ParticleStore& particles, c
       write_quats(at, g.get(), "frame_rotation", rotation.data(), s);
       write_vec3s(at, g.get(), "frame_moments", moments.data(), s);
       write_array(at, g.get(), "frame_volume", volume.data(), s);
+      std::vector<double> stored_volume(s), stored_sieve(s);
+      std::vector<Vec3> stored_inertia(s);
+      for (int k = 0; k < s; ++k) {
+        stored_volume[k] = h.volume(k);
+        stored_inertia[k] = h.principal_inertia(k);
+        stored_sieve[k] = h.sieve_size(k);
+      }
+      write_array(at, g.get(), "volume", stored_volume.data(), s);
+      write_vec3s(at, g.get(), "principal_inertia", stored_inertia.data(), s);
+      write_array(at, g.get(), "sieve_size", stored_sieve.data(), s);
     }
     {
       Handle g = create_group(at, file.get(), "extra");
@@ -428,12 +449,6 @@ void upload(const V& field, const std::vector<T>& host) {
   Kokkos::deep_copy(Kokkos::subview(field, Kokkos::pair<std::size_t, std::size_t>(0, host.size())), h);
 }
 
-/// True when the frame change of a re-added body-frame shape is the identity up to rounding.
-bool is_rounding(const PrincipalFrameChange& c, double bounding_radius) {
-  const double angle = 2.0 * std::atan2(norm(c.rotation.vec()), std::fabs(c.rotation.w));
-  return angle < 1e-9 && norm(c.centroid) <= 1e-9 * bounding_radius;
-}
-
 }  // namespace
 
 CheckpointInfo read_checkpoint(const std::string& path, ParticleStore& particles, ShapeStore& shapes,
@@ -449,13 +464,13 @@ CheckpointInfo read_checkpoint(const std::string& path, ParticleStore& particles
   Handle g = open_group(at, file.get(), "particles");
   const int n = info.num_slots;
   if (n < 0) at.fail("negative num_slots");
-  auto position = read_vec3s(at, g.get(), "position", n);
+  const auto position = read_vec3s(at, g.get(), "position", n);
   const auto velocity = read_vec3s(at, g.get(), "velocity", n);
   const auto angular_velocity = read_vec3s(at, g.get(), "angular_velocity", n);
   const auto force = read_vec3s(at, g.get(), "force", n);
   const auto torque = read_vec3s(at, g.get(), "torque", n);
   const auto inertia = read_vec3s(at, g.get(), "inertia", n);
-  auto orientation = read_quats(at, g.get(), "orientation", n);
+  const auto orientation = read_quats(at, g.get(), "orientation", n);
   const auto mass = read_array<double>(at, g.get(), "mass", n);
   const auto size = read_array<double>(at, g.get(), "size", n);
   const auto shape = read_array<int>(at, g.get(), "shape", n);
@@ -469,28 +484,15 @@ CheckpointInfo read_checkpoint(const std::string& path, ParticleStore& particles
       at.fail("particle slot " + std::to_string(s) + " refers to shape " + std::to_string(shape[s]) + " of " +
               std::to_string(num_shapes));
 
-  // Rebuild the shape store. add() moves its input into the principal frame again; for a shape
-  // already there that is the identity up to rounding, unless the eigen solver flips axes.
-  std::vector<PrincipalFrameChange> readded(num_shapes);
+  // Rebuild the shape store exactly as stored: nothing is recomputed, so a restart is bit-exact.
   for (int k = 0; k < num_shapes; ++k) {
     const CheckpointShape& c = info.shapes[k];
-    if (c.kind == ShapeKind::sphere) {
+    if (c.kind == ShapeKind::sphere)
       shapes.add_sphere(c.radius);
-    } else {
-      shapes.add(c.body, &readded[k]);
-      if (!is_rounding(readded[k], c.body.bounding_radius())) info.realigned_shapes.push_back(k);
-    }
+    else
+      shapes.add_in_body_frame(c.body, c.volume, c.principal_inertia, c.sieve_size, c.frame);
   }
   shapes.upload();
-  for (int k : info.realigned_shapes) {
-    // Old body point x_o = c + R x_n: world = p + q x_o = (p + q c) + (q R) x_n.
-    const PrincipalFrameChange& c = readded[k];
-    for (int s = 0; s < n; ++s) {
-      if (shape[s] != k) continue;
-      position[s] = position[s] + rotate(orientation[s], c.centroid);
-      orientation[s] = normalized(orientation[s] * c.rotation);
-    }
-  }
 
   particles.reserve(n);
   upload(particles.position, position);

@@ -12,7 +12,9 @@
 ///               edge_begin [S+1]; vertices [V][3]; face_vertex_offsets (per shape, local, as in
 ///               ShapeAccessor); face_vertices; face_normals [F][3]; face_offsets [F]; edges [E][2];
 ///               frame_centroid [S][3], frame_rotation [S][4], frame_moments [S][3], frame_volume [S]
-///               (each shape's PrincipalFrameChange when it was first added)
+///               (each shape's PrincipalFrameChange when it was first added); volume [S],
+///               principal_inertia [S][3], sieve_size [S] (the stored mass properties; files
+///               without them fall back to frame_volume, frame_moments and the body's sieve size)
 ///   /extra/doubles/NAME, /extra/ints/NAME, /extra/int64s/NAME, /extra/bytes/NAME  1-D arrays
 /// The file is written to PATH.tmp and renamed, so a crash leaves the previous checkpoint intact.
 
@@ -99,6 +101,9 @@ struct CheckpointShape {
   double radius = 0;        ///< sphere radius (0 for a polyhedron), m
   ConvexPolyhedron body;    ///< the polyhedron in its body frame (empty for a sphere)
   PrincipalFrameChange frame;  ///< how it was moved into the body frame when first added
+  double volume = 0;           ///< m3, as stored
+  Vec3 principal_inertia;      ///< per unit density, m5, as stored
+  double sieve_size = 0;       ///< m, as stored
 };
 
 /// \brief What read_checkpoint found besides the arrays it restored.
@@ -106,9 +111,8 @@ struct CheckpointInfo {
   int num_slots = 0;
   std::int64_t next_id = 0;
   std::vector<CheckpointShape> shapes;
-  /// \brief Shapes whose re-added body frame differed from the stored one by more than rounding
-  /// (an axis flip of the principal-frame solver): their particles' positions and orientations
-  /// were adjusted so that the world geometry is unchanged (not bit-exact for those particles).
+  /// \brief Always empty now: shapes are re-added exactly as stored (ShapeStore::add_in_body_frame),
+  /// so no particle needs realigning. Kept for callers that check it.
   std::vector<int> realigned_shapes;
 };
 
@@ -120,8 +124,8 @@ void write_checkpoint(const std::string& path, const ParticleStore& particles, c
 
 /// \brief Reads a checkpoint into an empty shape store and a particle store (whose contents are
 /// replaced: fields of slots [0, num_slots) uploaded, bookkeeping restored) and the extras.
-/// Shapes are re-added through ShapeStore::add / add_sphere and uploaded (see
-/// CheckpointInfo::realigned_shapes). Throws std::runtime_error with the path and the reason for a
+/// Shapes are re-added exactly as stored (ShapeStore::add_in_body_frame / add_sphere: bit-exact,
+/// nothing recomputed) and uploaded. Throws std::runtime_error with the path and the reason for a
 /// missing file, a file that is not HDF5 or not an oredem checkpoint, a version mismatch, or a
 /// missing or mis-sized dataset; std::invalid_argument if \p shapes is not empty.
 CheckpointInfo read_checkpoint(const std::string& path, ParticleStore& particles, ShapeStore& shapes,

@@ -98,6 +98,47 @@ class FrameFile {
   hid_t file_ = -1;
 };
 
+/// Reads an existing frame file's time_s attribute and the first extent of some of its datasets.
+class FrameReader {
+ public:
+  explicit FrameReader(const std::string& path) : path_(path) {
+    H5E_auto2_t func = nullptr;
+    void* data = nullptr;
+    H5Eget_auto2(H5E_DEFAULT, &func, &data);
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+    std::error_code ec;
+    file_ = std::filesystem::is_regular_file(path, ec) ? H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT) : -1;
+    H5Eset_auto2(H5E_DEFAULT, func, data);
+    if (file_ < 0) throw std::runtime_error("ParticleOutput: cannot resume: cannot open " + path);
+  }
+  ~FrameReader() { H5Fclose(file_); }
+  FrameReader(const FrameReader&) = delete;
+  FrameReader& operator=(const FrameReader&) = delete;
+  double time() const {
+    double t = 0;
+    const hid_t attr = H5Aopen(file_, "time_s", H5P_DEFAULT);
+    const herr_t status = attr >= 0 ? H5Aread(attr, H5T_NATIVE_DOUBLE, &t) : -1;
+    if (attr >= 0) H5Aclose(attr);
+    if (status < 0) throw std::runtime_error("ParticleOutput: cannot resume: no time_s in " + path_);
+    return t;
+  }
+  long long rows(const char* name) const {
+    const hid_t set = H5Dopen2(file_, name, H5P_DEFAULT);
+    if (set < 0) throw std::runtime_error(std::string("ParticleOutput: cannot resume: no dataset ") + name + " in " + path_);
+    const hid_t space = H5Dget_space(set);
+    hsize_t dims[2] = {0, 0};
+    const int rank = H5Sget_simple_extent_dims(space, dims, nullptr);
+    H5Sclose(space);
+    H5Dclose(set);
+    if (rank < 1) throw std::runtime_error(std::string("ParticleOutput: cannot resume: bad dataset ") + name + " in " + path_);
+    return static_cast<long long>(dims[0]);
+  }
+
+ private:
+  std::string path_;
+  hid_t file_ = -1;
+};
+
 /// "particles_000012.h5"
 std::string frame_file(const char* stem, int frame) {
   char buf[64];
@@ -355,6 +396,24 @@ void ParticleOutput::write_particles(double time_s, const ParticleStore& particl
   write_particle_xdmf();
   write_centre_xdmf();
   Kokkos::Profiling::popRegion();
+}
+
+void ParticleOutput::resume(int particle_frames, int wall_frames) {
+  if (!particle_frames_.empty() || !wall_frames_.empty())
+    throw std::logic_error("ParticleOutput::resume: frames were already written");
+  std::vector<ParticleFrame> particles;
+  std::vector<WallFrame> walls;
+  for (int i = 0; i < particle_frames; ++i) {
+    const FrameReader f(dir_ + "/" + frame_file("particles", i));
+    particles.push_back({f.time(), f.rows("points_m"), f.rows("face_particle_id"), f.rows("topology"),
+                         f.rows("particle_position_m")});
+  }
+  for (int i = 0; i < wall_frames; ++i) {
+    const FrameReader f(dir_ + "/" + frame_file("walls", i));
+    walls.push_back({f.time(), f.rows("topology")});
+  }
+  particle_frames_ = particles;
+  wall_frames_ = walls;
 }
 
 void ParticleOutput::write_walls(double time_s, const std::vector<Triangle>& triangles, const std::vector<int>& wall_ids) {

@@ -61,6 +61,13 @@ class ParticleOutput {
   /// \brief As above, from a std::vector.
   void write_walls(double time_s, const std::vector<Triangle>& triangles, const std::vector<int>& wall_ids);
 
+  /// \brief Continues a run in the same folder (a restart): takes frames [0, \p particle_frames)
+  /// and [0, \p wall_frames) of the files already there as this writer's own (their time and
+  /// sizes read back from each file), so that the next frames are numbered after them and the
+  /// sidecars list them all; later frames of the earlier run are overwritten as the run goes on.
+  /// Call before writing any frame. Throws std::runtime_error naming a missing or unreadable file.
+  void resume(int particle_frames, int wall_frames);
+
   /// \brief Frames written so far.
   int num_particle_frames() const { return static_cast<int>(particle_frames_.size()); }
   int num_wall_frames() const { return static_cast<int>(wall_frames_.size()); }

@@ -1,0 +1,345 @@
+// `oredem run`: a DEM run of a case file, with frames for ParaView, a CSV series, checkpoints
+// and restarts.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include <Kokkos_Core.hpp>
+
+#include "apps/Cli.hpp"
+#include "apps/Commands.hpp"
+#include "apps/Scene.hpp"
+#include "core/Units.hpp"
+#include "io/CaseFile.hpp"
+#include "io/Checkpoint.hpp"
+#include "io/ParticleOutput.hpp"
+#include "kernels/Simulation.hpp"
+
+// Last: <signal.h> defines si_value, a parameter name in core/Units.hpp.
+#include <csignal>
+
+namespace oredem::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr const char* kRunUsage =
+    "usage: oredem run CASE.yaml [--out DIR] [--restart CHECKPOINT] [--checkpoint-every T] [--quiet]\n"
+    "  CASE.yaml             the case file (schema: io/CaseFile.hpp; examples: cases/examples/)\n"
+    "  --out DIR             output folder (default out/<case name>): particles_*.h5 + particles.xmf,\n"
+    "                        walls_*.h5 + walls.xmf, centres.xmf, series.csv, checkpoint.h5\n"
+    "  --restart CHECKPOINT  continue from a checkpoint.h5 of this case to its duration, appending\n"
+    "                        to the frames and series.csv in DIR\n"
+    "  --checkpoint-every T  also write DIR/checkpoint.h5 every T of simulated time, e.g. 0.1s\n"
+    "                        (it is always written at the end and on SIGINT/SIGTERM)\n"
+    "  --quiet               no progress lines on stderr\n"
+    "Threads: OMP_NUM_THREADS.\n";
+
+volatile std::sig_atomic_t g_stop_signal = 0;
+extern "C" void on_stop_signal(int sig) { g_stop_signal = sig; }
+
+/// CSV series of a run, opened for appending after the rows it keeps (17 significant digits).
+class SeriesFile {
+ public:
+  /// Fresh: truncates and writes the header. Resumed: keeps the header and the first \p keep_rows
+  /// rows of the existing file (which must have the same header) and appends after them.
+  SeriesFile(const std::string& path, const std::vector<std::string>& columns, long long keep_rows) : path_(path) {
+    std::string header = "time_s";
+    for (const auto& c : columns) header += "," + c;
+    std::vector<std::string> kept;
+    if (keep_rows >= 0) {
+      std::ifstream in(path);
+      std::string line;
+      if (!in || !std::getline(in, line)) throw CliError("run: cannot resume " + path + ": missing or empty");
+      if (line != header) throw CliError("run: cannot resume " + path + ": its columns differ from this case's");
+      while (static_cast<long long>(kept.size()) < keep_rows && std::getline(in, line)) kept.push_back(line);
+      if (static_cast<long long>(kept.size()) < keep_rows)
+        throw CliError("run: cannot resume " + path + ": it has fewer rows than the checkpoint recorded");
+    }
+    out_.open(path, std::ios::trunc);
+    if (!out_) throw CliError("run: cannot write " + path);
+    out_ << header << '\n';
+    for (const auto& l : kept) out_ << l << '\n';
+    out_.flush();
+    rows_ = static_cast<long long>(kept.size());
+  }
+  void write(const std::vector<double>& values) {
+    char buf[32];
+    for (std::size_t i = 0; i < values.size(); ++i) {
+      std::snprintf(buf, sizeof buf, "%.17g", values[i]);
+      out_ << (i ? "," : "") << buf;
+    }
+    out_ << '\n';
+    out_.flush();
+    if (!out_) throw CliError("run: error writing " + path_);
+    ++rows_;
+  }
+  long long rows() const { return rows_; }
+
+ private:
+  std::string path_;
+  std::ofstream out_;
+  long long rows_ = 0;
+};
+
+std::vector<std::string> series_columns(const WallStore& walls) {
+  std::vector<std::string> c{"translational_kinetic_energy_J", "rotational_kinetic_energy_J", "kinetic_energy_J",
+                             "potential_energy_J", "absorbed_energy_J", "wall_work_J"};
+  for (int w = 0; w < walls.num_walls(); ++w) {
+    const std::string n = "wall_" + walls.wall(w).name + "_";
+    for (const char* k : {"force_x_N", "force_y_N", "force_z_N", "torque_x_N_m", "torque_y_N_m", "torque_z_N_m",
+                          "spin_torque_N_m", "power_W", "work_J"})
+      c.push_back(n + k);
+  }
+  return c;
+}
+
+std::vector<double> series_row(const Simulation& sim) {
+  const EnergyReport e = sim.energies();
+  std::vector<double> r{sim.time(), e.translational, e.rotational, e.translational + e.rotational, e.potential,
+                        e.absorbed, e.wall_work};
+  for (const WallReport& w : sim.wall_reports()) {
+    for (int d = 0; d < 3; ++d) r.push_back(w.force[d]);
+    for (int d = 0; d < 3; ++d) r.push_back(w.torque[d]);
+    r.insert(r.end(), {w.spin_torque, w.power, w.work});
+  }
+  return r;
+}
+
+// ---- the simulation's state in a checkpoint ----
+
+template <class T>
+void add_records(CheckpointExtras& x, const std::string& name, const std::vector<T>& v) {
+  static_assert(std::is_trivially_copyable<T>::value, "checkpoint records must be trivially copyable");
+  x.add_bytes(name, v.data(), v.size() * sizeof(T));
+}
+
+template <class T>
+std::vector<T> records(const CheckpointExtras& x, const std::string& name) {
+  const std::vector<std::uint8_t>& b = x.bytes(name);
+  if (b.size() % sizeof(T) != 0) throw CliError("run: checkpoint array " + name + " has a size that is not a whole record");
+  std::vector<T> v(b.size() / sizeof(T));
+  if (!v.empty()) std::memcpy(static_cast<void*>(v.data()), b.data(), b.size());
+  return v;
+}
+
+/// What the run loop needs to continue besides the simulation: frames and series rows written.
+struct RunProgress {
+  long long particle_frames = 0, wall_frames = 0, series_rows = 0;
+};
+
+CheckpointExtras snapshot_extras(const Simulation& sim, const RunProgress& run, const std::string& case_name) {
+  const SimulationSnapshot s = sim.snapshot();
+  CheckpointExtras x;
+  x.add_doubles("simulation_time_timestep_skin_absorbed", std::vector<double>{s.time, s.timestep, s.skin, s.absorbed});
+  x.add_int64s("simulation_steps_rebuilds", std::vector<std::int64_t>{s.steps, s.rebuilds});
+  add_records(x, "contact_pp_keys", s.pp_keys);
+  add_records(x, "contact_pp_history", s.pp_history);
+  add_records(x, "contact_pw_keys", s.pw_keys);
+  add_records(x, "contact_pw_history", s.pw_history);
+  add_records(x, "wall_spins", s.wall_spins);
+  add_records(x, "wall_reports", s.wall_reports);
+  x.add_int64s("run_frames_walls_rows", std::vector<std::int64_t>{run.particle_frames, run.wall_frames, run.series_rows});
+  x.add_bytes("run_case_name", case_name.data(), case_name.size());
+  return x;
+}
+
+SimulationSnapshot snapshot_from(const CheckpointExtras& x, RunProgress& run, const std::string& path) {
+  try {
+    SimulationSnapshot s;
+    const auto& d = x.doubles("simulation_time_timestep_skin_absorbed");
+    const auto& i = x.int64s("simulation_steps_rebuilds");
+    const auto& r = x.int64s("run_frames_walls_rows");
+    if (d.size() != 4 || i.size() != 2 || r.size() != 3) throw CliError("run: " + path + ": malformed run state");
+    s.time = d[0];
+    s.timestep = d[1];
+    s.skin = d[2];
+    s.absorbed = d[3];
+    s.steps = i[0];
+    s.rebuilds = static_cast<int>(i[1]);
+    s.pp_keys = records<ContactKey>(x, "contact_pp_keys");
+    s.pp_history = records<ContactHistory>(x, "contact_pp_history");
+    s.pw_keys = records<ContactKey>(x, "contact_pw_keys");
+    s.pw_history = records<ContactHistory>(x, "contact_pw_history");
+    s.wall_spins = records<FreeSpin>(x, "wall_spins");
+    s.wall_reports = records<WallReport>(x, "wall_reports");
+    run = {r[0], r[1], r[2]};
+    return s;
+  } catch (const std::out_of_range& e) {
+    throw CliError("run: " + path + " is not a checkpoint of oredem run (" + e.what() + ")");
+  }
+}
+
+std::string clock(double seconds) {
+  if (!std::isfinite(seconds) || seconds < 0) return "?";
+  const long long s = std::llround(seconds);
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%lld:%02lld:%02lld", s / 3600, (s / 60) % 60, s % 60);
+  return buf;
+}
+
+struct RunOptions {
+  std::string case_file, out_dir, restart;
+  double checkpoint_every = 0;
+  bool quiet = false;
+};
+
+int run_case(const io::CaseDescription& c, const RunOptions& o) {
+  using Clock = std::chrono::steady_clock;
+  const auto wall_start = Clock::now();
+  Simulation sim(c.materials, simulation_settings(c));
+  SceneCounts counts;
+  RunProgress run;
+  SimulationSnapshot snapshot;
+  const bool restart = !o.restart.empty();
+  if (restart) {
+    CheckpointExtras extras;
+    try {
+      read_checkpoint(o.restart, sim.particles(), sim.shapes(), &extras);
+    } catch (const std::runtime_error& e) {
+      throw CliError(std::string("run: --restart: ") + e.what());
+    }
+    snapshot = snapshot_from(extras, run, o.restart);
+    counts.particles = sim.particles().num_alive();
+    counts.shapes = sim.shapes().num_shapes();
+  } else {
+    counts = add_case_particles(c, sim);
+  }
+  add_case_walls(c, sim);
+  sim.prepare();
+  if (restart) {
+    try {
+      sim.restore(snapshot);
+    } catch (const std::invalid_argument& e) {
+      throw CliError("run: --restart " + o.restart + " does not fit " + c.file + ": " + e.what());
+    }
+  } else {
+    check_timestep(c, sim);
+  }
+
+  const double dt = sim.timestep();
+  const long long total_steps = std::max(1LL, static_cast<long long>(std::ceil(c.settings.duration / dt - 1e-9)));
+  const long long output_steps = std::max(1LL, std::llround(c.settings.output_interval / dt));
+  const long long checkpoint_steps = o.checkpoint_every > 0 ? std::max(1LL, std::llround(o.checkpoint_every / dt)) : 0;
+  const fs::path dir(o.out_dir);
+  const std::string checkpoint_path = (dir / "checkpoint.h5").string();
+
+  ParticleOutput out(o.out_dir);
+  std::vector<int> wall_ids;
+  for (int w = 0; w < sim.walls().num_walls(); ++w)
+    for (int t = sim.walls().triangle_begin(w); t < sim.walls().triangle_begin(w + 1); ++t) wall_ids.push_back(w);
+  if (restart) {
+    try {
+      out.resume(static_cast<int>(run.particle_frames), static_cast<int>(run.wall_frames));
+    } catch (const std::runtime_error& e) {
+      throw CliError(std::string("run: --restart: ") + e.what());
+    }
+  }
+  SeriesFile series((dir / "series.csv").string(), series_columns(sim.walls()), restart ? run.series_rows : -1);
+
+  auto write_output = [&] {
+    out.write_particles(sim.time(), sim.particles(), sim.shapes());
+    if (sim.walls().num_walls() > 0) out.write_walls(sim.time(), sim.walls().triangles_to_host(), wall_ids);
+    series.write(series_row(sim));
+  };
+  auto write_state = [&] {
+    const RunProgress p{out.num_particle_frames(), out.num_wall_frames(), series.rows()};
+    write_checkpoint(checkpoint_path, sim.particles(), sim.shapes(), snapshot_extras(sim, p, c.name));
+  };
+
+  const long long start_steps = sim.steps();
+  if (!o.quiet)
+    std::fprintf(stderr, "oredem: run %s: %d particles, %d shapes, %d walls, timestep %.4g s, %lld steps to %.6g s%s\n",
+                 c.file.c_str(), counts.particles, counts.shapes, sim.walls().num_walls(), dt, total_steps,
+                 c.settings.duration, restart ? " (restarted)" : "");
+  if (!restart) write_output();
+
+  g_stop_signal = 0;
+  auto old_int = std::signal(SIGINT, on_stop_signal);
+  auto old_term = std::signal(SIGTERM, on_stop_signal);
+  const auto loop_start = Clock::now();
+  auto last_report = loop_start;
+  constexpr long long chunk = 20;  // steps between looks at the clock and the stop flag
+  bool stopped = false;
+  while (sim.steps() < total_steps) {
+    const long long s = sim.steps();
+    long long next = std::min(total_steps, (s / output_steps + 1) * output_steps);
+    if (checkpoint_steps > 0) next = std::min(next, (s / checkpoint_steps + 1) * checkpoint_steps);
+    next = std::min(next, s + chunk);
+    sim.step(static_cast<int>(next - s));
+    const long long now_steps = sim.steps();
+    if (now_steps % output_steps == 0) write_output();
+    if (checkpoint_steps > 0 && now_steps % checkpoint_steps == 0 && now_steps < total_steps) write_state();
+    if (g_stop_signal) {
+      stopped = true;
+      break;
+    }
+    const auto now = Clock::now();
+    if (!o.quiet && std::chrono::duration<double>(now - last_report).count() >= 2.0) {
+      last_report = now;
+      const double elapsed = std::chrono::duration<double>(now - loop_start).count();
+      const double rate = (now_steps - start_steps) / elapsed;
+      std::fprintf(stderr, "oredem: t = %.6g / %.6g s (%.1f%%), step %lld, %.4g steps/s, %.4g particle-steps/s, ETA %s\n",
+                   sim.time(), c.settings.duration, 100.0 * now_steps / total_steps, now_steps, rate,
+                   rate * sim.particles().num_alive(), clock((total_steps - now_steps) / rate).c_str());
+    }
+  }
+  std::signal(SIGINT, old_int);
+  std::signal(SIGTERM, old_term);
+  // The final state is always in a frame, a series row and the checkpoint.
+  if (!stopped && sim.steps() > start_steps && sim.steps() % output_steps != 0) write_output();
+  write_state();
+
+  const double wall_s = std::chrono::duration<double>(Clock::now() - wall_start).count();
+  std::printf("oredem run %s: %s at t = %.6g s after %lld steps (%lld this run), %d particles, %d neighbour-list "
+              "builds, %.3g s wall time; results in %s\n",
+              c.file.c_str(), stopped ? "stopped by a signal" : "finished", sim.time(), static_cast<long long>(sim.steps()),
+              static_cast<long long>(sim.steps() - start_steps), sim.particles().num_alive(), sim.rebuilds(), wall_s,
+              o.out_dir.c_str());
+  if (stopped) {
+    std::printf("  continue with: oredem run %s --out %s --restart %s\n", c.file.c_str(), o.out_dir.c_str(),
+                checkpoint_path.c_str());
+    return 130;
+  }
+  return 0;
+}
+
+}  // namespace
+
+int run_command(int argc, char** argv) {
+  Options opt("run", argc, argv, 2, {"out", "restart", "checkpoint-every"}, {"quiet", "help"}, 1);
+  if (opt.flag("help")) {
+    std::fputs(kRunUsage, stdout);
+    return 0;
+  }
+  if (opt.positional().empty()) throw CliError("run: missing the case file (usage: oredem run CASE.yaml [options]; see --help)");
+  RunOptions o;
+  o.case_file = opt.positional()[0];
+  o.quiet = opt.flag("quiet");
+  if (opt.has("checkpoint-every")) {
+    o.checkpoint_every = opt.quantity("checkpoint-every", static_cast<int>(Quantity::time));
+    if (!(o.checkpoint_every > 0)) throw CliError("run: option --checkpoint-every: must be positive");
+  }
+  o.restart = opt.get("restart", "");
+  std::error_code ec;
+  if (!o.restart.empty() && !fs::is_regular_file(o.restart, ec))
+    throw CliError("run: option --restart: no such file " + o.restart);
+
+  // The case is read (and every error in it reported) before Kokkos starts.
+  const io::CaseDescription c = io::read_case_file(o.case_file);
+  o.out_dir = opt.get("out", (fs::path("out") / c.name).string());
+
+  int kokkos_argc = 1;
+  char* kokkos_argv[] = {argv[0], nullptr};
+  Kokkos::ScopeGuard kokkos(kokkos_argc, kokkos_argv);
+  return run_case(c, o);
+}
+
+}  // namespace oredem::cli

@@ -1,0 +1,169 @@
+#include "apps/Scene.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <map>
+#include <random>
+#include <utility>
+#include <vector>
+
+#include "core/MassProperties.hpp"
+#include "core/SieveSize.hpp"
+#include "core/ShapeGenerators.hpp"
+#include "core/Units.hpp"
+
+namespace oredem::cli {
+
+namespace {
+
+/// Uniform in [0, 1) from 53 random bits (the same on every standard library, unlike
+/// std::uniform_real_distribution).
+double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
+
+/// A uniformly distributed rotation (Shoemake's method).
+Quat random_rotation(std::mt19937_64& rng) {
+  const double u1 = uniform01(rng), u2 = uniform01(rng), u3 = uniform01(rng);
+  const double a = std::sqrt(1 - u1), b = std::sqrt(u1), t2 = 2 * M_PI * u2, t3 = 2 * M_PI * u3;
+  return normalized(Quat{b * std::cos(t3), a * std::sin(t2), a * std::cos(t2), b * std::sin(t3)});
+}
+
+/// Bounding radius (about the centroid) of a shape per unit sieve size.
+double bounding_radius_per_size(const io::CaseShape& s) {
+  if (s.is_sphere()) return 0.5;
+  ConvexPolyhedron p = s.prototype;
+  to_principal_frame(p);
+  return p.bounding_radius() / sieve_size(p);
+}
+
+std::string length(double m) { return format_quantity(m, Quantity::length, 4); }
+
+}  // namespace
+
+SimulationSettings simulation_settings(const io::CaseDescription& c) {
+  SimulationSettings s;
+  s.gravity = c.settings.gravity;
+  s.timestep = c.settings.timestep;
+  s.loading_steps = c.settings.loading_steps;
+  s.skin = c.settings.skin;
+  return s;
+}
+
+SceneCounts add_case_particles(const io::CaseDescription& c, Simulation& sim) {
+  SceneCounts counts;
+  std::map<std::pair<int, std::uint64_t>, int> stored;  // (case shape, size bits) -> shape store id
+  auto shape_id = [&](int shape, double size) {
+    std::uint64_t bits;
+    std::memcpy(&bits, &size, sizeof bits);
+    auto it = stored.find({shape, bits});
+    if (it != stored.end()) return it->second;
+    const io::CaseShape& s = c.shapes[shape];
+    int id;
+    if (s.is_sphere()) {
+      id = sim.shapes().add_sphere(0.5 * size);
+    } else {
+      ConvexPolyhedron p = s.prototype;
+      scale_to_sieve_size(p, size);
+      id = sim.shapes().add(p);
+    }
+    stored[{shape, bits}] = id;
+    return id;
+  };
+
+  for (std::size_t g = 0; g < c.particles.size(); ++g) {
+    const io::CaseLattice& L = c.particles[g];
+    std::mt19937_64 rng(c.settings.seed + 0x9E3779B97F4A7C15ULL * (g + 1));
+    double r_per_size = 0;
+    for (const auto& f : L.shapes) r_per_size = std::max(r_per_size, bounding_radius_per_size(c.shapes[f.shape]));
+    const double diameter = 2 * r_per_size * L.size_max;
+    if (L.spacing > 0 && L.spacing < diameter)
+      throw L.spacing_at.error("the spacing " + length(L.spacing) + " is smaller than the largest bounding diameter " +
+                               length(diameter) + " of this generator's particles: they would start overlapping");
+    const double pitch = L.spacing > 0 ? L.spacing : 1.05 * diameter;
+
+    // Lattice sites.
+    long long nx, ny, nz, count;
+    Vec3 first;
+    if (L.has_region) {
+      const Vec3 extent = L.region_max - L.region_min;
+      long long n[3];
+      for (int d = 0; d < 3; ++d) {
+        n[d] = extent[d] >= diameter ? static_cast<long long>(std::floor((extent[d] - diameter) / pitch)) + 1 : 0;
+        if (n[d] < 1)
+          throw L.region_at.error("the region is too small for particles of bounding diameter " + length(diameter));
+      }
+      nx = n[0];
+      ny = n[1];
+      nz = n[2];
+      first = L.region_min + 0.5 * diameter * Vec3{1, 1, 1};
+      const long long capacity = nx * ny * nz;
+      count = L.count ? *L.count : capacity;
+      if (count > capacity)
+        throw L.region_at.error("the region holds " + std::to_string(capacity) + " lattice sites at a pitch of " +
+                                length(pitch) + ", fewer than count " + std::to_string(count) +
+                                ": enlarge the region or lower count");
+    } else {
+      count = *L.count;
+      nx = L.columns_x > 0 ? L.columns_x : std::max(1LL, static_cast<long long>(std::ceil(std::cbrt(double(count)) - 1e-9)));
+      ny = L.columns_y > 0 ? L.columns_y : nx;
+      nz = (count + nx * ny - 1) / (nx * ny);
+      first = L.origin;
+    }
+    (void)nz;
+
+    // Size classes of a size_range.
+    const int classes = L.size_max > L.size_min ? static_cast<int>(std::min<long long>(kMaxSizeClasses, count)) : 1;
+    auto class_size = [&](int k) {
+      return classes == 1 && !(L.size_max > L.size_min) ? L.size_min
+                                                         : L.size_min + (k + 0.5) * (L.size_max - L.size_min) / classes;
+    };
+
+    std::vector<ParticleSpec> specs;
+    specs.reserve(static_cast<std::size_t>(count));
+    for (long long k = 0; k < count; ++k) {
+      const long long ix = k % nx, iy = (k / nx) % ny, iz = k / (nx * ny);
+      // Draws in a fixed order: shape, size class, orientation.
+      const double u_shape = uniform01(rng);
+      int shape = L.shapes.back().shape;
+      double cumulative = 0;
+      for (const auto& f : L.shapes) {
+        cumulative += f.fraction;
+        if (u_shape < cumulative) {
+          shape = f.shape;
+          break;
+        }
+      }
+      const int size_class = std::min(classes - 1, static_cast<int>(uniform01(rng) * classes));
+      const Quat random = random_rotation(rng);
+      ParticleSpec s;
+      s.shape = shape_id(shape, class_size(size_class));
+      s.material = L.material;
+      s.position = first + pitch * Vec3{double(ix), double(iy), double(iz)};
+      // Not random: the shape as its prototype was given (body frame back to the input frame).
+      s.orientation = L.random_orientation ? random : sim.shapes().frame_change(s.shape).rotation;
+      s.velocity = L.velocity;
+      s.angular_velocity = L.angular_velocity;
+      specs.push_back(s);
+    }
+    sim.add_particles(specs);
+    counts.particles += static_cast<int>(count);
+  }
+  counts.shapes = sim.shapes().num_shapes();
+  return counts;
+}
+
+void add_case_walls(const io::CaseDescription& c, Simulation& sim) {
+  for (const Wall& w : c.walls) sim.add_wall(w);
+}
+
+void check_timestep(const io::CaseDescription& c, const Simulation& sim) {
+  if (!(c.settings.timestep > 0)) return;
+  const double rule = sim.rule_timestep();
+  if (c.settings.timestep > rule)
+    throw c.settings.timestep_at.error("the timestep " + format_quantity(c.settings.timestep, Quantity::time, 4) +
+                                       " is larger than the Loading N-Steps rule's " +
+                                       format_quantity(rule, Quantity::time, 4) + " for this scene (loading_steps " +
+                                       std::to_string(c.settings.loading_steps) + "): use auto or a smaller value");
+}
+
+}  // namespace oredem::cli

@@ -1,0 +1,455 @@
+#include "io/CaseFile.hpp"
+
+#include <cctype>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <limits>
+#include <stdexcept>
+
+#include "core/ShapeGenerators.hpp"
+#include "core/TriangleMesh.hpp"
+#include "io/MaterialsFile.hpp"
+
+namespace oredem::io {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string join(const std::vector<std::string>& words) {
+  std::string out;
+  for (const auto& w : words) out += (out.empty() ? "" : ", ") + w;
+  return out;
+}
+
+CaseLocation location(const CaseNode& n) { return {n.file(), n.line(), n.key()}; }
+
+/// The unit part of a scalar quantity text ("5.5 mm" -> "mm"; "5.5" -> "").
+std::string unit_part(const std::string& text) {
+  const char* begin = text.c_str();
+  char* end = nullptr;
+  std::strtod(begin, &end);
+  if (end == begin) return {};
+  std::string rest(end);
+  const auto first = rest.find_first_not_of(" \t");
+  return first == std::string::npos ? std::string() : rest.substr(first);
+}
+
+/// \p n quantities of a sequence; bare numbers take the unit written last in the sequence.
+std::vector<double> quantities(const CaseNode& node, Quantity q, std::size_t n, Bound bound = Bound::any) {
+  node.expect_sequence(n);
+  const std::vector<CaseNode> e = node.elements();
+  std::string unit;
+  for (const CaseNode& c : e)
+    if (c.is_scalar())
+      if (std::string u = unit_part(c.as_string()); !u.empty()) unit = u;
+  std::vector<double> out;
+  for (const CaseNode& c : e) {
+    try {
+      out.push_back(c.as_quantity(q, bound, unit));
+    } catch (const CaseError& err) {
+      if (unit.empty() && q != Quantity::dimensionless)
+        c.fail(err.message() + " (write the unit once, e.g. [0, 0, 1 " + si_unit(q) + "])");
+      throw;
+    }
+  }
+  return out;
+}
+
+Vec3 vec3(const std::vector<double>& v) { return {v[0], v[1], v[2]}; }
+
+Vec3 vector_or(const CaseNode& parent, const std::string& key, Quantity q, const Vec3& fallback) {
+  const auto c = parent.optional_child(key);
+  return c ? vector_quantity(*c, q) : fallback;
+}
+
+Vec3 direction_or(const CaseNode& parent, const std::string& key, const Vec3& fallback) {
+  const auto c = parent.optional_child(key);
+  if (!c) return fallback;
+  const Vec3 d = vector_quantity(*c, Quantity::dimensionless);
+  if (!(norm(d) > 0)) c->fail("a direction must not be zero");
+  return normalized(d);
+}
+
+/// A path of the case relative to its folder; fails at \p node when there is no such file.
+std::string existing_file(const CaseNode& node, const std::string& base_dir) {
+  const std::string text = node.as_string();
+  fs::path p(text);
+  if (p.is_relative()) p = fs::path(base_dir) / p;
+  std::error_code ec;
+  if (!fs::is_regular_file(p, ec)) node.fail("file not found: " + p.string());
+  return p.string();
+}
+
+int material_index(const MaterialLibrary& lib, const CaseNode& node) {
+  const std::string name = node.as_string();
+  const int m = lib.find(name);
+  if (m >= 0) return m;
+  std::vector<std::string> known;
+  for (const auto& mat : lib.materials) known.push_back(mat.name);
+  node.fail("unknown material '" + name + "'" + did_you_mean(name, known) + "; materials: " + join(known));
+}
+
+// ---- settings ----
+
+CaseSettings read_settings(const CaseNode& root) {
+  const CaseNode s = root.map("settings");
+  s.check_keys({"duration", "output_interval", "timestep", "loading_steps", "gravity", "seed", "skin"});
+  CaseSettings out;
+  out.duration = s.quantity("duration", Quantity::time, Bound::positive);
+  out.output_interval = s.quantity("output_interval", Quantity::time, Bound::positive);
+  out.timestep_at = location(s);
+  if (const auto t = s.optional_child("timestep")) {
+    out.timestep_at = location(*t);
+    out.timestep = (t->is_scalar() && t->as_string() == "auto") ? 0.0 : t->as_quantity(Quantity::time, Bound::positive);
+  }
+  out.loading_steps = static_cast<int>(s.integer_or("loading_steps", 15, Bound::positive));
+  if (out.loading_steps > 1000000) s.child("loading_steps").fail("must be at most 1000000");
+  out.gravity = vector_or(s, "gravity", Quantity::acceleration, Vec3{0, 0, -9.81});
+  out.seed = static_cast<std::uint64_t>(s.integer_or("seed", 1, Bound::non_negative));
+  if (const auto k = s.optional_child("skin"))
+    out.skin = (k->is_scalar() && k->as_string() == "auto") ? 0.0 : k->as_quantity(Quantity::length, Bound::positive);
+  if (out.output_interval > out.duration) s.child("output_interval").fail("is longer than the duration");
+  return out;
+}
+
+// ---- shapes ----
+
+CaseShape read_shape(const std::string& name, const CaseNode& n, const std::string& base_dir) {
+  n.expect_map();
+  CaseShape out;
+  out.name = name;
+  out.at = location(n);
+  out.type = n.enumeration("type", Choices<CaseShapeType>{{"generated", CaseShapeType::generated},
+                                                          {"box", CaseShapeType::box},
+                                                          {"regular", CaseShapeType::regular},
+                                                          {"sphere", CaseShapeType::sphere},
+                                                          {"mesh", CaseShapeType::mesh}});
+  try {
+    switch (out.type) {
+      case CaseShapeType::generated: {
+        n.check_keys({"type", "preset", "vertical_aspect_ratio", "horizontal_aspect_ratio", "corners",
+                      "superquadric_degree", "seed"});
+        const std::vector<std::string> params{"vertical_aspect_ratio", "horizontal_aspect_ratio", "corners",
+                                              "superquadric_degree"};
+        ParticleShapeParams p;
+        if (const auto preset = n.optional_child("preset")) {
+          for (const auto& k : params)
+            if (n.has(k)) n.child(k).fail("give either preset or the four shape parameters, not both");
+          const long long k = preset->as_integer();
+          if (k < 1 || k > 4) preset->fail("preset must be 1, 2, 3 or 4 (the spec's shapes #1-#4), got " + std::to_string(k));
+          p = spec_particle_shape(static_cast<int>(k));
+        } else {
+          if (!n.has(params[0]))
+            n.child("preset").fail("missing required key (or give vertical_aspect_ratio, horizontal_aspect_ratio, "
+                                   "corners and superquadric_degree)");
+          p.vertical_aspect_ratio = n.number("vertical_aspect_ratio", Bound::positive);
+          p.horizontal_aspect_ratio = n.number("horizontal_aspect_ratio", Bound::positive);
+          const long long corners = n.integer("corners", Bound::positive);
+          if (corners < 6 || corners > 1000) n.child("corners").fail("must be between 6 and 1000");
+          p.corners = static_cast<int>(corners);
+          p.superquadric_degree = n.number("superquadric_degree", Bound::positive);
+          if (!(p.superquadric_degree > 1)) n.child("superquadric_degree").fail("must be above 1 (a convex superquadric)");
+        }
+        const auto seed = static_cast<std::uint64_t>(n.integer_or("seed", 1, Bound::non_negative));
+        out.prototype = generate_particle_shape(p, seed);
+        break;
+      }
+      case CaseShapeType::box: {
+        n.check_keys({"type", "size"});
+        const std::vector<double> s = quantities(n.child("size"), Quantity::length, 3, Bound::positive);
+        out.prototype = make_box(s[0], s[1], s[2]);
+        break;
+      }
+      case CaseShapeType::regular: {
+        n.check_keys({"type", "kind", "edge"});
+        const auto kind = n.enumeration("kind", Choices<RegularPolyhedron>{{"tetrahedron", RegularPolyhedron::tetrahedron},
+                                                                           {"cube", RegularPolyhedron::cube},
+                                                                           {"octahedron", RegularPolyhedron::octahedron},
+                                                                           {"dodecahedron", RegularPolyhedron::dodecahedron},
+                                                                           {"icosahedron", RegularPolyhedron::icosahedron}});
+        const double edge = n.quantity_or("edge", Quantity::length, 1.0, Bound::positive);
+        out.prototype = make_regular_polyhedron(kind, edge);
+        break;
+      }
+      case CaseShapeType::sphere: n.check_keys({"type"}); break;
+      case CaseShapeType::mesh: {
+        n.check_keys({"type", "file", "scale"});
+        const std::string file = existing_file(n.child("file"), base_dir);
+        const double scale = n.number_or("scale", 1.0, Bound::positive);
+        try {
+          out.prototype = shape_from_mesh_file(file, scale);
+        } catch (const CaseError&) {
+          throw;
+        } catch (const std::exception& e) {
+          n.child("file").fail(e.what());
+        }
+        break;
+      }
+    }
+  } catch (const CaseError&) {
+    throw;
+  } catch (const std::exception& e) {
+    n.fail(std::string("cannot build the shape: ") + e.what());
+  }
+  return out;
+}
+
+// ---- walls ----
+
+TriangleMesh read_wall_mesh(const CaseNode& n, const std::string& base_dir) {
+  n.expect_map();
+  const std::string type = n.enumeration("type", {"box", "plane", "cylinder", "frustum", "file"});
+  const Choices<Facing> facings{{"inward", Facing::inward}, {"outward", Facing::outward}};
+  const Choices<Ends> ends{{"open", Ends::open}, {"capped", Ends::capped}};
+  TriangleMesh mesh;
+  try {
+    if (type == "box") {
+      n.check_keys({"type", "centre", "size", "facing"});
+      const Vec3 size = vec3(quantities(n.child("size"), Quantity::length, 3, Bound::positive));
+      mesh = make_box_mesh(vector_or(n, "centre", Quantity::length, Vec3{}), 0.5 * size,
+                           n.enumeration_or("facing", facings, Facing::inward));
+    } else if (type == "plane") {
+      n.check_keys({"type", "centre", "normal", "size", "u_direction"});
+      const std::vector<double> size = quantities(n.child("size"), Quantity::length, 2, Bound::positive);
+      n.child("normal");  // required
+      const Vec3 nd = direction_or(n, "normal", Vec3{0, 0, 1});
+      mesh = make_plane(vector_or(n, "centre", Quantity::length, Vec3{}), nd, 0.5 * size[0], 0.5 * size[1],
+                        vector_or(n, "u_direction", Quantity::dimensionless, Vec3{}));
+    } else if (type == "cylinder" || type == "frustum") {
+      const bool cyl = type == "cylinder";
+      if (cyl)
+        n.check_keys({"type", "radius", "height", "base", "axis", "segments", "facing", "ends"});
+      else
+        n.check_keys({"type", "bottom_radius", "top_radius", "height", "base", "axis", "segments", "facing", "ends"});
+      const double r0 = cyl ? n.quantity("radius", Quantity::length, Bound::positive)
+                            : n.quantity("bottom_radius", Quantity::length, Bound::non_negative);
+      const double r1 = cyl ? r0 : n.quantity("top_radius", Quantity::length, Bound::non_negative);
+      if (!cyl && !(r0 > 0 || r1 > 0)) n.child("top_radius").fail("one of the radii must be positive");
+      const double h = n.quantity("height", Quantity::length, Bound::positive);
+      const long long segments = n.integer_or("segments", 48, Bound::positive);
+      if (segments < 3 || segments > 100000) n.child("segments").fail("must be between 3 and 100000");
+      mesh = make_frustum_mesh(r0, r1, h, static_cast<int>(segments), n.enumeration_or("facing", facings, Facing::inward),
+                               n.enumeration_or("ends", ends, Ends::open));
+      const Vec3 axis = direction_or(n, "axis", Vec3{0, 0, 1});
+      mesh.transform(rotation_between(Vec3{0, 0, 1}, axis), vector_or(n, "base", Quantity::length, Vec3{}));
+    } else {
+      n.check_keys({"type", "file", "scale", "flip"});
+      const std::string file = existing_file(n.child("file"), base_dir);
+      try {
+        mesh = read_triangle_mesh(file, n.number_or("scale", 1.0, Bound::positive));
+      } catch (const CaseError&) {
+        throw;
+      } catch (const std::exception& e) {
+        n.child("file").fail(e.what());
+      }
+      if (n.boolean_or("flip", false)) mesh.flip();
+    }
+  } catch (const CaseError&) {
+    throw;
+  } catch (const std::exception& e) {
+    n.fail(std::string("cannot build the mesh: ") + e.what());
+  }
+  if (mesh.num_triangles() == 0) n.fail("the mesh has no triangles");
+  if (const std::string bad = mesh.check(); !bad.empty()) n.fail("bad mesh: " + bad);
+  return mesh;
+}
+
+WallMotion read_motion(const CaseNode& n) {
+  n.expect_map();
+  const std::string type =
+      n.enumeration("type", {"fixed", "translation", "rotation", "gyration", "free_spin", "gyration_free_spin"});
+  const Vec3 z{0, 0, 1};
+  try {
+    if (type == "fixed") {
+      n.check_keys({"type"});
+      return WallMotion::fixed();
+    }
+    if (type == "free_spin") {
+      n.check_keys({"type", "moment_of_inertia", "axis", "point", "speed"});
+      return WallMotion::free_spinning(FreeSpin::make(
+          vector_or(n, "point", Quantity::length, Vec3{}), direction_or(n, "axis", z),
+          n.quantity("moment_of_inertia", Quantity::moment_of_inertia, Bound::positive), 0.0,
+          n.quantity_or("speed", Quantity::angular_velocity, 0.0)));
+    }
+    const double start = n.quantity_or("start_time", Quantity::time, 0.0, Bound::non_negative);
+    if (type == "translation") {
+      n.check_keys({"type", "velocity", "start_time"});
+      return WallMotion::translation(vector_quantity(n.child("velocity"), Quantity::velocity), start);
+    }
+    if (type == "rotation") {
+      n.check_keys({"type", "speed", "axis", "point", "angle", "start_time"});
+      return WallMotion::axis_rotation(
+          AxisRotation::make(vector_or(n, "point", Quantity::length, Vec3{}), direction_or(n, "axis", z),
+                             n.quantity("speed", Quantity::angular_velocity), n.quantity_or("angle", Quantity::angle, 0.0)),
+          start);
+    }
+    std::vector<std::string> keys{"type", "speed", "inclination", "axis", "pivot", "offset", "phase", "start_time"};
+    if (type == "gyration_free_spin") keys.insert(keys.end(), {"moment_of_inertia", "spin_speed"});
+    n.check_keys(keys);
+    const Gyration g = Gyration::make(vector_or(n, "pivot", Quantity::length, Vec3{}), direction_or(n, "axis", z),
+                                      n.quantity("inclination", Quantity::angle),
+                                      n.quantity("speed", Quantity::angular_velocity),
+                                      n.quantity_or("offset", Quantity::length, 0.0),
+                                      n.quantity_or("phase", Quantity::angle, 0.0));
+    if (type == "gyration") return WallMotion::gyrating(g, start);
+    return WallMotion::gyrating_and_spinning(
+        GyrationWithFreeSpin::make(g, n.quantity("moment_of_inertia", Quantity::moment_of_inertia, Bound::positive), 0.0,
+                                   n.quantity_or("spin_speed", Quantity::angular_velocity, 0.0)),
+        start);
+  } catch (const CaseError&) {
+    throw;
+  } catch (const std::exception& e) {
+    n.fail(std::string("bad motion: ") + e.what());
+  }
+}
+
+Wall read_wall(const std::string& name, const CaseNode& n, const MaterialLibrary& lib, const std::string& base_dir) {
+  n.expect_map();
+  n.check_keys({"material", "mesh", "motion", "on_time", "off_time"});
+  bool plain = !name.empty();
+  for (char c : name) plain = plain && (std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-');
+  if (!plain) n.fail("a wall name may hold letters, digits, '_' and '-' only");
+  Wall w;
+  w.name = name;
+  w.material = material_index(lib, n.child("material"));
+  w.mesh = read_wall_mesh(n.child("mesh"), base_dir);
+  if (const auto m = n.optional_child("motion")) w.motion = read_motion(*m);
+  w.on_time = n.quantity_or("on_time", Quantity::time, -std::numeric_limits<double>::infinity());
+  w.off_time = n.quantity_or("off_time", Quantity::time, std::numeric_limits<double>::infinity());
+  if (!(w.off_time > w.on_time)) n.child("off_time").fail("must be later than on_time");
+  return w;
+}
+
+// ---- particles ----
+
+int shape_index(const std::vector<CaseShape>& shapes, const CaseNode& node) {
+  const std::string name = node.as_string();
+  std::vector<std::string> known;
+  for (std::size_t s = 0; s < shapes.size(); ++s) {
+    if (shapes[s].name == name) return static_cast<int>(s);
+    known.push_back(shapes[s].name);
+  }
+  node.fail("unknown shape '" + name + "'" + did_you_mean(name, known) + "; shapes: " + join(known));
+}
+
+CaseLattice read_lattice(const CaseNode& n, const CaseDescription& c) {
+  n.expect_map();
+  n.enumeration("type", {"lattice"});
+  n.check_keys({"type", "shape", "material", "size", "size_range", "region", "count", "origin", "columns", "spacing",
+                "velocity", "angular_velocity", "random_orientation"});
+  CaseLattice g;
+  g.at = location(n);
+  const CaseNode shape = n.child("shape");
+  if (shape.is_sequence()) {
+    double total = 0;
+    for (const CaseNode& e : shape.elements()) {
+      e.expect_map();
+      e.check_keys({"name", "fraction"});
+      g.shapes.push_back({shape_index(c.shapes, e.child("name")), e.number("fraction", Bound::positive)});
+      total += g.shapes.back().fraction;
+    }
+    if (g.shapes.empty()) shape.fail("needs at least one shape");
+    for (auto& f : g.shapes) f.fraction /= total;
+  } else {
+    g.shapes.push_back({shape_index(c.shapes, shape), 1.0});
+  }
+  g.material = material_index(c.materials, n.child("material"));
+  const auto size = n.optional_child("size");
+  const auto range = n.optional_child("size_range");
+  if (size && range) range->fail("give size or size_range, not both");
+  if (size) {
+    g.size_min = g.size_max = size->as_quantity(Quantity::length, Bound::positive);
+  } else if (range) {
+    const std::vector<double> r = quantities(*range, Quantity::length, 2, Bound::positive);
+    if (!(r[1] >= r[0])) range->fail("the second size must not be smaller than the first");
+    g.size_min = r[0];
+    g.size_max = r[1];
+  } else {
+    n.child("size").fail("missing required key (or size_range)");
+  }
+  if (const auto region = n.optional_child("region")) {
+    region->expect_map();
+    region->check_keys({"box"});
+    const CaseNode box = region->map("box");
+    box.check_keys({"min", "max"});
+    g.region_min = vector_quantity(box.child("min"), Quantity::length);
+    g.region_max = vector_quantity(box.child("max"), Quantity::length);
+    for (int d = 0; d < 3; ++d)
+      if (!(g.region_max[d] > g.region_min[d])) box.child("max").fail("must be above min in every coordinate");
+    g.has_region = true;
+    g.region_at = location(*region);
+    for (const char* k : {"origin", "columns"})
+      if (n.has(k)) n.child(k).fail("is for a lattice without a region");
+  } else {
+    g.origin = vector_quantity(n.child("origin"), Quantity::length);
+    if (const auto cols = n.optional_child("columns")) {
+      cols->expect_sequence(2);
+      const auto e = cols->elements();
+      const long long cx = e[0].as_integer(Bound::positive), cy = e[1].as_integer(Bound::positive);
+      if (cx > 100000 || cy > 100000) cols->fail("too many columns");
+      g.columns_x = static_cast<int>(cx);
+      g.columns_y = static_cast<int>(cy);
+    }
+    n.child("count");  // required without a region
+  }
+  if (const auto count = n.optional_child("count")) {
+    g.count = count->as_integer(Bound::positive);
+    if (*g.count > 100000000LL) count->fail("at most 100000000 particles per generator");
+    if (!g.has_region) g.region_at = location(*count);
+  }
+  g.spacing_at = g.at;
+  if (const auto s = n.optional_child("spacing")) {
+    g.spacing = s->as_quantity(Quantity::length, Bound::positive);
+    g.spacing_at = location(*s);
+  }
+  g.velocity = vector_or(n, "velocity", Quantity::velocity, Vec3{});
+  g.angular_velocity = vector_or(n, "angular_velocity", Quantity::angular_velocity, Vec3{});
+  g.random_orientation = n.boolean_or("random_orientation", true);
+  return g;
+}
+
+CaseDescription read_case(const CaseReader& reader, const std::string& base_dir) {
+  const CaseNode root = reader.root().expect_map();
+  root.check_keys({"materials", "pairs", "materials_file", "settings", "shapes", "walls", "particles"});
+  CaseDescription c;
+  c.file = reader.file();
+  c.name = fs::path(reader.file()).stem().string();
+  if (const auto mf = root.optional_child("materials_file")) {
+    if (root.has("materials")) root.child("materials").fail("give materials or materials_file, not both");
+    if (root.has("pairs")) root.child("pairs").fail("pairs belong in the materials file named by materials_file");
+    c.materials = load_materials_file(existing_file(*mf, base_dir));
+  } else {
+    c.materials = read_material_library(root);
+  }
+  c.settings = read_settings(root);
+  const CaseNode shapes = root.map("shapes");
+  for (const auto& [name, node] : shapes.entries()) c.shapes.push_back(read_shape(name, node, base_dir));
+  if (c.shapes.empty()) shapes.fail("needs at least one shape");
+  if (const auto walls = root.optional_child("walls")) {
+    walls->expect_map();
+    for (const auto& [name, node] : walls->entries()) c.walls.push_back(read_wall(name, node, c.materials, base_dir));
+  }
+  const CaseNode particles = root.child("particles");
+  for (const CaseNode& g : particles.elements()) c.particles.push_back(read_lattice(g, c));
+  if (c.particles.empty()) particles.fail("needs at least one generator");
+  return c;
+}
+
+}  // namespace
+
+Vec3 vector_quantity(const CaseNode& node, Quantity q) { return vec3(quantities(node, q, 3)); }
+
+CaseDescription read_case_file(const std::string& path) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) throw CaseError(path, 0, "", "no such case file");
+  const CaseReader reader = CaseReader::from_file(path);
+  return read_case(reader, fs::path(path).parent_path().string().empty() ? "." : fs::path(path).parent_path().string());
+}
+
+CaseDescription read_case_string(const std::string& text, const std::string& file_name, const std::string& base_dir) {
+  return read_case(CaseReader::from_string(text, file_name), base_dir);
+}
+
+}  // namespace oredem::io

@@ -1,0 +1,163 @@
+#pragma once
+/// \file
+/// \brief Case files of `oredem run`: a YAML file parsed into a plain CaseDescription (materials,
+/// settings, named shapes, named walls, particle generators); apps/ builds the Simulation from it.
+/// Every error is a CaseError `FILE:LINE: key 'a.b': message` (one line). The shipped, commented
+/// examples are cases/examples/settling_bed.yaml and cases/examples/turntable.yaml.
+///
+/// Schema (SI values with units everywhere a dimension applies; unknown keys are errors):
+///
+///     materials: {...}              # embedded, the format of io/MaterialsFile.hpp, or instead
+///     materials_file: materials.yaml  # relative to the case file's folder
+///     settings:
+///       duration: 0.5 s             # required, > 0
+///       output_interval: 0.01 s     # required, > 0: a particle + wall frame and a series row
+///       timestep: auto              # auto (the Loading N-Steps rule) or e.g. 1e-6 s; a value larger
+///                                   # than the rule's is refused once the scene is built
+///       loading_steps: 15           # optional, default 15 (N_load of the rule), integer > 0
+///       gravity: [0, 0, -9.81 m/s2] # optional, default [0, 0, -9.81 m/s2]
+///       seed: 42                    # optional, default 1, integer >= 0: orientations, sizes, shape mix
+///       skin: auto                  # auto (0.2 x the smallest particle size) or e.g. 0.5 mm
+///     shapes:                       # required, named; sizes are set by the particle generators
+///       ore:    { type: generated, preset: 1, seed: 7 }   # spec shapes #1..#4, or instead of preset
+///               # vertical_aspect_ratio, horizontal_aspect_ratio, corners, superquadric_degree
+///       brick:  { type: box, size: [1 mm, 0.8 mm, 0.6 mm] }   # proportions only (rescaled)
+///       die:    { type: regular, kind: cube }   # tetrahedron|cube|octahedron|dodecahedron|icosahedron
+///       ball:   { type: sphere }
+///       rock:   { type: mesh, file: rock.stl, scale: 0.001 }  # convex hull of the file's vertices
+///     walls:                        # optional, named (names: letters, digits, '_', '-')
+///       box:
+///         material: steel           # required
+///         mesh:                     # required; lengths with units
+///           type: box               # box: centre, size [a, b, c], facing inward (default) | outward
+///           # plane:    centre, normal, size [a, b] (side lengths), u_direction (optional)
+///           # cylinder: radius, height, base (centre of the bottom, default origin), axis (default
+///           #           +z), segments (default 48), facing inward|outward (default inward),
+///           #           ends open|capped (default open)
+///           # frustum:  bottom_radius, top_radius, height, base, axis, segments, facing, ends
+///           # file:     file (STL/OBJ, relative to the case file), scale (default 1), flip (false)
+///           centre: [0, 0, 20 mm]
+///           size: [40 mm, 40 mm, 40 mm]
+///         motion:                   # optional, default fixed; every kind takes start_time (0 s)
+///           type: fixed             # fixed
+///           # translation:  velocity [vx, vy, vz m/s]
+///           # rotation:     speed "60 rpm", axis (default +z), point (default origin), angle (0 deg)
+///           # gyration:     speed (precession), inclination "0.5 deg", axis, pivot, offset (0 m),
+///           #               phase (0 deg)
+///           # free_spin:    moment_of_inertia "1.304 kg m2", axis, point, speed (initial, 0 rpm)
+///           # gyration_free_spin: the gyration keys plus moment_of_inertia and spin_speed
+///         on_time: 0 s              # optional: the wall takes part for on_time <= t < off_time
+///         off_time: 0.4 s           # optional
+///     particles:                    # required, a list of generators
+///       - type: lattice
+///         shape: ore                # a shape name, or a mix: [{name: ore, fraction: 0.7}, ...]
+///         material: copper_ore
+///         size: 5.5 mm              # sieve size, or size_range: [4.75 mm, 6.3 mm] (uniform,
+///                                   # binned into at most 64 size classes)
+///         region: { box: { min: [-20 mm, -20 mm, 5 mm], max: [20 mm, 20 mm, 60 mm] } }
+///         count: 200                # optional with a region (default: fill it), required without:
+///         # origin: [x, y, z mm]    #   first site, then columns [nx, ny] sites per layer
+///         # columns: [10, 10]       #   (default: a square layer of ceil(cbrt(count)) sites a side)
+///         spacing: 7 mm             # optional lattice pitch, >= the largest bounding diameter
+///                                   # (default 1.05 x that diameter)
+///         velocity: [0, 0, -0.1 m/s]       # optional, default 0
+///         angular_velocity: [0, 0, 0 rad/s]  # optional, default 0
+///         random_orientation: true  # optional, default true
+///
+/// Vectors are sequences of three quantities; an element without a unit takes the unit of the
+/// last element that has one (`[0, 0, -9.81 m/s2]`, `[10, 20, 5 mm]`), and at least one needs it.
+/// Everything random is drawn from settings.seed (std::mt19937_64 with our own uniform mapping,
+/// so the same on every standard library).
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/ConvexPolyhedron.hpp"
+#include "core/Material.hpp"
+#include "core/Vec3.hpp"
+#include "core/WallStore.hpp"
+#include "io/CaseReader.hpp"
+
+namespace oredem::io {
+
+/// \brief Where a value came from, for errors found after parsing (timestep, lattice spacing).
+struct CaseLocation {
+  std::string file;
+  int line = 0;
+  std::string key;
+  /// \brief The CaseError at this place.
+  CaseError error(const std::string& message) const { return CaseError(file, line, key, message); }
+};
+
+/// \brief The `settings:` block, in SI.
+struct CaseSettings {
+  double duration = 0;         ///< s
+  double output_interval = 0;  ///< s
+  double timestep = 0;         ///< s; 0: auto
+  int loading_steps = 15;
+  Vec3 gravity{0, 0, -9.81};   ///< m/s2
+  std::uint64_t seed = 1;
+  double skin = 0;             ///< m; 0: auto
+  CaseLocation timestep_at;    ///< settings.timestep (or settings when absent)
+};
+
+/// \brief The kinds of `shapes:` entries.
+enum class CaseShapeType { generated, box, regular, sphere, mesh };
+
+/// \brief One named shape: a prototype polyhedron of arbitrary size (scaled by the generators to
+/// their sieve sizes), or a sphere.
+struct CaseShape {
+  std::string name;
+  CaseShapeType type = CaseShapeType::generated;
+  ConvexPolyhedron prototype;  ///< empty for a sphere
+  CaseLocation at;
+  bool is_sphere() const { return type == CaseShapeType::sphere; }
+};
+
+/// \brief One shape of a generator's mix with its number fraction (the fractions sum to 1).
+struct CaseShapeFraction {
+  int shape = 0;  ///< index into CaseDescription::shapes
+  double fraction = 1;
+};
+
+/// \brief A `particles:` lattice generator.
+struct CaseLattice {
+  std::vector<CaseShapeFraction> shapes;
+  int material = 0;            ///< index into the material library
+  double size_min = 0, size_max = 0;  ///< sieve size range, m (equal for a single size)
+  bool has_region = false;
+  Vec3 region_min, region_max;  ///< m, with has_region
+  std::optional<long long> count;
+  Vec3 origin;                  ///< m, first site when there is no region
+  int columns_x = 0, columns_y = 0;  ///< sites per layer without a region (0: square default)
+  double spacing = 0;           ///< m; 0: 1.05 x the largest bounding diameter
+  Vec3 velocity, angular_velocity;
+  bool random_orientation = true;
+  CaseLocation at;              ///< particles[i]
+  CaseLocation spacing_at;      ///< particles[i].spacing (or particles[i])
+  CaseLocation region_at;       ///< particles[i].region or particles[i].count
+};
+
+/// \brief A parsed case file.
+struct CaseDescription {
+  std::string file;  ///< the case file's path as given
+  std::string name;  ///< its stem ("settling_bed")
+  MaterialLibrary materials;
+  CaseSettings settings;
+  std::vector<CaseShape> shapes;
+  std::vector<Wall> walls;  ///< meshes in world coordinates at rest, motions in SI
+  std::vector<CaseLattice> particles;
+};
+
+/// \brief Reads and checks a case file; throws CaseError (FILE:LINE: key 'a.b': message).
+CaseDescription read_case_file(const std::string& path);
+
+/// \brief The same from text; relative files are looked up in \p base_dir.
+CaseDescription read_case_string(const std::string& text, const std::string& file_name, const std::string& base_dir = ".");
+
+/// \brief A vector of three quantities (see the file comment for the unit rule).
+Vec3 vector_quantity(const CaseNode& node, Quantity q);
+
+}  // namespace oredem::io
