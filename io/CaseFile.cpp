@@ -45,6 +45,12 @@ std::vector<double> quantities(const CaseNode& node, Quantity q, std::size_t n, 
     if (c.is_scalar())
       if (std::string u = unit_part(c.as_string()); !u.empty()) unit = u;
   std::vector<double> out;
+  if (unit.empty() && q != Quantity::dimensionless) {
+    // [0, 0, 0] needs no unit.
+    bool zeros = true;
+    for (const CaseNode& c : e) zeros = zeros && c.is_scalar() && c.as_number() == 0;
+    if (zeros) return std::vector<double>(e.size(), 0.0);
+  }
   for (const CaseNode& c : e) {
     try {
       out.push_back(c.as_quantity(q, bound, unit));

@@ -65,7 +65,8 @@
 ///         random_orientation: true  # optional, default true
 ///
 /// Vectors are sequences of three quantities; an element without a unit takes the unit of the
-/// last element that has one (`[0, 0, -9.81 m/s2]`, `[10, 20, 5 mm]`), and at least one needs it.
+/// last element that has one (`[0, 0, -9.81 m/s2]`, `[10, 20, 5 mm]`), and at least one needs it
+/// (except for the zero vector: `[0, 0, 0]`).
 /// Everything random is drawn from settings.seed (std::mt19937_64 with our own uniform mapping,
 /// so the same on every standard library).
 

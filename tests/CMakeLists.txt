@@ -22,3 +22,9 @@ foreach(module ${test_modules})
       WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   endforeach()
 endforeach()
+
+# tests/cli runs the oredem executable itself.
+if(TARGET oredem_test_cli)
+  target_compile_definitions(oredem_test_cli PRIVATE OREDEM_EXE="$<TARGET_FILE:oredem>")
+  add_dependencies(oredem_test_cli oredem)
+endif()

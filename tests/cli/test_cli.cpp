@@ -1,0 +1,241 @@
+// The oredem executable (OREDEM_EXE): bad arguments and bad case files give one line on stderr
+// starting "oredem:" and exit code 2; a tiny case writes its outputs; a run stopped halfway and
+// restarted ends bit-identical to an uninterrupted one.
+#include <catch2/catch.hpp>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "core/ParticleStore.hpp"
+#include "core/ShapeStore.hpp"
+#include "io/Checkpoint.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+/// A fresh folder for this test process.
+fs::path work_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("oredem_cli_" + std::to_string(::getpid())) / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+struct Result {
+  int code = -1;
+  std::string err;
+};
+
+/// Runs `oredem ARGS` in \p dir (OpenMP threads unbound, so Kokkos prints no advice).
+Result run(const fs::path& dir, const std::string& args) {
+  const fs::path err = dir / "stderr.txt";
+  const std::string cmd = "cd '" + dir.string() + "' && OMP_PROC_BIND=false '" + std::string(OREDEM_EXE) + "' " + args +
+                          " >/dev/null 2>'" + err.string() + "'";
+  const int status = std::system(cmd.c_str());
+  Result r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.err = read_text(err);
+  return r;
+}
+
+/// The command must fail with exit code 2 and one line on stderr starting "oredem:" holding \p fragment.
+void check_one_line_error(const fs::path& dir, const std::string& args, const std::string& fragment) {
+  const Result r = run(dir, args);
+  INFO("oredem " << args << "\nstderr: " << r.err);
+  CHECK(r.code == 2);
+  CHECK(r.err.rfind("oredem:", 0) == 0);
+  REQUIRE(!r.err.empty());
+  CHECK(r.err.find('\n') == r.err.size() - 1);
+  CHECK(r.err.find(fragment) != std::string::npos);
+}
+
+const std::string kTiny = R"(# a tiny case: 12 particles (polyhedra and spheres) in a box over a turning plate
+materials:
+  ore: { density: 2930 kg/m3, young_modulus: 1e7 Pa, breakage: unbreakable }
+  steel: { density: 7800 kg/m3, young_modulus: 1e9 Pa, breakage: unbreakable }
+pairs:
+  - { materials: [ore, ore], static_friction: 0.8, dynamic_friction: 0.8, restitution: 0.3 }
+  - { materials: [ore, steel], static_friction: 0.5, dynamic_friction: 0.5, restitution: 0.3 }
+  - { materials: [steel, steel], static_friction: 0.3, dynamic_friction: 0.3, restitution: 0.3 }
+settings:
+  duration: 0.01 s
+  output_interval: 0.0025 s
+  seed: 5
+  timestep: 2e-6 s
+shapes:
+  ore: { type: generated, preset: 1 }
+  ball: { type: sphere }
+walls:
+  box: { material: steel, mesh: { type: box, centre: [0, 0, 10 mm], size: [24 mm, 24 mm, 20 mm] } }
+  plate:
+    material: steel
+    mesh: { type: plane, centre: [0, 0, 1 mm], normal: [0, 0, 1], size: [20 mm, 20 mm] }
+    motion: { type: rotation, speed: 100 rpm }
+particles:
+  - type: lattice
+    shape: [{ name: ore, fraction: 0.7 }, { name: ball, fraction: 0.3 }]
+    material: ore
+    size_range: [4 mm, 5 mm]
+    region: { box: { min: [-11, -11, 1.5 mm], max: [11, 11, 19 mm] } }
+    count: 12
+    velocity: [0, 0, -0.3 m/s]
+)";
+
+void write_case(const fs::path& path, const std::string& text) {
+  std::ofstream out(path);
+  out << text;
+}
+
+std::string replaced(std::string text, const std::string& old, const std::string& now) {
+  const auto at = text.find(old);
+  REQUIRE(at != std::string::npos);
+  return text.replace(at, old.size(), now);
+}
+
+/// Host copies of a checkpoint's particle fields.
+struct Particles {
+  std::vector<oredem::Vec3> x, v, w;
+  std::vector<oredem::Quat> q;
+  int slots = 0;
+};
+
+template <class V>
+std::vector<typename V::non_const_value_type> host(const V& view, int n) {
+  std::vector<typename V::non_const_value_type> out(n);
+  Kokkos::View<typename V::non_const_value_type*, Kokkos::HostSpace, Kokkos::MemoryTraits<Kokkos::Unmanaged>> h(out.data(), n);
+  Kokkos::deep_copy(h, Kokkos::subview(view, Kokkos::pair<int, int>(0, n)));
+  return out;
+}
+
+Particles read_particles(const fs::path& checkpoint) {
+  oredem::ParticleStore particles;
+  oredem::ShapeStore shapes;
+  oredem::read_checkpoint(checkpoint.string(), particles, shapes);
+  Particles p;
+  p.slots = particles.num_slots();
+  p.x = host(particles.position, p.slots);
+  p.v = host(particles.velocity, p.slots);
+  p.w = host(particles.angular_velocity, p.slots);
+  p.q = host(particles.orientation, p.slots);
+  return p;
+}
+
+template <class T>
+bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
+  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
+}
+
+}  // namespace
+
+TEST_CASE("oredem run: bad arguments and bad case files", "[cli]") {
+  const fs::path d = work_dir("run_errors");
+  write_case(d / "tiny.yaml", kTiny);
+  check_one_line_error(d, "frobnicate", "unknown command 'frobnicate'");
+  check_one_line_error(d, "run", "missing the case file");
+  check_one_line_error(d, "run tiny.yaml --bogus", "unknown option '--bogus'");
+  check_one_line_error(d, "run tiny.yaml --checkpoint-every 2m", "--checkpoint-every");
+  check_one_line_error(d, "run tiny.yaml --restart nothing.h5", "no such file nothing.h5");
+  check_one_line_error(d, "run missing.yaml", "missing.yaml: no such case file");
+  check_one_line_error(d, "run tiny.yaml extra.yaml", "unexpected argument 'extra.yaml'");
+
+  write_case(d / "unknown_key.yaml", replaced(kTiny, "  seed: 5", "  sed: 5"));
+  check_one_line_error(d, "run unknown_key.yaml", "unknown_key.yaml:12: key 'settings.sed': unknown key 'sed' (did you mean 'seed'?)");
+  write_case(d / "material.yaml", replaced(kTiny, "    material: ore\n", "    material: oar\n"));
+  check_one_line_error(d, "run material.yaml", "material.yaml:26: key 'particles[0].material': unknown material 'oar'");
+  write_case(d / "negative.yaml", replaced(kTiny, "[4 mm, 5 mm]", "[-4 mm, 5 mm]"));
+  check_one_line_error(d, "run negative.yaml", "negative.yaml:27: key 'particles[0].size_range[0]': must be positive");
+  write_case(d / "unit.yaml", replaced(kTiny, "duration: 0.01 s", "duration: 0.01 kg"));
+  check_one_line_error(d, "run unit.yaml", "unit.yaml:10: key 'settings.duration': wrong dimension");
+  write_case(d / "shape.yaml", replaced(kTiny, "name: ball,", "name: bal,"));
+  check_one_line_error(d, "run shape.yaml", "shape.yaml:25: key 'particles[0].shape[1].name': unknown shape 'bal'");
+  write_case(d / "syntax.yaml", replaced(kTiny, "  seed: 5", "  seed: [5"));
+  check_one_line_error(d, "run syntax.yaml", "syntax.yaml:");
+  // Found only once the scene is built (after Kokkos started): still one line.
+  write_case(d / "timestep.yaml", replaced(kTiny, "  timestep: 2e-6 s", "  timestep: 1e-3 s"));
+  check_one_line_error(d, "run timestep.yaml --quiet", "timestep.yaml:13: key 'settings.timestep': the timestep");
+  write_case(d / "spacing.yaml", replaced(kTiny, "    count: 12", "    count: 12\n    spacing: 1 mm"));
+  check_one_line_error(d, "run spacing.yaml --quiet", "spacing.yaml:30: key 'particles[0].spacing': the spacing");
+  write_case(d / "crowded.yaml", replaced(kTiny, "    count: 12", "    count: 5000"));
+  check_one_line_error(d, "run crowded.yaml --quiet", "crowded.yaml:28: key 'particles[0].region': the region holds");
+}
+
+TEST_CASE("oredem model: bad arguments give one line and exit code 2", "[cli]") {
+  const fs::path d = work_dir("model_errors");
+  check_one_line_error(d, "model --material unobtainium --size 5.5mm --out m --no-plot", "no material 'unobtainium'");
+  check_one_line_error(d, "model --material copper_ore --out m --no-plot", "missing required option --size");
+  check_one_line_error(d, "model --material copper_ore --size 5.5kg --out m --no-plot", "option --size");
+  check_one_line_error(d, "model --material copper_ore --size 5.5mm --out m --colour red", "unknown option '--colour'");
+}
+
+TEST_CASE("oredem run: a tiny case writes frames, series and a checkpoint", "[cli]") {
+  const fs::path d = work_dir("tiny");
+  write_case(d / "tiny.yaml", kTiny);
+  const Result r = run(d, "run tiny.yaml --out out --quiet");
+  INFO("stderr: " << r.err);
+  REQUIRE(r.code == 0);
+  CHECK(r.err.empty());
+  const fs::path out = d / "out";
+  for (const char* f : {"particles_000000.h5", "particles_000004.h5", "walls_000000.h5", "particles.xmf", "walls.xmf",
+                        "centres.xmf", "series.csv", "checkpoint.h5"})
+    CHECK(fs::is_regular_file(out / f));
+  CHECK_FALSE(fs::exists(out / "particles_000005.h5"));
+  const std::string series = read_text(out / "series.csv");
+  const std::string header = series.substr(0, series.find('\n'));
+  std::string expected = "time_s,translational_kinetic_energy_J,rotational_kinetic_energy_J,kinetic_energy_J,"
+                         "potential_energy_J,absorbed_energy_J,wall_work_J";
+  for (const char* w : {"box", "plate"})
+    for (const char* k : {"force_x_N", "force_y_N", "force_z_N", "torque_x_N_m", "torque_y_N_m", "torque_z_N_m",
+                          "spin_torque_N_m", "power_W", "work_J"})
+      expected += std::string(",wall_") + w + "_" + k;
+  CHECK(header == expected);
+  int rows = 0;
+  for (char c : series) rows += c == '\n';
+  CHECK(rows == 1 + 5);  // header, t = 0 and every 2.5 ms to 10 ms
+  const std::string xmf = read_text(out / "particles.xmf");
+  CHECK(xmf.find("particles_000004.h5") != std::string::npos);
+  CHECK(read_particles(out / "checkpoint.h5").slots == 12);
+
+  // Default output folder: out/<case name>.
+  REQUIRE(run(d, "run tiny.yaml --quiet").code == 0);
+  CHECK(fs::is_regular_file(d / "out" / "tiny" / "series.csv"));
+}
+
+TEST_CASE("oredem run: a restarted run ends bit-identical to an uninterrupted one", "[cli]") {
+  const fs::path d = work_dir("restart");
+  write_case(d / "full.yaml", kTiny);
+  write_case(d / "half.yaml", replaced(kTiny, "duration: 0.01 s", "duration: 0.005 s"));
+  REQUIRE(run(d, "run full.yaml --out full --quiet").code == 0);
+  REQUIRE(run(d, "run half.yaml --out split --quiet --checkpoint-every 1ms").code == 0);
+  const Result r = run(d, "run full.yaml --out split --quiet --restart split/checkpoint.h5");
+  INFO("stderr: " << r.err);
+  REQUIRE(r.code == 0);
+
+  const Particles a = read_particles(d / "full" / "checkpoint.h5");
+  const Particles b = read_particles(d / "split" / "checkpoint.h5");
+  REQUIRE(a.slots == 12);
+  CHECK(b.slots == a.slots);
+  CHECK(same_bits(a.x, b.x));
+  CHECK(same_bits(a.v, b.v));
+  CHECK(same_bits(a.w, b.w));
+  CHECK(same_bits(a.q, b.q));
+  // The series continues where the checkpoint left it: the same rows as the uninterrupted run.
+  CHECK(read_text(d / "full" / "series.csv") == read_text(d / "split" / "series.csv"));
+  CHECK(fs::is_regular_file(d / "split" / "particles_000004.h5"));
+  CHECK(read_text(d / "split" / "particles.xmf").find("particles_000004.h5") != std::string::npos);
+}
