@@ -12,7 +12,8 @@
 // Counters: particle_steps_per_s (N x timed steps / timed seconds), contacts_per_particle (twice
 // the touching particle pairs over N, found after the timed region by a separate skin-0 broad
 // phase and narrow phase sweep: the simulation does not expose its own contact count; wall
-// contacts are not counted), settle_steps, ke_over_peak (kinetic energy after the timed steps
+// contacts are not counted), particle_steps_per_s_best (the fastest iteration), load1 (the larger
+// one-minute load average before and after the timed steps), settle_steps, ke_over_peak (kinetic energy after the timed steps
 // over its peak during the fall), rebuilds_per_1000_steps (timed region), dt_us.
 #include <benchmark/benchmark.h>
 
@@ -20,6 +21,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <fstream>
 #include <string>
 
 #include "kernels/NarrowPhase.hpp"
@@ -46,6 +48,15 @@ int settle_cap(int n) {
 
 /// Timed steps per benchmark iteration: about 1e5 to 2e5 particle-steps.
 int steps_per_iteration(int n) { return n >= 100000 ? 4 : n >= 10000 ? 20 : 200; }
+
+/// One-minute load average of the machine (Linux; -1 elsewhere): other processes on the cores
+/// make the OpenMP barriers of every kernel slow, so the figures say what the load was.
+double load_average() {
+  std::ifstream f("/proc/loadavg");
+  double load = -1;
+  f >> load;
+  return f ? load : -1.0;
+}
 
 double kinetic_energy(const Simulation& sim) {
   const EnergyReport e = sim.energies();
@@ -106,20 +117,26 @@ void settled_bed(benchmark::State& state, const std::string& shape_kind, int n) 
 
   // Timed: whole steps between fences.
   const int steps = steps_per_iteration(n);
-  double seconds = 0;
+  double seconds = 0, fastest = 0;
   long long timed_steps = 0;
+  const double load_before = load_average();
   for (auto _ : state) {
+    Kokkos::Profiling::pushRegion("bench::timed_steps");
     Kokkos::fence();
     Kokkos::Timer timer;
     sim.step(steps);
     Kokkos::fence();
     const double t = timer.seconds();
+    Kokkos::Profiling::popRegion();
     seconds += t;
+    fastest = timed_steps == 0 ? t : std::fmin(fastest, t);
     timed_steps += steps;
     state.SetIterationTime(t);
   }
 
   state.counters["particle_steps_per_s"] = static_cast<double>(n) * static_cast<double>(timed_steps) / seconds;
+  state.counters["particle_steps_per_s_best"] = static_cast<double>(n) * steps / fastest;  // fastest iteration
+  state.counters["load1"] = std::fmax(load_before, load_average());
   state.counters["contacts_per_particle"] = 2.0 * static_cast<double>(touching_pairs(sim)) / n;
   state.counters["settle_steps"] = settle_steps;
   state.counters["ke_over_peak"] = peak > 0 ? kinetic_energy(sim) / peak : 0.0;
