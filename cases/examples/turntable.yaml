@@ -10,7 +10,7 @@
 materials:                  # embedded materials, the format of cases/materials.yaml
   ore:
     density: 2930 kg/m3
-    young_modulus: 5e8 Pa
+    young_modulus: 5e7 Pa     # 10x softer than the spec's ores (5e8 Pa): ~3x fewer steps, a quick example
     breakage: unbreakable   # no breakage in this case
   steel:
     density: 7800 kg/m3
@@ -50,5 +50,5 @@ particles:
       - { name: ore4, fraction: 0.4 }
     material: ore
     size_range: [5 mm, 7 mm]  # sieve sizes drawn uniformly (binned into at most 64 classes)
-    region: { box: { min: [-25, -25, 2 mm], max: [25, 25, 20 mm] } }
+    region: { box: { min: [-25, -25, 2 mm], max: [25, 25, 27 mm] } }
     count: 80
