@@ -28,3 +28,8 @@ if(TARGET oredem_test_cli)
   target_compile_definitions(oredem_test_cli PRIVATE OREDEM_EXE="$<TARGET_FILE:oredem>")
   add_dependencies(oredem_test_cli oredem)
 endif()
+
+# tests/fragmenter uses the host-only fragmenter (CGAL inside, plain header).
+if(TARGET oredem_test_fragmenter)
+  target_link_libraries(oredem_test_fragmenter PRIVATE oredem_fragmenter)
+endif()
