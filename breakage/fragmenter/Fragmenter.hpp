@@ -74,6 +74,8 @@ std::vector<Point> pack_seed_spheres(const Polyhedron& parent, const std::vector
 // Step 2: the power cells of the weighted seeds (weight = radius^2) clipped to the parent,
 // through CGAL::Regular_triangulation_3 (Epick). Seeds that are hidden in the regular
 // triangulation, or whose cell misses the parent, own no cell. The cells partition the parent.
+// centres and radii have the same length (extra entries of the longer one are ignored). Computed
+// in coordinates centred on the parent, so a parent far from the origin loses no precision.
 std::vector<Cell> laguerre_cells(const Polyhedron& parent, const std::vector<Point>& centres,
                                  const std::vector<double>& radii);
 

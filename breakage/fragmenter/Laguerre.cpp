@@ -30,8 +30,21 @@ using Bare_point = Rt::Bare_point;
 std::vector<Cell> laguerre_cells(const Polyhedron& parent, const std::vector<Point>& centres,
                                  const std::vector<double>& radii) {
   std::vector<Cell> cells;
-  const std::size_t n = centres.size();
-  if (n == 0 || parent.faces.empty()) return cells;
+  const std::size_t n = std::min(centres.size(), radii.size());
+  if (n == 0 || parent.faces.empty() || parent.vertices.empty()) return cells;
+
+  // Work in coordinates centred on the parent's vertex mean: |p|^2 in the bisector offsets then
+  // loses nothing to cancellation when the parent sits far from the origin.
+  Point origin{0.0, 0.0, 0.0};
+  for (const Point& v : parent.vertices)
+    for (int k = 0; k < 3; ++k) origin[k] += v[k];
+  for (int k = 0; k < 3; ++k) origin[k] /= static_cast<double>(parent.vertices.size());
+  Polyhedron local = parent;
+  for (Point& v : local.vertices)
+    for (int k = 0; k < 3; ++k) v[k] -= origin[k];
+  std::vector<Point> seeds(centres.begin(), centres.begin() + static_cast<std::ptrdiff_t>(n));
+  for (Point& p : seeds)
+    for (int k = 0; k < 3; ++k) p[k] -= origin[k];
 
   // a_i = |p_i|^2 - w_i, so that the bisector of i and j, 2 (p_j - p_i) . x <= a_j - a_i, is
   // exactly the negation of the bisector of j and i: neighbouring cells share their face exactly.
@@ -39,7 +52,7 @@ std::vector<Cell> laguerre_cells(const Polyhedron& parent, const std::vector<Poi
   std::vector<std::pair<Weighted_point, int>> points;
   points.reserve(n);
   for (std::size_t i = 0; i < n; ++i) {
-    const Point& p = centres[i];
+    const Point& p = seeds[i];
     const double w = radii[i] * radii[i];
     a[i] = (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]) - w;
     points.emplace_back(Weighted_point(Bare_point(p[0], p[1], p[2]), w), static_cast<int>(i));
@@ -52,24 +65,28 @@ std::vector<Cell> laguerre_cells(const Polyhedron& parent, const std::vector<Poi
     visible.push_back(v->info());
 
   auto bisector = [&](int i, int j) {
-    const Point& p = centres[i];
-    const Point& q = centres[j];
+    const Point& p = seeds[i];
+    const Point& q = seeds[j];
     return Plane{{2.0 * (q[0] - p[0]), 2.0 * (q[1] - p[1]), 2.0 * (q[2] - p[2])}, a[j] - a[i]};
   };
   auto finish = [&](Polyhedron&& poly, int owner) {
     if (poly.faces.empty()) return;
     Cell c;
+    volume_centroid(poly.vertices, poly.faces, c.volume, c.centroid);
+    if (!(c.volume > 0.0)) return;
+    for (Point& v : poly.vertices)
+      for (int k = 0; k < 3; ++k) v[k] += origin[k];
+    for (int k = 0; k < 3; ++k) c.centroid[k] += origin[k];
     c.vertices = std::move(poly.vertices);
     c.faces = std::move(poly.faces);
-    volume_centroid(c.vertices, c.faces, c.volume, c.centroid);
     c.seed = owner;
-    if (c.volume > 0.0) cells.push_back(std::move(c));
+    cells.push_back(std::move(c));
   };
 
   if (rt.dimension() < 3) {
     // Coplanar, collinear or single seeds: clip by every other visible seed's bisector.
     for (int i : visible) {
-      Polyhedron poly = parent;
+      Polyhedron poly = local;
       for (int j : visible) {
         if (j == i) continue;
         poly = clip(poly, bisector(i, j));
@@ -83,7 +100,7 @@ std::vector<Cell> laguerre_cells(const Polyhedron& parent, const std::vector<Poi
       const int i = v->info();
       adjacent.clear();
       rt.finite_adjacent_vertices(v, std::back_inserter(adjacent));
-      Polyhedron poly = parent;
+      Polyhedron poly = local;
       for (const auto& w : adjacent) {
         poly = clip(poly, bisector(i, w->info()));
         if (poly.faces.empty()) break;

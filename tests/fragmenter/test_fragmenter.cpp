@@ -96,7 +96,9 @@ void check_partition(const fr::Polyhedron& parent, const std::vector<fr::Cell>& 
     double v;
     fr::Point g;
     fr::volume_centroid(c.vertices, c.faces, v, g);
-    CHECK(v == Approx(c.volume).epsilon(1e-12));
+    // Recomputed from the absolute coordinates (the fragmenter computes it centred on the parent,
+    // more precisely when the parent is far from the origin).
+    CHECK(v == Approx(c.volume).epsilon(1e-9));
     sum += c.volume;
     planes.push_back(fr::face_planes(as_poly(c)));
     REQUIRE(planes.back().size() == c.faces.size());
@@ -211,6 +213,18 @@ TEST_CASE("fragment: cells partition the parent (volume, convexity, no overlap)"
   check_partition(box(-1, -2, 0, 1, 2, 0.5), cube_cells, 20000);
 }
 
+TEST_CASE("fragment: a parent far from the origin is cut as precisely", "[fragmenter]") {
+  auto parent = prism_with_apex();
+  for (auto& v : parent.vertices) {
+    v[0] = 0.01 * v[0] + 1000.0;
+    v[1] = 0.01 * v[1] - 500.0;
+    v[2] = 0.01 * v[2] + 250.0;
+  }
+  const auto cells = fr::fragment(parent, sizes_for(parent, 20, 9), 4);
+  CHECK(cells.size() >= 16);
+  check_partition(parent, cells, 20000);
+}
+
 TEST_CASE("pack_seed_spheres: inside the parent, non-overlapping when loose, reproducible", "[fragmenter]") {
   const auto parent = prism_with_apex();
   const auto planes = fr::face_planes(parent);
@@ -257,8 +271,15 @@ TEST_CASE("fragment: timing per breakage of a 25-vertex parent (printed, not ass
     for (int r = 0; r < reps; ++r) cells += fr::fragment(parent, sizes, 1000 + r).size();
     const double ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() / reps;
-    std::printf("fragmenter: %d seeds, %.1f cells on average: %.3f ms per breakage\n", count,
-                static_cast<double>(cells) / reps, ms);
+    const auto t1 = std::chrono::steady_clock::now();
+    std::vector<double> radii(sizes.size());
+    for (std::size_t i = 0; i < sizes.size(); ++i) radii[i] = 0.5 * sizes[i];
+    for (int r = 0; r < reps; ++r) cells += fr::pack_seed_spheres(parent, radii, 1000 + r).size() > 0 ? 0 : 1;
+    const double ms_pack =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t1).count() / reps;
+    std::printf("fragmenter: %d seeds, %.1f cells on average: %.3f ms per breakage "
+                "(seed packing %.3f ms, triangulation and clipping the rest)\n",
+                count, static_cast<double>(cells) / reps, ms, ms_pack);
     CHECK(cells > 0);
   }
 }
