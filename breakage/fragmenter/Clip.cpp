@@ -7,7 +7,6 @@
 #include <limits>
 #include <numeric>
 #include <random>
-#include <unordered_map>
 
 namespace oredem::fragmenter {
 namespace {
@@ -73,9 +72,13 @@ std::vector<Plane> face_planes(const Polyhedron& p) {
   return planes;
 }
 
-Polyhedron clip(const Polyhedron& p, const Plane& plane) {
+bool clip_in_place(Polyhedron& poly, const Plane& plane) {
+  const Polyhedron& p = poly;
   const std::size_t nv = p.vertices.size();
-  if (nv == 0 || p.faces.empty()) return {};
+  if (nv == 0 || p.faces.empty()) {
+    poly = Polyhedron{};
+    return true;
+  }
   // Tolerance relative to the polyhedron's extent and the plane's normal length.
   double extent = 0.0;
   const Point c0 = vertex_mean(p.vertices);
@@ -84,7 +87,7 @@ Polyhedron clip(const Polyhedron& p, const Plane& plane) {
     extent = std::max(extent, std::fabs(d[0]) + std::fabs(d[1]) + std::fabs(d[2]));
   }
   const double nlen = std::sqrt(dot(plane.n, plane.n));
-  if (nlen == 0.0) return p;
+  if (nlen == 0.0) return false;
   const double eps = 1e-12 * nlen * (extent + std::fabs(dot(plane.n, c0)) / nlen);
 
   std::vector<double> s(nv);
@@ -96,8 +99,11 @@ Polyhedron clip(const Polyhedron& p, const Plane& plane) {
     any_out |= si > 0.0;
     any_in |= si < 0.0;
   }
-  if (!any_out) return p;
-  if (!any_in) return {};
+  if (!any_out) return false;
+  if (!any_in) {
+    poly = Polyhedron{};
+    return true;
+  }
 
   Polyhedron out;
   std::vector<int> remap(nv, -1);
@@ -110,12 +116,12 @@ Polyhedron clip(const Polyhedron& p, const Plane& plane) {
     }
     return remap[i];
   };
-  std::unordered_map<std::uint64_t, int> cut;  // edge (min,max) -> new vertex
+  std::vector<std::pair<std::uint64_t, int>> cut;  // edge (min,max) -> new vertex (few: search)
   auto cut_vertex = [&](int i, int j) {
     const int a = std::min(i, j), b = std::max(i, j);
     const std::uint64_t key = (static_cast<std::uint64_t>(a) << 32) | static_cast<std::uint32_t>(b);
-    auto it = cut.find(key);
-    if (it != cut.end()) return it->second;
+    for (const auto& e : cut)
+      if (e.first == key) return e.second;
     // Interpolate from the fixed order (a, b) so both faces of the edge get the same point.
     const double t = s[a] / (s[a] - s[b]);
     const Point& pa = p.vertices[a];
@@ -124,7 +130,7 @@ Polyhedron clip(const Polyhedron& p, const Plane& plane) {
     out.vertices.push_back({pa[0] + t * (pb[0] - pa[0]), pa[1] + t * (pb[1] - pa[1]),
                             pa[2] + t * (pb[2] - pa[2])});
     on_plane.push_back(1);
-    cut.emplace(key, id);
+    cut.emplace_back(key, id);
     return id;
   };
 
@@ -177,7 +183,10 @@ Polyhedron clip(const Polyhedron& p, const Plane& plane) {
     for (const auto& a : ang) loopc.push_back(a.second);
     out.faces.push_back(std::move(loopc));
   }
-  if (out.faces.size() < 4) return {};
+  if (out.faces.size() < 4) {
+    poly = Polyhedron{};
+    return true;
+  }
 
   // Compact: keep only the vertices the faces use.
   std::vector<int> newid(out.vertices.size(), -1);
@@ -191,6 +200,13 @@ Polyhedron clip(const Polyhedron& p, const Plane& plane) {
       v = newid[v];
     }
   out.vertices = std::move(verts);
+  poly = std::move(out);
+  return true;
+}
+
+Polyhedron clip(const Polyhedron& p, const Plane& plane) {
+  Polyhedron out = p;
+  clip_in_place(out, plane);
   return out;
 }
 

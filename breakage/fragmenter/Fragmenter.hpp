@@ -60,6 +60,8 @@ std::vector<Plane> face_planes(const Polyhedron& p);
 // The part of p with n . x <= d. Empty (no faces) when nothing of p is left. Vertices within a
 // relative tolerance of the plane are taken as on it.
 Polyhedron clip(const Polyhedron& p, const Plane& plane);
+// The same in place; returns whether p changed (false: p lies wholly inside the half-space).
+bool clip_in_place(Polyhedron& p, const Plane& plane);
 
 // Step 1: seed sphere centres inside the parent, one per radius, in the order of `radii`.
 // Random sequential placement from std::mt19937_64(seed), largest sphere first: a candidate is

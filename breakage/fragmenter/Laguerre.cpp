@@ -10,6 +10,7 @@
 #include <CGAL/Triangulation_vertex_base_with_info_3.h>
 
 #include <algorithm>
+#include <cmath>
 #include <iterator>
 #include <utility>
 
@@ -89,20 +90,33 @@ std::vector<Cell> laguerre_cells(const Polyhedron& parent, const std::vector<Poi
       Polyhedron poly = local;
       for (int j : visible) {
         if (j == i) continue;
-        poly = clip(poly, bisector(i, j));
+        clip_in_place(poly, bisector(i, j));
         if (poly.faces.empty()) break;
       }
       finish(std::move(poly), i);
     }
   } else {
     std::vector<Rt::Vertex_handle> adjacent;
+    std::vector<std::pair<double, Plane>> planes;
     for (auto v = rt.finite_vertices_begin(); v != rt.finite_vertices_end(); ++v) {
       const int i = v->info();
       adjacent.clear();
       rt.finite_adjacent_vertices(v, std::back_inserter(adjacent));
-      Polyhedron poly = local;
+      // Nearest bisectors first: they cut the most, so later planes often miss the cell and
+      // cost only their vertex test.
+      planes.clear();
       for (const auto& w : adjacent) {
-        poly = clip(poly, bisector(i, w->info()));
+        const Plane pl = bisector(i, w->info());
+        const Point& p = seeds[i];
+        const double nn = pl.n[0] * pl.n[0] + pl.n[1] * pl.n[1] + pl.n[2] * pl.n[2];
+        const double dist = (pl.d - (pl.n[0] * p[0] + pl.n[1] * p[1] + pl.n[2] * p[2])) / std::sqrt(nn);
+        planes.emplace_back(dist, pl);
+      }
+      std::sort(planes.begin(), planes.end(),
+                [](const auto& x, const auto& y) { return x.first < y.first; });
+      Polyhedron poly = local;
+      for (const auto& pl : planes) {
+        clip_in_place(poly, pl.second);
         if (poly.faces.empty()) break;
       }
       finish(std::move(poly), i);
