@@ -225,6 +225,43 @@ TEST_CASE("fragment: a parent far from the origin is cut as precisely", "[fragme
   check_partition(parent, cells, 20000);
 }
 
+TEST_CASE("laguerre_cells: degenerate and irregular seed sets still partition the parent", "[fragmenter]") {
+  const auto cube = box(0, 0, 0, 1, 1, 1);
+  // A regular 3x3x3 grid of equal seeds: cospherical seeds, planes through shared edges.
+  std::vector<fr::Point> grid;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      for (int k = 0; k < 3; ++k) grid.push_back({(i + 0.5) / 3, (j + 0.5) / 3, (k + 0.5) / 3});
+  const auto g = fr::laguerre_cells(cube, grid, std::vector<double>(grid.size(), 0.1));
+  REQUIRE(g.size() == 27);
+  for (const auto& c : g) CHECK(c.volume == Approx(1.0 / 27).epsilon(1e-13));
+  check_partition(cube, g, 20000);
+  // Coplanar seeds (a 2-D regular triangulation), duplicates, and seeds outside the parent.
+  const auto flat = fr::laguerre_cells(cube, {{0.2, 0.2, 0.5}, {0.8, 0.3, 0.5}, {0.5, 0.9, 0.5}, {0.5, 0.9, 0.5}},
+                                       {0.1, 0.2, 0.1, 0.1});
+  CHECK(flat.size() == 3);
+  check_partition(cube, flat, 20000);
+  const auto outside = fr::laguerre_cells(cube, {{-1.0, 0.5, 0.5}, {0.5, 0.5, 0.5}, {3.0, 3.0, 3.0}, {0.5, 0.5, 0.7}},
+                                          {0.1, 0.1, 0.1, 0.1});
+  check_partition(cube, outside, 20000);
+  // Many seeds with sizes spread over a factor of 20, centres anywhere in the parent.
+  const auto parent = prism_with_apex();
+  std::mt19937_64 rng(2024);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), s(0.0, 1.0);
+  std::vector<fr::Point> centres;
+  std::vector<double> radii;
+  const auto planes = fr::face_planes(parent);
+  while (centres.size() < 400) {
+    const fr::Point x{u(rng), u(rng), 1.0 + u(rng)};
+    if (max_signed_distance(planes, x) > 0.0) continue;
+    centres.push_back(x);
+    radii.push_back(0.01 + 0.19 * s(rng) * s(rng));
+  }
+  const auto many = fr::laguerre_cells(parent, centres, radii);
+  CHECK(many.size() > 100);
+  check_partition(parent, many, 20000);
+}
+
 TEST_CASE("pack_seed_spheres: inside the parent, non-overlapping when loose, reproducible", "[fragmenter]") {
   const auto parent = prism_with_apex();
   const auto planes = fr::face_planes(parent);
