@@ -90,7 +90,9 @@ bool clip_in_place(Polyhedron& poly, const Plane& plane) {
   if (nlen == 0.0) return false;
   const double eps = 1e-12 * nlen * (extent + std::fabs(dot(plane.n, c0)) / nlen);
 
-  std::vector<double> s(nv);
+  // Scratch buffers reused between calls (one set per host thread): clipping is allocation-bound.
+  thread_local std::vector<double> s;
+  s.assign(nv, 0.0);
   bool any_out = false, any_in = false;
   for (std::size_t i = 0; i < nv; ++i) {
     double si = dot(plane.n, p.vertices[i]) - plane.d;
@@ -106,8 +108,12 @@ bool clip_in_place(Polyhedron& poly, const Plane& plane) {
   }
 
   Polyhedron out;
-  std::vector<int> remap(nv, -1);
-  std::vector<char> on_plane;  // by new vertex index
+  out.vertices.reserve(nv + 8);
+  out.faces.reserve(p.faces.size() + 1);
+  thread_local std::vector<int> remap;
+  remap.assign(nv, -1);
+  thread_local std::vector<char> on_plane;  // by new vertex index
+  on_plane.clear();
   auto keep = [&](int i) {
     if (remap[i] < 0) {
       remap[i] = static_cast<int>(out.vertices.size());
@@ -116,7 +122,8 @@ bool clip_in_place(Polyhedron& poly, const Plane& plane) {
     }
     return remap[i];
   };
-  std::vector<std::pair<std::uint64_t, int>> cut;  // edge (min,max) -> new vertex (few: search)
+  thread_local std::vector<std::pair<std::uint64_t, int>> cut;  // edge (min,max) -> new vertex
+  cut.clear();
   auto cut_vertex = [&](int i, int j) {
     const int a = std::min(i, j), b = std::max(i, j);
     const std::uint64_t key = (static_cast<std::uint64_t>(a) << 32) | static_cast<std::uint32_t>(b);
@@ -134,7 +141,7 @@ bool clip_in_place(Polyhedron& poly, const Plane& plane) {
     return id;
   };
 
-  std::vector<int> loop;
+  thread_local std::vector<int> loop;
   for (const auto& f : p.faces) {
     loop.clear();
     const std::size_t m = f.size();
@@ -145,6 +152,7 @@ bool clip_in_place(Polyhedron& poly, const Plane& plane) {
     }
     // Drop repeated consecutive indices (cannot normally happen, but keeps loops clean).
     std::vector<int> clean;
+    clean.reserve(loop.size());
     for (int v : loop)
       if (clean.empty() || clean.back() != v) clean.push_back(v);
     while (clean.size() > 1 && clean.front() == clean.back()) clean.pop_back();
@@ -156,10 +164,12 @@ bool clip_in_place(Polyhedron& poly, const Plane& plane) {
   }
 
   // Cap: the vertices on the plane that the clipped faces use, ordered CCW around +n.
-  std::vector<char> used(out.vertices.size(), 0);
+  thread_local std::vector<char> used;
+  used.assign(out.vertices.size(), 0);
   for (const auto& f : out.faces)
     for (int v : f) used[v] = 1;
-  std::vector<int> cap;
+  thread_local std::vector<int> cap;
+  cap.clear();
   for (std::size_t v = 0; v < out.vertices.size(); ++v)
     if (used[v] && on_plane[v]) cap.push_back(static_cast<int>(v));
   if (cap.size() >= 3) {
@@ -172,7 +182,8 @@ bool clip_in_place(Polyhedron& poly, const Plane& plane) {
     const Point helper = std::fabs(n[0]) < 0.6 * nlen ? Point{1.0, 0.0, 0.0} : Point{0.0, 1.0, 0.0};
     const Point u = cross(helper, n);
     const Point w = cross(n, u);
-    std::vector<std::pair<double, int>> ang;
+    thread_local std::vector<std::pair<double, int>> ang;
+    ang.clear();
     ang.reserve(cap.size());
     for (int v : cap) {
       const Point d = sub(out.vertices[v], cc);
@@ -180,6 +191,7 @@ bool clip_in_place(Polyhedron& poly, const Plane& plane) {
     }
     std::sort(ang.begin(), ang.end());
     std::vector<int> loopc;
+    loopc.reserve(ang.size());
     for (const auto& a : ang) loopc.push_back(a.second);
     out.faces.push_back(std::move(loopc));
   }
@@ -189,8 +201,10 @@ bool clip_in_place(Polyhedron& poly, const Plane& plane) {
   }
 
   // Compact: keep only the vertices the faces use.
-  std::vector<int> newid(out.vertices.size(), -1);
+  thread_local std::vector<int> newid;
+  newid.assign(out.vertices.size(), -1);
   std::vector<Point> verts;
+  verts.reserve(out.vertices.size());
   for (auto& f : out.faces)
     for (int& v : f) {
       if (newid[v] < 0) {

@@ -8,8 +8,8 @@
 // Budget (ARCHITECTURE.md): about 2 ms per 20-fragment breakage. Measured by
 // tests/fragmenter/test_fragmenter.cpp ("timing"), which prints the time per breakage for 20 and
 // 100 fragments of a 25-vertex parent. Measured (Release, g++, one core of a shared 2-core
-// machine under load 4): 20 fragments 1.1-1.4 ms (seed packing 0.15-0.2 ms of it), 100 fragments
-// 6-8 ms. Most of the rest is the plane clipping and its allocations; the regular triangulation
+// machine under load 4-5): 20 fragments 1.0-1.4 ms (seed packing 0.15-0.2 ms of it), 100 fragments
+// 4.4-6.4 ms. Most of the rest is the plane clipping and its allocations; the regular triangulation
 // itself is a few percent.
 #pragma once
 
