@@ -35,6 +35,12 @@ void ParticleStore::reserve(int n) {
   grow(alive, "oredem::alive", n);
   grow(id, "oredem::id", n);
   grow(origin, "oredem::origin", n);
+  grow(fracture_energy, "oredem::fracture_energy", n);
+  grow(event_peak, "oredem::event_peak", n);
+  grow(strain_energy, "oredem::strain_energy", n);
+  grow(in_event, "oredem::in_event", n);
+  grow(broken, "oredem::broken", n);
+  grow(unbreakable_at_size, "oredem::unbreakable_at_size", n);
 }
 
 std::vector<int> ParticleStore::insert(const std::vector<ParticleInit>& batch) {
@@ -73,6 +79,8 @@ std::vector<int> ParticleStore::insert(const std::vector<ParticleInit>& batch) {
   auto mass_ = mass, size_ = size;
   auto shape_ = shape, material_ = material, alive_ = alive;
   auto id_ = id, origin_ = origin;  // locals: the lambda must not capture this
+  auto fracture_energy_ = fracture_energy, event_peak_ = event_peak, strain_energy_ = strain_energy;
+  auto in_event_ = in_event, broken_ = broken, unbreakable_at_size_ = unbreakable_at_size;
   Kokkos::parallel_for(
       "oredem::ParticleStore::insert", Kokkos::RangePolicy<ExecutionSpace>(0, n), KOKKOS_LAMBDA(const int k) {
         const ParticleInit& p = d_batch(k);
@@ -91,6 +99,12 @@ std::vector<int> ParticleStore::insert(const std::vector<ParticleInit>& batch) {
         alive_(s) = 1;
         id_(s) = d_ids(k);
         origin_(s) = p.origin >= 0 ? p.origin : d_ids(k);
+        fracture_energy_(s) = p.fracture_energy;
+        event_peak_(s) = 0;
+        strain_energy_(s) = 0;
+        in_event_(s) = 0;
+        broken_(s) = 0;
+        unbreakable_at_size_(s) = p.unbreakable_at_size;
       });
   return slots;
 }

@@ -6,6 +6,7 @@
 /// Insertions and removals are batched: one upload per batch.
 
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include <Kokkos_Core.hpp>
@@ -24,6 +25,9 @@ struct ParticleInit {
   double size = 0;  ///< square-hole sieve size, m
   int shape = 0, material = 0;
   std::int64_t origin = -1;  ///< id of the original particle this one descends from (-1: itself)
+  /// Breakage state (optional; the defaults make a particle that never breaks).
+  double fracture_energy = std::numeric_limits<double>::infinity();  ///< specific fracture energy, J/kg (+inf: unbreakable)
+  int unbreakable_at_size = 0;         ///< 1: never queued for breakage (cannot be cut at its size)
 };
 
 /// \brief Device arrays of all particles.
@@ -37,6 +41,15 @@ class ParticleStore {
   View<double> mass, size;
   View<int> shape, material, alive;
   View<std::int64_t> id, origin;
+  /// Breakage state (spec BREAKAGE_MODEL.md sections 1-3), kept by kernels/BreakageTrigger.hpp:
+  /// fracture_energy: current specific fracture energy E, J/kg, after the damage of past events
+  /// (+inf for unbreakable materials); event_peak: the largest E_cs of the current stressing event
+  /// (of the last one once it ended), J/kg; strain_energy: E_cs of the last step, J/kg.
+  View<double> fracture_energy, event_peak, strain_energy;
+  /// in_event: 1 while a stressing event lasts; broken: 1 once E_cs reached E (the particle was
+  /// queued for breakage; it is never queued again); unbreakable_at_size: 1 for a particle that
+  /// must never be queued (e.g. no valid tessellation at its size).
+  View<int> in_event, broken, unbreakable_at_size;
 
   explicit ParticleStore(int capacity = 0) { reserve(capacity); }
 

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 #include <stdexcept>
 
 #include "core/SieveSize.hpp"
@@ -356,6 +357,12 @@ void write_checkpoint(const std::string& path, const ParticleStore& particles, c
       write_array(at, g.get(), "alive", download(particles.alive, n).data(), n);
       write_array(at, g.get(), "id", download(particles.id, n).data(), n);
       write_array(at, g.get(), "origin", download(particles.origin, n).data(), n);
+      write_array(at, g.get(), "fracture_energy", download(particles.fracture_energy, n).data(), n);
+      write_array(at, g.get(), "event_peak", download(particles.event_peak, n).data(), n);
+      write_array(at, g.get(), "strain_energy", download(particles.strain_energy, n).data(), n);
+      write_array(at, g.get(), "in_event", download(particles.in_event, n).data(), n);
+      write_array(at, g.get(), "broken", download(particles.broken, n).data(), n);
+      write_array(at, g.get(), "unbreakable_at_size", download(particles.unbreakable_at_size, n).data(), n);
     }
     {
       const HostShapeAccessor h = shapes.host_accessor();
@@ -478,6 +485,17 @@ CheckpointInfo read_checkpoint(const std::string& path, ParticleStore& particles
   const auto alive = read_array<int>(at, g.get(), "alive", n);
   const auto id = read_array<Int64>(at, g.get(), "id", n);
   const auto origin = read_array<Int64>(at, g.get(), "origin", n);
+  // Breakage state: checkpoints written before it existed give particles that never break.
+  auto optional_array = [&](const char* name, auto fallback) {
+    using T = decltype(fallback);
+    return exists(g.get(), name) ? read_array<T>(at, g.get(), name, n) : std::vector<T>(n, fallback);
+  };
+  const auto fracture_energy = optional_array("fracture_energy", std::numeric_limits<double>::infinity());
+  const auto event_peak = optional_array("event_peak", 0.0);
+  const auto strain_energy = optional_array("strain_energy", 0.0);
+  const auto in_event = optional_array("in_event", 0);
+  const auto broken = optional_array("broken", 0);
+  const auto unbreakable_at_size = optional_array("unbreakable_at_size", 0);
   const int num_shapes = static_cast<int>(info.shapes.size());
   for (int s = 0; s < n; ++s)
     if (alive[s] && (shape[s] < 0 || shape[s] >= num_shapes))
@@ -509,6 +527,12 @@ CheckpointInfo read_checkpoint(const std::string& path, ParticleStore& particles
   upload(particles.alive, alive);
   upload(particles.id, id);
   upload(particles.origin, origin);
+  upload(particles.fracture_energy, fracture_energy);
+  upload(particles.event_peak, event_peak);
+  upload(particles.strain_energy, strain_energy);
+  upload(particles.in_event, in_event);
+  upload(particles.broken, broken);
+  upload(particles.unbreakable_at_size, unbreakable_at_size);
   particles.restore_bookkeeping(n, info.next_id);
   Kokkos::Profiling::popRegion();
   return info;

@@ -9,7 +9,9 @@
 #include <stdexcept>
 #include <utility>
 
+#include "breakage/FractureEnergy.hpp"
 #include "core/Timestep.hpp"
+#include "kernels/BreakageTrigger.hpp"
 #include "kernels/RigidBody.hpp"
 
 namespace oredem {
@@ -63,6 +65,13 @@ std::vector<int> Simulation::add_particles(const std::vector<ParticleSpec>& spec
     p.size = shapes.sieve_size(s.shape);
     p.shape = s.shape;
     p.material = s.material;
+    const MaterialProperties& mat = library_.materials[s.material].props;
+    if (mat.model == breakage::BreakageModelKind::tavares) {
+      // Its own draw for its size and material, keyed by the id insert() will give it.
+      const std::uint64_t id = static_cast<std::uint64_t>(particles_.next_id()) + batch.size();
+      p.fracture_energy =
+          breakage::fracture_energy_quantile(mat.tavares, breakage::counter_uniform(settings_.breakage_seed, id), p.size);
+    }
     batch.push_back(p);
   }
   return particles_.insert(batch);
@@ -393,6 +402,7 @@ void Simulation::step(int n) {
   for (int s = 0; s < n; ++s) {
     if (broad_.needsRebuild(particles_.position, radius_, particles_.alive, walls_.triangles())) build_lists();
     compute_forces();
+    trigger_breakage();
     integrate();
     account_energy();
     if (walls_.num_walls() > 0) walls_.advance_free_spin(spin_torque_, dt_);
@@ -400,6 +410,36 @@ void Simulation::step(int n) {
     ++steps_;
     walls_.update(time_);
   }
+}
+
+void Simulation::trigger_breakage() {
+  const int n = particles_.num_slots();
+  if (static_cast<int>(queued_.extent(0)) < n) {
+    queued_ = Kokkos::View<int*, MemorySpace>("oredem::breakage_queued", n);
+    queue_ = Kokkos::View<int*, MemorySpace>("oredem::breakage_queue", n);
+  }
+  BreakageTrigger trigger{particles_.alive, particles_.material, particles_.mass, particles_.size, materials_,
+                          broad_.particleFull(), pp_.history, broad_.particleTriangles(), pw_.force, pw_.history,
+                          particles_.fracture_energy, particles_.event_peak, particles_.strain_energy,
+                          particles_.in_event, particles_.broken, particles_.unbreakable_at_size, queued_,
+                          settings_.breakage_min_size};
+  Kokkos::parallel_for("oredem::breakage_trigger", Policy(0, n), trigger);
+  int count = 0;
+  auto queued = queued_;
+  Kokkos::parallel_reduce(
+      "oredem::breakage_count", Policy(0, n), KOKKOS_LAMBDA(const int i, int& c) { c += queued(i); }, count);
+  if (count > 0) Kokkos::parallel_scan("oredem::breakage_queue_fill", Policy(0, n), BreakageQueueFill{queued_, queue_});
+  queue_size_ = count;
+  breakage_events_ += count;
+}
+
+std::vector<int> Simulation::breakage_queue() const {
+  std::vector<int> out(queue_size_);
+  if (queue_size_ == 0) return out;
+  auto h = Kokkos::create_mirror_view_and_copy(
+      HostSpace(), Kokkos::subview(queue_, Kokkos::pair<int, int>(0, queue_size_)));
+  for (int k = 0; k < queue_size_; ++k) out[k] = h(k);
+  return out;
 }
 
 int Simulation::wall_contact_overflow() const {
@@ -494,6 +534,7 @@ SimulationSnapshot Simulation::snapshot() const {
   detail::touching_contacts(pw_keys_, pw_, s.pw_keys, s.pw_history);
   for (int w = 0; w < walls_.num_walls(); ++w) s.wall_spins.push_back(walls_.spin_state(w));
   s.wall_reports = wall_reports();
+  s.breakage_events = breakage_events_;
   return s;
 }
 
@@ -508,6 +549,8 @@ void Simulation::restore(const SimulationSnapshot& s) {
   skin_ = s.skin;
   absorbed_ = s.absorbed;
   steps_ = s.steps;
+  breakage_events_ = s.breakage_events;
+  queue_size_ = 0;
   for (int w = 0; w < walls_.num_walls(); ++w)
     if (walls_.wall(w).motion.has_free_spin()) walls_.set_spin_state(w, s.wall_spins[w]);
   if (walls_.num_walls() > 0) {

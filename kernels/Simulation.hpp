@@ -29,6 +29,11 @@ struct SimulationSettings {
   double timestep = 0;        ///< s; 0: from the Loading N-Steps rule
   int loading_steps = 15;     ///< N_load of the timestep rule
   double skin = 0;            ///< Verlet skin, m; 0: 0.2 x the smallest particle size
+  /// Seed of the fracture energies drawn at insertion: particle id k gets
+  /// E = fracture_energy_quantile(tavares, counter_uniform(breakage_seed, k), size).
+  std::uint64_t breakage_seed = 0;
+  /// Particles smaller than this (sieve size, m) never break nor take damage.
+  double breakage_min_size = 0;
 };
 
 /// \brief Energies of the system (J), summed on the device.
@@ -57,6 +62,7 @@ struct SimulationSnapshot {
   std::vector<ContactHistory> pp_history, pw_history;
   std::vector<FreeSpin> wall_spins;      ///< per wall (the initial state for walls without free spin)
   std::vector<WallReport> wall_reports;  ///< per wall, with the work done so far
+  std::int64_t breakage_events = 0;      ///< particles queued for breakage since the start
 };
 
 /// \brief A particle to add, placed by the centroid and body orientation of a stored shape;
@@ -106,6 +112,13 @@ class Simulation {
   /// \brief Wall-contact candidates beyond the per-particle capacity so far (should be 0).
   int wall_contact_overflow() const;
 
+  /// \brief The slots of the particles that broke on the last step (E_cs >= E), ascending (host
+  /// copy). Until the fragmenter replaces them, a broken particle stays in the run as it was,
+  /// flagged `broken` so that it is never queued again.
+  std::vector<int> breakage_queue() const;
+  /// \brief Number of particles queued for breakage since the start.
+  std::int64_t breakage_events() const { return breakage_events_; }
+
   /// \brief Energies, summed on the device.
   EnergyReport energies() const;
 
@@ -121,6 +134,8 @@ class Simulation {
   void upload_tables();
   void build_lists();
   void compute_forces();
+  /// \brief E_cs, stressing events, damage and the breakage queue (kernels/BreakageTrigger.hpp).
+  void trigger_breakage();
   void account_energy();
   void integrate();
 
@@ -149,6 +164,10 @@ class Simulation {
   PairArrays pp_, pw_;
   Kokkos::View<int*, MemorySpace> overflow_;
   Kokkos::View<double*, MemorySpace> absorbed_total_;  ///< one value, accumulated every step
+
+  Kokkos::View<int*, MemorySpace> queued_, queue_;  ///< per slot: broke this step; the slots that did
+  int queue_size_ = 0;
+  std::int64_t breakage_events_ = 0;
 
   double absorbed_ = 0;  ///< contact work absorbed since the start, J
   double dt_ = 0, skin_ = 0, time_ = 0;

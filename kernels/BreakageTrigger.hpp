@@ -1,0 +1,106 @@
+#pragma once
+/// \file
+/// \brief The breakage trigger of a step (spec shared/spec/BREAKAGE_MODEL.md sections 2-3), run
+/// after the contact forces: per particle, its specific strain energy
+///     E_cs,i = ( sum over its contacts c of F_n,c^2 / (2 K_c,i) ) / m_i,   K_c,i = Y_i d_i
+/// summed in the fixed order of its full particle row, then its wall row (no atomics:
+/// bit-reproducible); stressing events (start when E_cs rises above the material's
+/// min_specific_energy, end when it falls below it), damage (3.19)-(3.20) from the event's peak
+/// at the end of an event without breakage, and breakage when E_cs >= E.
+///
+/// Only Tavares materials break; unbreakable (and, for now, Ab-t10) materials, particles flagged
+/// unbreakable_at_size and particles smaller than the run's breakage_min_size neither break nor
+/// take damage (their E_cs is still computed). A particle that breaks is flagged `broken` and
+/// marked in `queued` for this step; BreakageQueueFill turns the marks into the list of slots,
+/// in slot order (deterministic).
+
+#include <Kokkos_Core.hpp>
+
+#include "breakage/Damage.hpp"
+#include "core/Material.hpp"
+#include "core/Types.hpp"
+#include "kernels/ContactLaw.hpp"
+#include "kernels/NeighborList.hpp"
+
+namespace oredem {
+
+/// \brief One thread per particle slot: E_cs, event bookkeeping, damage, breakage marks.
+struct BreakageTrigger {
+  Kokkos::View<const int*, MemorySpace> alive, material;
+  Kokkos::View<const double*, MemorySpace> mass, size;
+  Kokkos::View<const MaterialProperties*, MemorySpace> materials;
+  PairIncidenceList full;  ///< particle-particle pairs of each particle
+  Kokkos::View<const ContactHistory*, MemorySpace> pp_history;
+  NeighborList walls;  ///< particle-triangle pairs of each particle
+  Kokkos::View<const Vec3*, MemorySpace> pw_force;
+  Kokkos::View<const ContactHistory*, MemorySpace> pw_history;
+  Kokkos::View<double*, MemorySpace> fracture_energy, event_peak, strain_energy;
+  Kokkos::View<int*, MemorySpace> in_event, broken;
+  Kokkos::View<const int*, MemorySpace> unbreakable_at_size;
+  Kokkos::View<int*, MemorySpace> queued;  ///< 1: broke on this step
+  double min_size = 0;                     ///< m: smaller particles never break
+
+  KOKKOS_INLINE_FUNCTION void operator()(const int i) const {
+    queued(i) = 0;
+    if (!alive(i) || !(mass(i) > 0)) {
+      strain_energy(i) = 0;
+      return;
+    }
+    const MaterialProperties mat = materials(material(i));
+    const double k_own = mat.young_modulus * size(i);  // K_c,i = Y_i d_i
+    double e = 0;
+    for (int n = 0; n < full.numNeighbor(i); ++n) {
+      const double fn = pp_history(full.getPair(i, n)).normal_force;
+      e += fn * fn;
+    }
+    for (int n = 0; n < walls.numNeighbor(i); ++n) {
+      const int pair = walls.getPair(i, n);
+      // Coplanar wall contacts share one history; only the acting one carries a force.
+      const Vec3 f = pw_force(pair);
+      if (f.x == 0 && f.y == 0 && f.z == 0) continue;
+      const double fn = pw_history(pair).normal_force;
+      e += fn * fn;
+    }
+    const double ecs = e / (2.0 * k_own) / mass(i);
+    strain_energy(i) = ecs;
+    if (mat.model != breakage::BreakageModelKind::tavares || broken(i) || unbreakable_at_size(i) ||
+        size(i) < min_size)
+      return;
+    const double threshold = mat.tavares.min_specific_energy;
+    const double energy = fracture_energy(i);
+    if (ecs >= energy) {
+      // A breakage, never a damage (spec section 2).
+      broken(i) = 1;
+      queued(i) = 1;
+      if (!in_event(i) || ecs > event_peak(i)) event_peak(i) = ecs;
+      in_event(i) = 0;
+      return;
+    }
+    if (in_event(i)) {
+      if (ecs < threshold) {
+        fracture_energy(i) = breakage::fracture_energy_after_event(energy, event_peak(i), mat.tavares.gamma);
+        in_event(i) = 0;  // event_peak keeps the ended event's peak
+      } else if (ecs > event_peak(i)) {
+        event_peak(i) = ecs;
+      }
+    } else if (ecs > threshold) {
+      in_event(i) = 1;
+      event_peak(i) = ecs;
+    }
+  }
+};
+
+/// \brief Exclusive scan of the breakage marks: writes the queued slots in slot order.
+struct BreakageQueueFill {
+  using value_type = int;
+  Kokkos::View<const int*, MemorySpace> queued;
+  Kokkos::View<int*, MemorySpace> queue;
+
+  KOKKOS_INLINE_FUNCTION void operator()(const int i, int& offset, const bool final) const {
+    if (!queued(i)) return;
+    if (final) queue(offset) = i;
+    ++offset;
+  }
+};
+
+}  // namespace oredem
