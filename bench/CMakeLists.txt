@@ -6,11 +6,14 @@ if(bench_sources)
 endif()
 
 # Short runs of the benchmarks as ctests (OpenMP, 2 threads): the 1000-particle settled beds
-# (about 1 min in all; the 1e4 and 1e5 beds are left to manual runs, see bench/RESULTS.md) and
+# (a short settle; the 1e4 and 1e5 beds are left to manual runs, see bench/RESULTS.md) and
 # the neighbour-list builds with a small minimum time.
 if(TARGET oredem-bench AND OREDEM_ENABLE_TESTS)
   add_test(NAME bench.settled_bed_short COMMAND oredem-bench "--benchmark_filter=BM_SettledBed/.*/1000/")
   add_test(NAME bench.neighbor_short COMMAND oredem-bench "--benchmark_filter=BM_NeighborBuild" --benchmark_min_time=0.01)
   set_tests_properties(bench.settled_bed_short bench.neighbor_short PROPERTIES
     ENVIRONMENT "OMP_NUM_THREADS=2;OMP_PROC_BIND=false" LABELS bench TIMEOUT 600)
+  # The ctest checks that the benchmarks run, not their figures: a short settle keeps it quick.
+  set_tests_properties(bench.settled_bed_short PROPERTIES
+    ENVIRONMENT "OMP_NUM_THREADS=2;OMP_PROC_BIND=false;OREDEM_BENCH_SETTLE_CAP=2000")
 endif()

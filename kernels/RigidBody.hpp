@@ -51,6 +51,13 @@ KOKKOS_INLINE_FUNCTION void advance_translation(Vec3& x, Vec3& v, const Vec3& fo
 /// \brief Advances a body's rotation under torque \p torque (world frame) over \p dt.
 /// \p w is the world-frame angular velocity (in and out), \p q the orientation (in and out).
 KOKKOS_INLINE_FUNCTION void advance_rotation(Quat& q, Vec3& w, const Vec3& torque, const Vec3& inertia, double dt) {
+  if (inertia.x == inertia.y && inertia.y == inertia.z) {
+    // Isotropic body (sphere, cube, regular polyhedra): w = L / I whatever the orientation, so
+    // the rotation over the step is exactly exp(dt w).
+    w += (dt / inertia.x) * torque;
+    q = normalized(quat_from_rotation_vector(dt * w) * q);
+    return;
+  }
   const Vec3 L = angular_momentum(q, inertia, w) + dt * torque;
   const Quat q0 = q;
   Quat q1 = quat_from_rotation_vector(dt * angular_velocity_from_momentum(q0, inertia, L)) * q0;

@@ -74,3 +74,16 @@ TEST_CASE("translation under gravity and force", "[rigid_body]") {
   CHECK(v.z == Approx(-9.81));
   CHECK(x.x == Approx(1.0));
 }
+
+TEST_CASE("isotropic bodies take the exact one-step rotation, equal to the general update", "[rigid_body]") {
+  Quat q1 = Quat::from_axis_angle(Vec3{1, -2, 0.5}, 0.8), q2 = q1;
+  Vec3 w1{3, -1, 2}, w2 = w1;
+  const double dt = 1e-4;
+  for (int i = 0; i < 2000; ++i) {
+    const Vec3 torque{0.1 * std::sin(0.01 * i), 0.05, -0.02};
+    advance_rotation(q1, w1, torque, Vec3{0.7, 0.7, 0.7}, dt);                 // fast path
+    advance_rotation(q2, w2, torque, Vec3{0.7, 0.7, 0.7 * (1 + 1e-13)}, dt);  // general path
+  }
+  CHECK(norm(w1 - w2) < 1e-9 * norm(w1));
+  CHECK(std::fabs(q1.w - q2.w) + std::fabs(q1.x - q2.x) + std::fabs(q1.y - q2.y) + std::fabs(q1.z - q2.z) < 1e-9);
+}

@@ -197,3 +197,38 @@ TEST_CASE("particle-particle collisions conserve linear and angular momentum", "
   CHECK(norm(p1 - p0) < 1e-12 * norm(p0) + 1e-15);
   CHECK(norm(l1 - l0) < 1e-6 * norm(l0));
 }
+
+TEST_CASE("with eps = 1 and no friction a bouncing particle keeps its energy", "[simulation]") {
+  for (const char* kind : {"sphere", "box8"}) {
+    SimulationSettings set;
+    Simulation sim(test::two_materials(1e7, 1e9, 1.0, 0.0, 0.0), set);
+    const int shape = test::add_bed_shape(sim, kind, 0.005);
+    sim.add_fixed_wall(test::plate({0, 0, 0}, {0, 0, 1}, {1, 0, 0}, 0.05), 1);
+    ParticleSpec p;
+    p.shape = shape;
+    // Box8 lies flat (its body frame is its principal frame: the thin axis is body z).
+    p.position = Vec3{0.0002, -0.0001, 0.01};
+    sim.add_particles({p});
+    sim.prepare();
+    const EnergyReport e0 = sim.energies();
+    const double total0 = e0.translational + e0.rotational + e0.potential;
+    // About 10 bounces of a 10 mm drop (period 2 sqrt(2 h / g) = 0.09 s).
+    const int steps = static_cast<int>(0.9 / sim.timestep());
+    int bounces = 0;
+    double prev_vz = 0, worst = 0;
+    for (int s = 0; s < steps; s += 50) {
+      sim.step(50);
+      const double vz = Kokkos::create_mirror_view_and_copy(HostSpace(), sim.particles().velocity)(0).z;
+      if (prev_vz < 0 && vz > 0) ++bounces;
+      prev_vz = vz;
+      if (norm(Kokkos::create_mirror_view_and_copy(HostSpace(), sim.particles().force)(0)) == 0) {
+        const EnergyReport e = sim.energies();  // in flight: no elastic energy stored
+        worst = std::fmax(worst, std::fabs(e.translational + e.rotational + e.potential - total0) / total0);
+      }
+    }
+    INFO(kind << ": " << bounces << " bounces, worst relative energy change in flight " << worst);
+    CHECK(bounces >= 8);
+    // Symplectic Euler on an elastic spring: bounded energy error, O(dt) per contact.
+    CHECK(worst < 0.01);
+  }
+}
