@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <memory>
 
 #include "core/ShapeGenerators.hpp"
 #include "kernels/RigidBody.hpp"
@@ -20,38 +21,30 @@ auto host(const V& v) {
 // A cube of side a dropped flat onto a steel plate at speed v0 (gravity off, so the rebound
 // speed compares directly with the impact speed).
 double cube_rebound(double eps, double dt_factor) {
-  SimulationSettings set;
-  set.gravity = Vec3{0, 0, 0};
-  Simulation sim(test::two_materials(5e8, 1e11, eps, 0.0, 0.0), set);
-  const int cube = sim.shapes().add(make_box(0.01, 0.01, 0.01));
-  sim.add_fixed_wall(test::plate({0, 0, 0}, {0, 0, 1}, {1, 0, 0}, 0.05), 1);
-  ParticleSpec p;
-  p.shape = cube;
-  p.material = 0;
-  p.position = Vec3{0.0013, -0.0007, 0.0051};  // bottom face 0.1 mm above the plate
-  p.velocity = Vec3{0, 0, -1.0};
-  sim.add_particles({p});
-  sim.prepare();
-  SimulationSettings fine = set;
-  if (dt_factor != 1.0) {
-    fine.timestep = sim.timestep() * dt_factor;
-    Simulation again(test::two_materials(5e8, 1e11, eps, 0.0, 0.0), fine);
-    (void)again;
-  }
-  const double dt = sim.timestep() * dt_factor;
-  Simulation run(test::two_materials(5e8, 1e11, eps, 0.0, 0.0), [&] {
-    SimulationSettings s = set;
-    s.timestep = dt;
-    return s;
-  }());
-  run.shapes().add(make_box(0.01, 0.01, 0.01));
-  run.add_fixed_wall(test::plate({0, 0, 0}, {0, 0, 1}, {1, 0, 0}, 0.05), 1);
-  run.add_particles({p});
-  run.prepare();
+  // A scene with the cube: build it once to read the rule's timestep, then again with the
+  // timestep scaled by dt_factor.
+  auto scene = [eps](double timestep) {
+    SimulationSettings set;
+    set.gravity = Vec3{0, 0, 0};
+    set.timestep = timestep;
+    auto sim = std::make_unique<Simulation>(test::two_materials(5e8, 1e11, eps, 0.0, 0.0), set);
+    const int cube = sim->shapes().add(make_box(0.01, 0.01, 0.01));
+    sim->add_fixed_wall(test::plate({0, 0, 0}, {0, 0, 1}, {1, 0, 0}, 0.05), 1);
+    ParticleSpec p;
+    p.shape = cube;
+    p.material = 0;
+    p.position = Vec3{0.0013, -0.0007, 0.0051};  // bottom face 0.1 mm above the plate
+    p.velocity = Vec3{0, 0, -1.0};
+    sim->add_particles({p});
+    sim->prepare();
+    return sim;
+  };
+  const double rule_dt = scene(0.0)->timestep();
+  auto run = scene(rule_dt * dt_factor);
   for (int s = 0; s < 200000; ++s) {
-    run.step();
-    auto x = host(run.particles().position);
-    auto v = host(run.particles().velocity);
+    run->step();
+    auto x = host(run->particles().position);
+    auto v = host(run->particles().velocity);
     if (v(0).z > 0 && x(0).z > 0.0051) return v(0).z / 1.0;
   }
   return -1;
