@@ -140,6 +140,7 @@ CheckpointExtras snapshot_extras(const Simulation& sim, const RunProgress& run, 
   CheckpointExtras x;
   x.add_doubles("simulation_time_timestep_skin_absorbed", std::vector<double>{s.time, s.timestep, s.skin, s.absorbed});
   x.add_int64s("simulation_steps_rebuilds", std::vector<std::int64_t>{s.steps, s.rebuilds});
+  x.add_int64s("simulation_breakage_events", std::vector<std::int64_t>{s.breakage_events});
   add_records(x, "contact_pp_keys", s.pp_keys);
   add_records(x, "contact_pp_history", s.pp_history);
   add_records(x, "contact_pw_keys", s.pw_keys);
@@ -164,6 +165,12 @@ SimulationSnapshot snapshot_from(const CheckpointExtras& x, RunProgress& run, co
     s.absorbed = d[3];
     s.steps = i[0];
     s.rebuilds = static_cast<int>(i[1]);
+    // Checkpoints written before the breakage trigger have no breakage counter: none happened.
+    if (x.has_int64s("simulation_breakage_events")) {
+      const auto& b = x.int64s("simulation_breakage_events");
+      if (b.size() != 1) throw CliError("run: " + path + ": malformed breakage counter");
+      s.breakage_events = b[0];
+    }
     s.pp_keys = records<ContactKey>(x, "contact_pp_keys");
     s.pp_history = records<ContactHistory>(x, "contact_pp_history");
     s.pw_keys = records<ContactKey>(x, "contact_pw_keys");
