@@ -2,6 +2,8 @@
 
 #include <hdf5.h>
 
+#include "io/Hdf5Types.hpp"
+
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -21,16 +23,7 @@ using Int64 = std::int64_t;
 constexpr const char* format_name = "oredem-checkpoint";
 constexpr Int64 format_version = 1;
 
-template <class T>
-hid_t h5_type();
-template <>
-hid_t h5_type<double>() { return H5T_NATIVE_DOUBLE; }
-template <>
-hid_t h5_type<int>() { return H5T_NATIVE_INT; }
-template <>
-hid_t h5_type<Int64>() { return H5T_NATIVE_INT64; }
-template <>
-hid_t h5_type<std::uint8_t>() { return H5T_NATIVE_UINT8; }
+using io_detail::h5_type;
 
 /// Silences HDF5's own error printing while alive (we throw our own messages).
 class QuietHdf5 {

@@ -2,6 +2,8 @@
 
 #include <hdf5.h>
 
+#include "io/Hdf5Types.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -31,14 +33,7 @@ hid_t checked(hid_t id, const std::string& what) {
   return id;
 }
 
-template <class T>
-hid_t h5_type();
-template <>
-hid_t h5_type<double>() { return H5T_NATIVE_DOUBLE; }
-template <>
-hid_t h5_type<int>() { return H5T_NATIVE_INT; }
-template <>
-hid_t h5_type<Int64>() { return H5T_NATIVE_INT64; }
+using io_detail::h5_type;
 
 /// Writes rows x cols values of T (cols = 1: a 1-D dataset) into group g.
 template <class T>

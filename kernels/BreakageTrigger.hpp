@@ -55,7 +55,7 @@ struct BreakageTrigger {
     }
     for (int n = 0; n < walls.numNeighbor(i); ++n) {
       const int pair = walls.getPair(i, n);
-      // Coplanar wall contacts share one history; only the acting one carries a force.
+      // Only pairs in contact carry a force (and a history).
       const Vec3 f = pw_force(pair);
       if (f.x == 0 && f.y == 0 && f.z == 0) continue;
       const double fn = pw_history(pair).normal_force;

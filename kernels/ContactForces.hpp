@@ -116,100 +116,50 @@ struct WallContactInput {
   WallKinematics kinematics;  ///< velocity_at(wall, point), active(wall)
 };
 
-/// \brief Particle-wall contacts, one particle (row of the particle-triangle list) per thread.
-/// Of several contacts of one particle with coplanar triangles of the same wall (a flat wall
-/// made of several triangles), only the deepest acts, so a particle on a triangle boundary
-/// does not feel the wall twice.
+/// \brief Particle-wall contacts, one pair of the particle-triangle list per thread. A flat wall
+/// made of several coplanar triangles gives one contact, not one per triangle: the narrow phase
+/// gives a face contact only to the triangle that owns the submerged vertices' centroid
+/// (kernels/ConvexContact.hpp). History is keyed by (particle, triangle), so a particle sliding
+/// across a triangle boundary starts a fresh tangential spring there.
 template <class WallKinematics, class NormalLaw = HystereticLinearSpring, class TangentialLaw = CoulombTangentialSpring>
 struct ParticleWallForces {
-  static constexpr int kMaxWallContacts = 48;
   ParticleState p;
   DeviceShapeAccessor shapes;
   Kokkos::View<const MaterialProperties*, MemorySpace> materials;
   Kokkos::View<const MaterialPairProperties**, MemorySpace> pairs;
   NeighborList list;  ///< row = particle, neighbours = triangles
+  Kokkos::View<const int*, MemorySpace> pair_row;  ///< particle of each pair
   WallContactInput<WallKinematics> walls;
   PairArrays out;
-  Kokkos::View<int*, MemorySpace> overflow;  ///< candidates beyond kMaxWallContacts (one counter)
   double dt = 0;
-  double coplanar_cos = 0.9999;
 
-  KOKKOS_INLINE_FUNCTION void operator()(const int i) const {
-    const int begin = list.offsets(i), end = list.offsets(i + 1);
-    for (int pair = begin; pair < end; ++pair) {
-      out.force(pair) = Vec3{};
-      out.point(pair) = Vec3{};  // every pair is summed: no stale point may meet a zero force
-    }
-    if (!p.alive(i)) {
-      for (int pair = begin; pair < end; ++pair) out.history(pair) = ContactHistory{};
+  KOKKOS_INLINE_FUNCTION void operator()(const int pair) const {
+    const int i = pair_row(pair), t = list.neighbors(pair);
+    const int w = walls.triangle_wall(t);
+    // Every pair is summed: a pair without contact gets zero force and a zero point.
+    out.force(pair) = Vec3{};
+    out.point(pair) = Vec3{};
+    if (!p.alive(i) || !walls.kinematics.active(w)) {
+      out.history(pair) = ContactHistory{};
       return;
     }
-    const ConvexShapeView shape = shapes.view(p.shape(i));
     const Vec3 xi = p.x(i);
-    const Quat qi = p.q(i);
-    // Geometry of every candidate; keep the deepest of coplanar contacts with the same wall.
-    // Candidates beyond kMaxWallContacts are counted in `overflow` (the run reports it).
-    ContactGeometry geo[kMaxWallContacts];
-    bool keep[kMaxWallContacts];
-    const int n = end - begin;
-    const int m = n < kMaxWallContacts ? n : kMaxWallContacts;
-    if (n > kMaxWallContacts) Kokkos::atomic_add(&overflow(0), n - kMaxWallContacts);
-    for (int k = 0; k < m; ++k) {
-      const int t = list.neighbors(begin + k);
-      keep[k] = false;
-      if (!walls.kinematics.active(walls.triangle_wall(t))) continue;
-      geo[k] = narrow_phase_wall(shape, xi, qi, walls.triangles(t), walls.sharp_edges(t));
-      keep[k] = geo[k].touching;
+    const ContactGeometry g = narrow_phase_wall(shapes.view(p.shape(i)), xi, p.q(i), walls.triangles(t), walls.sharp_edges(t));
+    if (!g.touching) {
+      out.history(pair) = ContactHistory{};
+      return;
     }
-    for (int a = 0; a < m; ++a) {
-      if (!keep[a]) continue;
-      const int wa = walls.triangle_wall(list.neighbors(begin + a));
-      for (int b = 0; b < m; ++b) {
-        if (b == a || !keep[b] || walls.triangle_wall(list.neighbors(begin + b)) != wa) continue;
-        if (dot(geo[a].normal, geo[b].normal) < coplanar_cos) continue;
-        // b is coplanar with a: the shallower one (or the later one on a tie) yields.
-        if (geo[b].overlap > geo[a].overlap || (geo[b].overlap == geo[a].overlap && b < a)) {
-          keep[a] = false;
-          break;
-        }
-      }
-    }
-    const int mi = p.material(i);
-    for (int k = 0; k < n; ++k) {
-      const int pair = begin + k;
-      if (k >= m || !geo[k].touching) {
-        out.history(pair) = ContactHistory{};
-        continue;
-      }
-      if (!keep[k]) continue;  // a yielding coplanar contact: its group's kept one writes its history
-      const int t = list.neighbors(pair);
-      const int w = walls.triangle_wall(t);
-      const int mw = walls.wall_material(w);
-      const MaterialPairProperties pp = pairs(mi, mw);
-      // Both sides of a particle-wall contact use the particle's size (spec section 7).
-      const ContactStiffness kk = contact_stiffness(materials(mi).young_modulus, p.size(i),
-                                                    materials(mw).young_modulus, p.size(i), pp.restitution);
-      const ContactGeometry& g = geo[k];
-      const Vec3 vi = p.v(i) + cross(p.w(i), g.point - xi);
-      const Vec3 vw = walls.kinematics.velocity_at(w, g.point);
-      // The group of coplanar contacts with this wall shares one history: the latest of them
-      // (a particle sliding across a triangle boundary keeps its tangential spring).
-      ContactHistory h = out.history(pair);
-      for (int b = 0; b < m; ++b) {
-        if (b == k || !geo[b].touching || walls.triangle_wall(list.neighbors(begin + b)) != w) continue;
-        if (dot(g.normal, geo[b].normal) < coplanar_cos) continue;
-        const ContactHistory hb = out.history(begin + b);
-        if (h.normal_force == 0.0 && hb.normal_force > 0.0) h = hb;
-      }
-      out.force(pair) = contact_force<NormalLaw, TangentialLaw>(g, vi, vw, kk, pp, dt, h);
-      out.point(pair) = g.point;
-      for (int b = 0; b < m; ++b) {
-        if (b != k && geo[b].touching && walls.triangle_wall(list.neighbors(begin + b)) == w &&
-            dot(g.normal, geo[b].normal) >= coplanar_cos)
-          out.history(begin + b) = h;
-      }
-      out.history(pair) = h;
-    }
+    const int mi = p.material(i), mw = walls.wall_material(w);
+    const MaterialPairProperties pp = pairs(mi, mw);
+    // Both sides of a particle-wall contact use the particle's size (spec section 7).
+    const ContactStiffness k = contact_stiffness(materials(mi).young_modulus, p.size(i), materials(mw).young_modulus,
+                                                 p.size(i), pp.restitution);
+    const Vec3 vi = p.v(i) + cross(p.w(i), g.point - xi);
+    const Vec3 vw = walls.kinematics.velocity_at(w, g.point);
+    ContactHistory h = out.history(pair);
+    out.force(pair) = contact_force<NormalLaw, TangentialLaw>(g, vi, vw, k, pp, dt, h);
+    out.point(pair) = g.point;
+    out.history(pair) = h;
   }
 };
 

@@ -38,12 +38,23 @@ Kokkos::View<T*, MemorySpace> upload_vector(const std::string& label, const std:
   Kokkos::deep_copy(d, h);
   return d;
 }
+// The pair table of a library: entry (a, b) points at the contact parameters of materials a and b
+// (either order), or is null when the library has none.
+std::vector<std::vector<const MaterialPairProperties*>> pair_lookup(const MaterialLibrary& library) {
+  const std::size_t nm = library.materials.size();
+  std::vector<std::vector<const MaterialPairProperties*>> table(nm, std::vector<const MaterialPairProperties*>(nm));
+  for (const MaterialPair& p : library.pairs) {
+    const int a = library.find(p.first), b = library.find(p.second);
+    if (a < 0 || b < 0) throw std::invalid_argument("material pair " + p.first + "/" + p.second + ": unknown material");
+    table[a][b] = table[b][a] = &p.props;
+  }
+  return table;
+}
+
 }  // namespace
 
 Simulation::Simulation(MaterialLibrary materials, SimulationSettings settings)
-    : library_(std::move(materials)), settings_(settings) {
-  overflow_ = Kokkos::View<int*, MemorySpace>("oredem::wall_contact_overflow", 1);
-}
+    : library_(std::move(materials)), settings_(settings) {}
 
 std::vector<int> Simulation::add_particles(const std::vector<ParticleSpec>& specs) {
   const HostShapeAccessor shapes = shapes_.host_accessor();
@@ -121,13 +132,10 @@ void Simulation::upload_tables() {
   Kokkos::deep_copy(materials_, h_mat);
 
   auto h_pairs = Kokkos::View<MaterialPairProperties**, HostSpace>("oredem::material_pairs_host", nm, nm);
-  std::vector<std::vector<bool>> known(nm, std::vector<bool>(nm, false));
-  for (const MaterialPair& p : library_.pairs) {
-    const int a = library_.find(p.first), b = library_.find(p.second);
-    if (a < 0 || b < 0) throw std::invalid_argument("material pair " + p.first + "/" + p.second + ": unknown material");
-    h_pairs(a, b) = h_pairs(b, a) = p.props;
-    known[a][b] = known[b][a] = true;
-  }
+  const auto known = pair_lookup(library_);
+  for (int a = 0; a < nm; ++a)
+    for (int b = 0; b < nm; ++b)
+      if (known[a][b]) h_pairs(a, b) = *known[a][b];
   // Every pair of materials that can meet must be defined.
   std::set<int> used;
   for (int w = 0; w < walls_.num_walls(); ++w) used.insert(walls_.wall(w).material);
@@ -167,13 +175,8 @@ double Simulation::rule_timestep() const {
     if (it == lightest.end() || mass(s) < it->second) lightest[key] = mass(s);
   }
   double dt = std::numeric_limits<double>::infinity();
-  auto pair_of = [&](int a, int b) -> const MaterialPairProperties* {
-    for (const MaterialPair& p : library_.pairs) {
-      const int pa = library_.find(p.first), pb = library_.find(p.second);
-      if ((pa == a && pb == b) || (pa == b && pb == a)) return &p.props;
-    }
-    return nullptr;
-  };
+  const auto pairs = pair_lookup(library_);
+  auto pair_of = [&pairs](int a, int b) { return pairs[a][b]; };
   for (const auto& [key, m] : lightest) {
     const auto& [mi, d] = key;
     const double yi = library_.materials[mi].props.young_modulus;
@@ -286,8 +289,8 @@ void Simulation::compute_forces() {
   WallContactInput<DeviceWallAccessor> walls{walls_.triangles(), walls_.triangle_wall(), sharp_edges_, wall_material_,
                                              walls_.accessor()};
   ParticleWallForces<DeviceWallAccessor> wall_forces{state, shapes, materials_, pair_table_, broad_.particleTriangles(),
-                                                      walls, pw_, overflow_, dt_};
-  Kokkos::parallel_for("oredem::particle_wall_forces", Policy(0, n), wall_forces);
+                                                     pw_row_, walls, pw_, dt_};
+  Kokkos::parallel_for("oredem::particle_wall_forces", Policy(0, broad_.particleTriangles().numPairs()), wall_forces);
 
   AccumulateContactForces sum{particles_.position, particles_.alive, broad_.particleFull(), pp_.force, pp_.point,
                               broad_.particleTriangles(), pw_.force, pw_.point, particles_.force, particles_.torque};
@@ -299,7 +302,6 @@ void Simulation::account_energy() {
   // Contact work of this step with the step-averaged velocities of the particles (so that the
   // work received by a particle is exactly its kinetic energy change under symplectic Euler) and
   // the walls' velocities at the contact points: absorbed = -f_j . (v_j - v_i) dt.
-  const int n = particles_.num_slots();
   const detail::StepAveragedVelocity average_velocity_at{x_prev_, v_prev_, w_prev_, particles_.velocity,
                                                         particles_.angular_velocity};
   const double dt = dt_;
@@ -336,7 +338,6 @@ void Simulation::account_energy() {
         absorbed_pw);
   }
   absorbed_ += absorbed_pp + absorbed_pw;
-  (void)n;
   if (nw == 0) return;
 
   // Each wall sums its triangles' pairs in the fixed order of the triangle-side list.
@@ -440,11 +441,6 @@ std::vector<int> Simulation::breakage_queue() const {
       HostSpace(), Kokkos::subview(queue_, Kokkos::pair<int, int>(0, queue_size_)));
   for (int k = 0; k < queue_size_; ++k) out[k] = h(k);
   return out;
-}
-
-int Simulation::wall_contact_overflow() const {
-  auto h = Kokkos::create_mirror_view_and_copy(HostSpace(), overflow_);
-  return h(0);
 }
 
 EnergyReport Simulation::energies() const {

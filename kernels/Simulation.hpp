@@ -109,8 +109,6 @@ class Simulation {
   double skin() const { return skin_; }
   /// \brief Number of neighbour-list builds so far.
   int rebuilds() const { return rebuilds_; }
-  /// \brief Wall-contact candidates beyond the per-particle capacity so far (should be 0).
-  int wall_contact_overflow() const;
 
   /// \brief The slots of the particles that broke on the last step (E_cs >= E), ascending (host
   /// copy). Until the fragmenter replaces them, a broken particle stays in the run as it was,
@@ -162,7 +160,6 @@ class Simulation {
   Kokkos::View<int*, MemorySpace> pp_row_, pw_row_;
   Kokkos::View<ContactKey*, MemorySpace> pp_keys_, pw_keys_;
   PairArrays pp_, pw_;
-  Kokkos::View<int*, MemorySpace> overflow_;
   Kokkos::View<double*, MemorySpace> absorbed_total_;  ///< one value, accumulated every step
 
   Kokkos::View<int*, MemorySpace> queued_, queue_;  ///< per slot: broke this step; the slots that did

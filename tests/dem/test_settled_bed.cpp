@@ -31,7 +31,6 @@ BedResult settle(const std::string& shape_kind, int n, int steps) {
   }
   auto x = Kokkos::create_mirror_view_and_copy(HostSpace(), sim.particles().position);
   r.x.assign(x.data(), x.data() + sim.particles().num_slots());
-  CHECK(sim.wall_contact_overflow() == 0);
   return r;
 }
 
