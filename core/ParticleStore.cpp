@@ -35,6 +35,7 @@ void ParticleStore::reserve(int n) {
   grow(alive, "oredem::alive", n);
   grow(id, "oredem::id", n);
   grow(origin, "oredem::origin", n);
+  grow(group, "oredem::group", n);
   grow(fracture_energy, "oredem::fracture_energy", n);
   grow(event_peak, "oredem::event_peak", n);
   grow(strain_energy, "oredem::strain_energy", n);
@@ -78,7 +79,8 @@ std::vector<int> ParticleStore::insert(const std::vector<ParticleInit>& batch) {
   auto orientation_ = orientation;
   auto mass_ = mass, size_ = size;
   auto shape_ = shape, material_ = material, alive_ = alive;
-  auto id_ = id, origin_ = origin;  // locals: the lambda must not capture this
+  auto id_ = id, origin_ = origin;
+  auto group_ = group;  // locals: the lambda must not capture this
   auto fracture_energy_ = fracture_energy, event_peak_ = event_peak, strain_energy_ = strain_energy;
   auto in_event_ = in_event, broken_ = broken, unbreakable_at_size_ = unbreakable_at_size;
   Kokkos::parallel_for(
@@ -99,6 +101,7 @@ std::vector<int> ParticleStore::insert(const std::vector<ParticleInit>& batch) {
         alive_(s) = 1;
         id_(s) = d_ids(k);
         origin_(s) = p.origin >= 0 ? p.origin : d_ids(k);
+        group_(s) = p.group;
         fracture_energy_(s) = p.fracture_energy;
         event_peak_(s) = 0;
         strain_energy_(s) = 0;

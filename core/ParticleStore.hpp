@@ -25,6 +25,7 @@ struct ParticleInit {
   double size = 0;  ///< square-hole sieve size, m
   int shape = 0, material = 0;
   std::int64_t origin = -1;  ///< id of the original particle this one descends from (-1: itself)
+  int group = 0;  ///< class of the original particle (the case's particle group; fragments inherit it)
   /// Breakage state (optional; the defaults make a particle that never breaks).
   double fracture_energy = std::numeric_limits<double>::infinity();  ///< specific fracture energy, J/kg (+inf: unbreakable)
   int unbreakable_at_size = 0;         ///< 1: never queued for breakage (cannot be cut at its size)
@@ -40,6 +41,8 @@ class ParticleStore {
   View<Quat> orientation;
   View<double> mass, size;
   View<int> shape, material, alive;
+  /// group: the original particle's class (index of the case's particle group), inherited by fragments.
+  View<int> group;
   View<std::int64_t> id, origin;
   /// Breakage state (spec BREAKAGE_MODEL.md sections 1-3), kept by kernels/BreakageTrigger.hpp:
   /// fracture_energy: current specific fracture energy E, J/kg, after the damage of past events

@@ -350,6 +350,7 @@ void write_checkpoint(const std::string& path, const ParticleStore& particles, c
       write_array(at, g.get(), "alive", download(particles.alive, n).data(), n);
       write_array(at, g.get(), "id", download(particles.id, n).data(), n);
       write_array(at, g.get(), "origin", download(particles.origin, n).data(), n);
+      write_array(at, g.get(), "group", download(particles.group, n).data(), n);
       write_array(at, g.get(), "fracture_energy", download(particles.fracture_energy, n).data(), n);
       write_array(at, g.get(), "event_peak", download(particles.event_peak, n).data(), n);
       write_array(at, g.get(), "strain_energy", download(particles.strain_energy, n).data(), n);
@@ -489,6 +490,7 @@ CheckpointInfo read_checkpoint(const std::string& path, ParticleStore& particles
   const auto in_event = optional_array("in_event", 0);
   const auto broken = optional_array("broken", 0);
   const auto unbreakable_at_size = optional_array("unbreakable_at_size", 0);
+  const auto group = optional_array("group", 0);
   const int num_shapes = static_cast<int>(info.shapes.size());
   for (int s = 0; s < n; ++s)
     if (alive[s] && (shape[s] < 0 || shape[s] >= num_shapes))
@@ -520,6 +522,7 @@ CheckpointInfo read_checkpoint(const std::string& path, ParticleStore& particles
   upload(particles.alive, alive);
   upload(particles.id, id);
   upload(particles.origin, origin);
+  upload(particles.group, group);
   upload(particles.fracture_energy, fracture_energy);
   upload(particles.event_peak, event_peak);
   upload(particles.strain_energy, strain_energy);

@@ -75,6 +75,7 @@ std::vector<int> Simulation::add_particles(const std::vector<ParticleSpec>& spec
     p.inertia = rho * shapes.principal_inertia(s.shape);
     p.size = shapes.sieve_size(s.shape);
     p.shape = s.shape;
+    p.group = s.group;
     p.material = s.material;
     const MaterialProperties& mat = library_.materials[s.material].props;
     if (mat.model == breakage::BreakageModelKind::tavares) {
@@ -432,6 +433,11 @@ void Simulation::trigger_breakage() {
   if (count > 0) Kokkos::parallel_scan("oredem::breakage_queue_fill", Policy(0, n), BreakageQueueFill{queued_, queue_});
   queue_size_ = count;
   breakage_events_ += count;
+}
+
+void Simulation::remove_particles(const std::vector<int>& slots) {
+  particles_.remove(slots);
+  if (lists_built_) build_lists();
 }
 
 std::vector<int> Simulation::breakage_queue() const {

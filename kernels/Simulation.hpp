@@ -32,8 +32,34 @@ struct SimulationSettings {
   /// Seed of the fracture energies drawn at insertion: particle id k gets
   /// E = fracture_energy_quantile(tavares, counter_uniform(breakage_seed, k), size).
   std::uint64_t breakage_seed = 0;
-  /// Particles smaller than this (sieve size, m) never break nor take damage.
+  /// Minimum global size x_min (sieve size, m): particles smaller than this never break nor take
+  /// damage, and tessellation cells smaller than this leave the DEM as tracked fines.
   double breakage_min_size = 0;
+  /// true: particles that break are cut into fragments at the end of the step (breakage/CutParent.hpp)
+  /// and the fragments replace them; false: they stay, flagged `broken` (trigger only).
+  bool replace_broken = true;
+};
+
+/// \brief A tessellation cell below the minimum global size: it leaves the DEM as tracked fines
+/// (spec section 3), and every size distribution includes it.
+struct FinesRecord {
+  double mass = 0;           ///< kg
+  double size = 0;           ///< square-hole sieve size, m
+  int material = 0, group = 0;
+  std::int64_t origin = -1;  ///< id of the original particle it descends from
+  std::int64_t parent = -1;  ///< id of the particle it was cut from
+  double time = 0;           ///< s
+};
+
+/// \brief One particle queued for breakage and what became of it.
+struct BreakageRecord {
+  double time = 0;                          ///< s
+  std::int64_t parent = -1, origin = -1;    ///< ids of the particle and of its original
+  int material = 0, group = 0;
+  double size = 0, mass = 0;                ///< of the parent: sieve size m, kg
+  double strain_energy = 0;                 ///< E_cs on the step it broke, J/kg
+  int fragments = 0, fines = 0;             ///< particles and fines cells it became
+  bool cut = false;                         ///< false: it could not be cut (kept, marked unbreakable at its size)
 };
 
 /// \brief Energies of the system (J), summed on the device.
@@ -72,6 +98,7 @@ struct ParticleSpec {
   Vec3 position;     ///< centroid, m
   Quat orientation;  ///< body frame (the shape store's principal frame) to world
   Vec3 velocity, angular_velocity;
+  int group = 0;  ///< the original particle's class (case particle group)
 };
 
 /// \brief A DEM run: particles, shapes, materials, walls, the step loop.
@@ -116,6 +143,12 @@ class Simulation {
   std::vector<int> breakage_queue() const;
   /// \brief Number of particles queued for breakage since the start.
   std::int64_t breakage_events() const { return breakage_events_; }
+  /// \brief Every breakage so far, in order (host data).
+  const std::vector<BreakageRecord>& breakage_log() const { return breakage_log_; }
+  /// \brief The tracked fines so far, in order (host data).
+  const std::vector<FinesRecord>& fines() const { return fines_; }
+  /// \brief Removes the particles in \p slots (one batch) and rebuilds the lists.
+  void remove_particles(const std::vector<int>& slots);
 
   /// \brief Energies, summed on the device.
   EnergyReport energies() const;
@@ -165,6 +198,8 @@ class Simulation {
   Kokkos::View<int*, MemorySpace> queued_, queue_;  ///< per slot: broke this step; the slots that did
   int queue_size_ = 0;
   std::int64_t breakage_events_ = 0;
+  std::vector<BreakageRecord> breakage_log_;
+  std::vector<FinesRecord> fines_;
 
   double absorbed_ = 0;  ///< contact work absorbed since the start, J
   double dt_ = 0, skin_ = 0, time_ = 0;
