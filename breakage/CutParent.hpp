@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "breakage/Parameters.hpp"
+#include "breakage/Progeny.hpp"
 #include "core/ConvexPolyhedron.hpp"
 
 namespace oredem::breakage {
@@ -34,6 +35,20 @@ struct CutResult {
   double truncation_size = 0;           ///< max(x_min, r_b d), m
 };
 
+/// \brief Tuning of cut_parent (the defaults are the calibrated values, see CutParent.cpp).
+struct CutOptions {
+  /// Seed sphere radius = radius_scale * requested size.
+  double radius_scale = 0.5;
+  /// Volume of a fragment of sieve size s taken as volume_factor * s^3 when the number of seeds
+  /// of each size is counted from its mass fraction of the parent's volume.
+  double volume_factor = 0.25;
+  /// Random sequential packing: tries per seed sphere (fragmenter::pack_seed_spheres).
+  int max_tries = 64;
+  /// A cell with volume < min_shape_factor * sieve_size^3 (a flat sliver, which would be a
+  /// particle of almost no mass for its size and stiffness) goes to the fines.
+  double min_shape_factor = 1e-3;
+};
+
 /// \brief Cuts \p parent (a convex polyhedron; best given with its centroid at the origin) of
 /// square-hole sieve size \p parent_size (m) by the primary progeny of material \p p, with the
 /// minimum global size \p min_size (m). Reproducible from \p seed. Volumes of fragments plus fines
@@ -42,5 +57,25 @@ struct CutResult {
 /// tessellation gives fewer than two cells.
 CutResult cut_parent(const ConvexPolyhedron& parent, double parent_size, const TavaresParameters& p, double min_size,
                      std::uint64_t seed);
+/// \brief The same with explicit tuning (calibration, tests).
+CutResult cut_parent(const ConvexPolyhedron& parent, double parent_size, const TavaresParameters& p, double min_size,
+                     std::uint64_t seed, const CutOptions& options);
+
+/// \brief Fragment sizes (m) drawn from \p progeny to fill \p parent_volume (m3): size classes
+/// between consecutive points of the distribution (from the truncation size up to the parent's
+/// size), coarse to fine; class k gets the share f_k / (f_k + f_k+1 + ...) of the volume still
+/// unfilled, its seed count is that volume over volume_factor * E[s^3] rounded at random
+/// (floor plus a Bernoulli draw of the fraction, so the expected volume is exact), its sizes are
+/// drawn within the class from the number density that makes the mass uniform in ln s (the
+/// distribution is linear in ln s between its points). The finest class takes the rest.
+std::vector<double> draw_fragment_sizes(const TruncatedProgenyDistribution& progeny, double parent_size,
+                                        double parent_volume, double volume_factor, std::uint64_t seed);
+
+/// \brief Builds a ConvexPolyhedron from a closed convex cell (vertices, CCW outward face loops):
+/// merges vertices closer than 1e-10 of its bounding-box diagonal, merges coplanar neighbouring
+/// faces, drops vertices inside an edge, sets unit normals, offsets and edges. Returns false
+/// (out unspecified) when the result fails ConvexPolyhedron::check().
+bool polyhedron_from_cell(const std::vector<Vec3>& vertices, const std::vector<std::vector<int>>& faces,
+                          ConvexPolyhedron& out);
 
 }  // namespace oredem::breakage

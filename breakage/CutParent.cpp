@@ -1,0 +1,324 @@
+// Host cut of one broken parent into fragments (BREAKAGE_MODEL.md sections 3-4). No CGAL here:
+// the Laguerre cells come from oredem_fragmenter through its plain header, so this file may go
+// through nvcc in a CUDA build.
+#include "breakage/CutParent.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <random>
+#include <stdexcept>
+#include <utility>
+
+#include "breakage/Progeny.hpp"
+#include "breakage/fragmenter/Fragmenter.hpp"
+#include "core/SieveSize.hpp"
+
+namespace oredem::breakage {
+namespace {
+
+// splitmix64: independent streams (sizes, packing) from one seed, no global state.
+std::uint64_t mix(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+double bbox_diagonal(const std::vector<Vec3>& v) {
+  if (v.empty()) return 0;
+  Vec3 lo = v[0], hi = v[0];
+  for (const Vec3& p : v)
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = std::min(lo[k], p[k]);
+      hi[k] = std::max(hi[k], p[k]);
+    }
+  return norm(hi - lo);
+}
+
+Vec3 newell_normal(const std::vector<Vec3>& v, const std::vector<int>& loop) {
+  Vec3 n;
+  for (std::size_t i = 0; i < loop.size(); ++i) {
+    const Vec3& a = v[loop[i]];
+    const Vec3& b = v[loop[(i + 1) % loop.size()]];
+    n.x += (a.y - b.y) * (a.z + b.z);
+    n.y += (a.z - b.z) * (a.x + b.x);
+    n.z += (a.x - b.x) * (a.y + b.y);
+  }
+  return n;
+}
+
+int find(std::vector<int>& parent, int i) {
+  while (parent[i] != i) i = parent[i] = parent[parent[i]];
+  return i;
+}
+
+// Volume of a ConvexPolyhedron (fan of each face against the vertex mean).
+double polyhedron_volume(const ConvexPolyhedron& p) {
+  Vec3 c0;
+  for (const Vec3& v : p.vertices) c0 += v;
+  c0 = c0 / static_cast<double>(p.vertices.size());
+  double v6 = 0;
+  for (const auto& f : p.faces)
+    for (std::size_t i = 1; i + 1 < f.size(); ++i)
+      v6 += dot(p.vertices[f[0]] - c0, cross(p.vertices[f[i]] - c0, p.vertices[f[i + 1]] - c0));
+  return v6 / 6.0;
+}
+
+fragmenter::Polyhedron to_fragmenter(const ConvexPolyhedron& p) {
+  fragmenter::Polyhedron out;
+  out.vertices.reserve(p.vertices.size());
+  for (const Vec3& v : p.vertices) out.vertices.push_back({v.x, v.y, v.z});
+  out.faces = p.faces;
+  return out;
+}
+
+}  // namespace
+
+bool polyhedron_from_cell(const std::vector<Vec3>& in_vertices, const std::vector<std::vector<int>>& in_faces,
+                          ConvexPolyhedron& out) {
+  const double diag = bbox_diagonal(in_vertices);
+  if (!(diag > 0) || in_faces.size() < 4) return false;
+  const double merge_tol = 1e-10 * diag, plane_tol = 1e-10 * diag;
+
+  // 1. Near-duplicate vertices merged (first one kept).
+  const int nv = static_cast<int>(in_vertices.size());
+  std::vector<int> rep(nv);
+  std::vector<Vec3> verts;
+  verts.reserve(nv);
+  for (int i = 0; i < nv; ++i) {
+    rep[i] = -1;
+    for (int j = 0; j < static_cast<int>(verts.size()); ++j)
+      if (norm(in_vertices[i] - verts[j]) <= merge_tol) {
+        rep[i] = j;
+        break;
+      }
+    if (rep[i] < 0) {
+      rep[i] = static_cast<int>(verts.size());
+      verts.push_back(in_vertices[i]);
+    }
+  }
+  std::vector<std::vector<int>> loops;
+  loops.reserve(in_faces.size());
+  for (const auto& f : in_faces) {
+    std::vector<int> l;
+    l.reserve(f.size());
+    for (int v : f) {
+      if (v < 0 || v >= nv) return false;
+      const int r = rep[v];
+      if (l.empty() || l.back() != r) l.push_back(r);
+    }
+    while (l.size() > 1 && l.front() == l.back()) l.pop_back();
+    if (l.size() >= 3) loops.push_back(std::move(l));
+  }
+  const int nf = static_cast<int>(loops.size());
+  if (nf < 4) return false;
+
+  // 2. Unit normals and offsets of the loops; directed edge -> face.
+  std::vector<Vec3> n(nf);
+  std::vector<double> d(nf);
+  for (int f = 0; f < nf; ++f) {
+    const Vec3 nn = newell_normal(verts, loops[f]);
+    const double len = norm(nn);
+    if (!(len > 0)) return false;
+    n[f] = nn / len;
+    Vec3 c;
+    for (int v : loops[f]) c += verts[v];
+    d[f] = dot(n[f], c / static_cast<double>(loops[f].size()));
+  }
+  std::map<std::pair<int, int>, int> edge_face;
+  for (int f = 0; f < nf; ++f)
+    for (std::size_t i = 0; i < loops[f].size(); ++i) {
+      const std::pair<int, int> e{loops[f][i], loops[f][(i + 1) % loops[f].size()]};
+      if (!edge_face.emplace(e, f).second) return false;  // edge used twice in one direction
+    }
+
+  // 3. Coplanar neighbours merged (every vertex of each within plane_tol of the other's plane).
+  std::vector<int> group(nf);
+  for (int f = 0; f < nf; ++f) group[f] = f;
+  auto coplanar = [&](int f, int g) {
+    if (dot(n[f], n[g]) <= 0) return false;
+    for (int v : loops[g])
+      if (std::abs(dot(n[f], verts[v]) - d[f]) > plane_tol) return false;
+    for (int v : loops[f])
+      if (std::abs(dot(n[g], verts[v]) - d[g]) > plane_tol) return false;
+    return true;
+  };
+  bool merged_any = false;
+  for (const auto& [e, f] : edge_face) {
+    const auto it = edge_face.find({e.second, e.first});
+    if (it == edge_face.end()) return false;  // not closed
+    const int g = it->second;
+    if (f < g && find(group, f) != find(group, g) && coplanar(f, g)) {
+      group[find(group, f)] = find(group, g);
+      merged_any = true;
+    }
+  }
+
+  // 4. The boundary loop of each group (directed edges whose twin lies in another group).
+  std::vector<std::vector<int>> faces;
+  if (!merged_any) {
+    faces = std::move(loops);
+  } else {
+    std::map<int, std::map<int, int>> next;  // group -> (from -> to)
+    for (const auto& [e, f] : edge_face) {
+      const int g = find(group, f);
+      if (find(group, edge_face.at({e.second, e.first})) == g) continue;
+      if (!next[g].emplace(e.first, e.second).second) return false;  // not a simple loop
+    }
+    for (auto& [g, succ] : next) {
+      std::vector<int> loop{succ.begin()->first};
+      while (true) {
+        const auto it = succ.find(loop.back());
+        if (it == succ.end()) return false;
+        if (it->second == loop.front()) break;
+        loop.push_back(it->second);
+        if (loop.size() > succ.size()) return false;
+      }
+      if (loop.size() != succ.size()) return false;  // a face with a hole
+      faces.push_back(std::move(loop));
+    }
+  }
+
+  // 5. Vertices in fewer than three faces (inside an edge or a face) dropped from the loops.
+  std::vector<int> count(verts.size(), 0);
+  for (const auto& f : faces)
+    for (int v : f) ++count[v];
+  for (auto& f : faces) {
+    f.erase(std::remove_if(f.begin(), f.end(), [&](int v) { return count[v] < 3; }), f.end());
+    if (f.size() < 3) return false;
+  }
+
+  // 6. Compact vertices, normals, offsets (max over the face's vertices), edges.
+  std::vector<int> id(verts.size(), -1);
+  out = ConvexPolyhedron{};
+  for (auto& f : faces)
+    for (int& v : f) {
+      if (id[v] < 0) {
+        id[v] = static_cast<int>(out.vertices.size());
+        out.vertices.push_back(verts[v]);
+      }
+      v = id[v];
+    }
+  out.faces = std::move(faces);
+  for (const auto& f : out.faces) {
+    const Vec3 nn = newell_normal(out.vertices, f);
+    const double len = norm(nn);
+    if (!(len > 0)) return false;
+    const Vec3 u = nn / len;
+    double off = -std::numeric_limits<double>::infinity();
+    for (int v : f) off = std::max(off, dot(u, out.vertices[v]));
+    out.face_normals.push_back(u);
+    out.face_offsets.push_back(off);
+    for (std::size_t i = 0; i < f.size(); ++i) {
+      const int a = f[i], b = f[(i + 1) % f.size()];
+      if (a < b) out.edges.push_back({a, b});
+    }
+  }
+  return out.check().empty() && polyhedron_volume(out) > 0;
+}
+
+std::vector<double> draw_fragment_sizes(const TruncatedProgenyDistribution& progeny, double parent_size,
+                                        double parent_volume, double volume_factor, std::uint64_t seed) {
+  std::vector<double> sizes;
+  const double x_min = progeny.min_size;
+  if (!(x_min < parent_size) || !(parent_volume > 0) || !(volume_factor > 0)) return sizes;
+  // Size classes: the distribution's points inside (x_min, d), coarse to fine.
+  std::vector<double> edges{parent_size};
+  for (int k = 1; k < ProgenyDistribution::kNumPoints; ++k)
+    if (progeny.full.size[k] > x_min && progeny.full.size[k] < parent_size) edges.push_back(progeny.full.size[k]);
+  edges.push_back(x_min);
+  const int nc = static_cast<int>(edges.size()) - 1;
+  std::vector<double> fraction(nc);
+  for (int c = 0; c < nc; ++c)
+    fraction[c] = std::max(0.0, progeny.cumulative_passing(edges[c]) - progeny.cumulative_passing(edges[c + 1])) / 100.0;
+  // Within class [a, b] the mass is uniform in ln s, so the number density is ~ s^-3 per ln s:
+  // s = (a^-3 - u (a^-3 - b^-3))^(-1/3), and E[s^3] = ln(b/a) / ((a^-3 - b^-3) / 3).
+  std::mt19937_64 rng(mix(seed));
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  double rest_volume = parent_volume, rest_fraction = 0;
+  for (double f : fraction) rest_fraction += f;
+  for (int c = 0; c < nc; ++c) {
+    const double b = edges[c], a = edges[c + 1];
+    const double ia3 = 1.0 / (a * a * a), ib3 = 1.0 / (b * b * b);
+    const double mean_s3 = std::log(b / a) / ((ia3 - ib3) / 3.0);
+    const double share = rest_fraction > 0 ? std::min(1.0, fraction[c] / rest_fraction) : 1.0;
+    rest_fraction -= fraction[c];
+    const double target = std::max(0.0, rest_volume) * (c + 1 == nc ? 1.0 : share);
+    const double expected = target / (volume_factor * mean_s3);
+    double whole = std::floor(expected);
+    if (u01(rng) < expected - whole) whole += 1;
+    for (int i = 0; i < static_cast<int>(whole); ++i) {
+      const double s = std::pow(ia3 - u01(rng) * (ia3 - ib3), -1.0 / 3.0);
+      sizes.push_back(s);
+      rest_volume -= volume_factor * s * s * s;
+    }
+  }
+  return sizes;
+}
+
+CutResult cut_parent(const ConvexPolyhedron& parent, double parent_size, const TavaresParameters& p, double min_size,
+                     std::uint64_t seed) {
+  return cut_parent(parent, parent_size, p, min_size, seed, CutOptions{});
+}
+
+CutResult cut_parent(const ConvexPolyhedron& parent, double parent_size, const TavaresParameters& p, double min_size,
+                     std::uint64_t seed, const CutOptions& options) {
+  CutResult result;
+  result.truncation_size = std::max(min_size, p.min_breakage_ratio * parent_size);
+  if (!(result.truncation_size < parent_size) || parent.num_faces() < 4) return result;
+  const TruncatedProgenyDistribution progeny =
+      truncate_progeny(make_progeny_distribution(p, parent_size, primary_t10(p)), result.truncation_size);
+  const double parent_volume = polyhedron_volume(parent);
+  if (!(parent_volume > 0)) return result;
+
+  // Fragment sizes; a draw of fewer than two seeds (possible for a coarse progeny) is redrawn
+  // from the next stream, a few times at most.
+  for (std::uint64_t attempt = 0; attempt < 16 && result.requested_sizes.size() < 2; ++attempt)
+    result.requested_sizes =
+        draw_fragment_sizes(progeny, parent_size, parent_volume, options.volume_factor, mix(seed) + attempt);
+  if (result.requested_sizes.size() < 2) {
+    result.requested_sizes.clear();
+    return result;
+  }
+
+  fragmenter::FragmentOptions fo;
+  fo.radius_scale = options.radius_scale;
+  fo.max_tries = options.max_tries;
+  const std::vector<fragmenter::Cell> cells =
+      fragmenter::fragment(to_fragmenter(parent), result.requested_sizes, mix(seed ^ 0x5bd1e995ULL), fo);
+  if (cells.size() < 2) {
+    result.requested_sizes.clear();
+    return result;
+  }
+
+  std::vector<Vec3> verts;
+  for (const fragmenter::Cell& c : cells) {
+    CutPiece piece;
+    piece.volume = c.volume;
+    piece.centroid = {c.centroid[0], c.centroid[1], c.centroid[2]};
+    verts.clear();
+    for (const auto& v : c.vertices) verts.push_back({v[0], v[1], v[2]});
+    piece.sieve_size = sieve_size(verts);
+    bool valid = piece.sieve_size >= min_size && c.volume >= options.min_shape_factor * std::pow(piece.sieve_size, 3);
+    if (valid && !polyhedron_from_cell(verts, c.faces, piece.polyhedron)) {
+      try {
+        piece.polyhedron = convex_hull(verts);
+        valid = piece.polyhedron.check().empty() && polyhedron_volume(piece.polyhedron) > 0;
+      } catch (const std::exception&) {
+        valid = false;
+      }
+    }
+    if (valid) {
+      result.fragments.push_back(std::move(piece));
+    } else {
+      piece.polyhedron = ConvexPolyhedron{};
+      result.fines.push_back(std::move(piece));
+    }
+  }
+  result.cut = true;
+  return result;
+}
+
+}  // namespace oredem::breakage
