@@ -15,6 +15,28 @@
 #include "breakage/fragmenter/Fragmenter.hpp"
 #include "core/SieveSize.hpp"
 
+// Calibration (CutOptions defaults: radius_scale 0.62, radius_exponent 1, volume_factor 1,
+// max_tries 16). Found with the hidden test "cut_parent calibration scan" of
+// tests/fragmenter/test_cut_parent.cpp: 200 primary breakages of spec shape #1 (copper ore,
+// t10 = 1.9 %) at x_min = d/10 and at x_min = d/22 (truncation d/20) per setting, the
+// mass-weighted cumulative sieve-size distribution of all cells (fragments + fines) compared with
+// the requested truncated progeny at the t-series points above the truncation; the figure of
+// merit was the worst deviation in percentage points over both settings.
+//  - volume_factor: the cells' volume / sieve size^3 is 0.32-0.47 (diagnostics test), close to the
+//    parent's own (shape #1: 0.40), so seeds are counted with the parent's V / d^3 (factor 1;
+//    0.75 and 1.25 were worse). Fixed first.
+//  - radius_scale: the result is steep in it. Small seed spheres leave gaps that the Laguerre
+//    cells of the small seeds take (radius_scale 0.4: the fine end is 30-40 pp too fine); large
+//    ones overlap until small seeds are hidden and their volume goes to the coarse cells (0.7: the
+//    top point 20 pp too coarse). With 64 packing tries the best was 0.55 (worst 4-5.6 pp); with
+//    16 tries (less time in pack_seed_spheres, which was 18 % of a cut) 0.62 gives worst 1.9, 2.8
+//    and 2.4 pp on three independent samples of 200 breakages (0.60: 3.9, 2.4, 5.9 pp).
+//  - radius_exponent (radius ~ s^gamma): 1.3 and 1.6 were worse at every radius_scale tried.
+// About 20 % of the seeds are hidden at these settings (17 seeds give about 14 cells at d/10,
+// 51 give 36 at d/22); that is part of the calibration, not a loss: the cells still partition
+// the parent. Only shape #1 and copper ore were calibrated; other shapes and progenies are
+// expected to be close (the count follows the parent's own shape factor) but are not verified.
+
 namespace oredem::breakage {
 namespace {
 
@@ -273,21 +295,33 @@ CutResult cut_parent(const ConvexPolyhedron& parent, double parent_size, const T
   const double parent_volume = polyhedron_volume(parent);
   if (!(parent_volume > 0)) return result;
 
+  const double volume_factor = options.volume_factor * parent_volume / (parent_size * parent_size * parent_size);
   // Fragment sizes; a draw of fewer than two seeds (possible for a coarse progeny) is redrawn
   // from the next stream, a few times at most.
   for (std::uint64_t attempt = 0; attempt < 16 && result.requested_sizes.size() < 2; ++attempt)
     result.requested_sizes =
-        draw_fragment_sizes(progeny, parent_size, parent_volume, options.volume_factor, mix(seed) + attempt);
+        draw_fragment_sizes(progeny, parent_size, parent_volume, volume_factor, mix(seed) + attempt);
   if (result.requested_sizes.size() < 2) {
     result.requested_sizes.clear();
     return result;
   }
 
-  fragmenter::FragmentOptions fo;
-  fo.radius_scale = options.radius_scale;
-  fo.max_tries = options.max_tries;
-  const std::vector<fragmenter::Cell> cells =
-      fragmenter::fragment(to_fragmenter(parent), result.requested_sizes, mix(seed ^ 0x5bd1e995ULL), fo);
+  // Seed spheres packed and tessellated. With the calibrated, overlapping radii a few percent of
+  // the small seeds are hidden (own no cell); rarely (about 1 parent in 100) only one seed is
+  // left, and the packing is then redone with radii shrunk by 0.8 (at most three times).
+  const fragmenter::Polyhedron fparent = to_fragmenter(parent);
+  std::vector<fragmenter::Cell> cells;
+  std::vector<double> radii(result.requested_sizes.size());
+  double scale = options.radius_scale;
+  for (int attempt = 0; attempt < 4 && cells.size() < 2; ++attempt, scale *= 0.8) {
+    for (std::size_t i = 0; i < radii.size(); ++i) {
+      const double s = result.requested_sizes[i];
+      radii[i] = scale * s * std::pow(s / parent_size, options.radius_exponent - 1.0);
+    }
+    const std::vector<fragmenter::Point> centres =
+        fragmenter::pack_seed_spheres(fparent, radii, mix(seed ^ 0x5bd1e995ULL) + attempt, options.max_tries);
+    cells = fragmenter::laguerre_cells(fparent, centres, radii);
+  }
   if (cells.size() < 2) {
     result.requested_sizes.clear();
     return result;
@@ -297,6 +331,7 @@ CutResult cut_parent(const ConvexPolyhedron& parent, double parent_size, const T
   for (const fragmenter::Cell& c : cells) {
     CutPiece piece;
     piece.volume = c.volume;
+    piece.seed = c.seed;
     piece.centroid = {c.centroid[0], c.centroid[1], c.centroid[2]};
     verts.clear();
     for (const auto& v : c.vertices) verts.push_back({v[0], v[1], v[2]});

@@ -24,26 +24,31 @@ struct CutPiece {
   double volume = 0;            ///< m3
   Vec3 centroid;                ///< m, parent's coordinates
   double sieve_size = 0;        ///< m
+  int seed = -1;                ///< index of the seed (into CutResult::requested_sizes) that owns the cell
 };
 
 /// \brief What cutting a parent gave.
 struct CutResult {
   bool cut = false;                     ///< false: no valid tessellation (the parent does not break)
   std::vector<CutPiece> fragments;      ///< sieve size >= x_min: they become particles
-  std::vector<CutPiece> fines;          ///< sieve size < x_min: tracked fines
+  std::vector<CutPiece> fines;          ///< sieve size < x_min (or a flat sliver): tracked fines; their
+                                        ///< polyhedron is left empty
   std::vector<double> requested_sizes;  ///< the fragment sizes drawn from the progeny, m
   double truncation_size = 0;           ///< max(x_min, r_b d), m
 };
 
 /// \brief Tuning of cut_parent (the defaults are the calibrated values, see CutParent.cpp).
 struct CutOptions {
-  /// Seed sphere radius = radius_scale * requested size.
-  double radius_scale = 0.5;
-  /// Volume of a fragment of sieve size s taken as volume_factor * s^3 when the number of seeds
-  /// of each size is counted from its mass fraction of the parent's volume.
-  double volume_factor = 0.25;
+  /// Seed sphere radius = radius_scale * s * (s / d)^(radius_exponent - 1) for a requested size s
+  /// of a parent of size d (radius_exponent 1: proportional to the size).
+  double radius_scale = 0.62;
+  double radius_exponent = 1.0;
+  /// Volume of a fragment of sieve size s taken as volume_factor * (V / d^3) * s^3, V / d^3 the
+  /// parent's own volume per size cubed (fragments taken as similar to the parent), when the
+  /// number of seeds of each size is counted from its mass fraction of the parent's volume.
+  double volume_factor = 1.0;
   /// Random sequential packing: tries per seed sphere (fragmenter::pack_seed_spheres).
-  int max_tries = 64;
+  int max_tries = 16;
   /// A cell with volume < min_shape_factor * sieve_size^3 (a flat sliver, which would be a
   /// particle of almost no mass for its size and stiffness) goes to the fines.
   double min_shape_factor = 1e-3;

@@ -10,6 +10,9 @@
 #include "tests/breakage/OreParameters.hpp"
 
 #include <algorithm>
+#include <array>
+#include <cstdlib>
+#include <string>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -163,5 +166,143 @@ TEST_CASE("cut_parent timing and fragment counts", "[cut_parent][timing]") {
     std::printf("cut_parent x_min = d/%g: %d of 100 cut, per cut %.1f seeds, %.1f fragments, %.1f fines, %.3f ms\n",
                 ratio, n, double(seeds) / std::max(n, 1), double(fragments) / std::max(n, 1),
                 double(fines) / std::max(n, 1), ms / 100);
+  }
+}
+
+namespace {
+
+// Mass-weighted cumulative passing (percent) of fragments + fines of many breakages at the
+// t-series sizes d/n above the truncation, and the requested (truncated) progeny there.
+struct PsdComparison {
+  std::vector<double> ratio, requested, measured;
+  int cuts = 0;
+  double fragments = 0, fines = 0;
+};
+
+PsdComparison compare_psd(double d, double x_min, const breakage::CutOptions& options, int breakages,
+                          std::uint64_t seed0) {
+  const auto p = copper();
+  const double trunc = std::max(x_min, p.min_breakage_ratio * d);
+  const auto progeny =
+      breakage::truncate_progeny(breakage::make_progeny_distribution(p, d, breakage::primary_t10(p)), trunc);
+  PsdComparison c;
+  for (int k = 1; k < breakage::ProgenyDistribution::kNumPoints; ++k) {
+    const double n = breakage::progeny_size_ratio(k);
+    if (d / n <= trunc * (1 + 1e-12)) break;
+    c.ratio.push_back(n);
+    c.requested.push_back(progeny.cumulative_passing(d / n));
+  }
+  std::vector<double> passing(c.ratio.size(), 0.0);
+  double total = 0;
+  for (int b = 0; b < breakages; ++b) {
+    const ConvexPolyhedron parent = shape1(d, seed0 + b);
+    const CutResult r = breakage::cut_parent(parent, d, p, x_min, seed0 + 7919 * b, options);
+    if (!r.cut) continue;
+    ++c.cuts;
+    c.fragments += r.fragments.size();
+    c.fines += r.fines.size();
+    for (const CutPiece* piece : all_pieces(r)) {
+      total += piece->volume;
+      for (std::size_t k = 0; k < c.ratio.size(); ++k)
+        if (piece->sieve_size < d / c.ratio[k]) passing[k] += piece->volume;
+    }
+  }
+  for (double& x : passing) x *= 100.0 / total;
+  c.measured = passing;
+  c.fragments /= std::max(c.cuts, 1);
+  c.fines /= std::max(c.cuts, 1);
+  return c;
+}
+
+void print_psd(const char* label, const PsdComparison& c) {
+  std::printf("%s: %d cuts, %.1f fragments + %.1f fines per cut\n   d/n:", label, c.cuts, c.fragments, c.fines);
+  for (double n : c.ratio) std::printf(" %7g", n);
+  std::printf("\n   req:");
+  for (double x : c.requested) std::printf(" %7.2f", x);
+  std::printf("\n   got:");
+  for (double x : c.measured) std::printf(" %7.2f", x);
+  std::printf("\n");
+}
+
+}  // namespace
+
+// The scan the calibration constants of CutParent.cpp were chosen from (hidden: run it by name).
+TEST_CASE("cut_parent calibration scan", "[.][cut_parent_calibration]") {
+  const double d = 0.01;
+  const char* env = std::getenv("OREDEM_CUT_SCAN");  // "rs,gamma,vf;rs,gamma,vf;..." (vf relative to the parent's V/d^3) or default grid
+  std::vector<std::array<double, 3>> grid;
+  if (env) {
+    std::string s(env);
+    std::size_t pos = 0;
+    while (pos < s.size()) {
+      std::array<double, 3> g{};
+      if (std::sscanf(s.c_str() + pos, "%lf,%lf,%lf", &g[0], &g[1], &g[2]) != 3) break;
+      grid.push_back(g);
+      pos = s.find(';', pos);
+      if (pos == std::string::npos) break;
+      ++pos;
+    }
+  } else {
+    for (double rs : {0.4, 0.5})
+      for (double ga : {1.0, 1.3, 1.6})
+        for (double vf : {0.75, 1.0, 1.25}) grid.push_back({rs, ga, vf});
+  }
+  const char* tries_env = std::getenv("OREDEM_CUT_SCAN_TRIES");
+  const char* seed_env = std::getenv("OREDEM_CUT_SCAN_SEED");
+  const std::uint64_t sample_seed = seed_env ? std::strtoull(seed_env, nullptr, 10) : 1;
+  for (const auto& g : grid) {
+    breakage::CutOptions o;
+    o.radius_scale = g[0];
+    o.radius_exponent = g[1];
+    o.volume_factor = g[2];
+    if (tries_env) o.max_tries = std::atoi(tries_env);
+    double worst = 0;
+    for (double ratio : {10.0, 22.0}) {
+      const PsdComparison c = compare_psd(d, d / ratio, o, 200, sample_seed);
+      char label[128];
+      std::snprintf(label, sizeof label, "rs %.2f gamma %.2f vf %.2f x_min d/%g", g[0], g[1], g[2], ratio);
+      print_psd(label, c);
+      for (std::size_t k = 0; k < c.ratio.size(); ++k) worst = std::max(worst, std::abs(c.measured[k] - c.requested[k]));
+    }
+    std::printf("==> rs %.2f gamma %.2f vf %.2f: worst %.2f pp\n", g[0], g[1], g[2], worst);
+  }
+}
+
+// Diagnostics for the calibration: per class of requested size s/d, how the cell owned by a
+// seed compares with what it was asked for (hidden: run it by name).
+TEST_CASE("cut_parent calibration diagnostics", "[.][cut_parent_diagnostics]") {
+  const double d = 0.01;
+  const auto p = copper();
+  const double edges[] = {1.2, 1.0 / 0.83, 1.5, 2, 3, 4, 6, 10, 15, 22};
+  for (double rs : {0.3, 0.5, 0.7}) {
+    breakage::CutOptions o;
+    o.radius_scale = rs;
+    const int nb = 9;
+    std::vector<double> seeds(nb), owned(nb), sieve_ratio(nb), vol_ratio(nb), shape(nb);
+    double vp = 0;
+    for (int b = 0; b < 100; ++b) {
+      const ConvexPolyhedron parent = shape1(d, 1 + b);
+      vp += mass_properties(parent).volume / (d * d * d) / 100;
+      const CutResult r = breakage::cut_parent(parent, d, p, d / 22, 1 + 7919 * b, o);
+      auto bin = [&](double s) {
+        for (int k = 0; k < nb; ++k)
+          if (s > d / edges[k + 1]) return k;
+        return nb - 1;
+      };
+      for (double s : r.requested_sizes) seeds[bin(s)] += 1;
+      for (const CutPiece* c : all_pieces(r)) {
+        const double s = r.requested_sizes[c->seed];
+        const int k = bin(s);
+        owned[k] += 1;
+        sieve_ratio[k] += c->sieve_size / s;
+        vol_ratio[k] += c->volume / (s * s * s);
+        shape[k] += c->volume / std::pow(c->sieve_size, 3);
+      }
+    }
+    std::printf("radius_scale %.2f: parent volume / d^3 = %.4f\n", rs, vp);
+    for (int k = 0; k < nb; ++k)
+      std::printf("  s in d/[%5.2f, %5.2f]: %5.0f seeds, %5.0f cells, sieve/s %.3f, volume/s^3 %.3f, volume/sieve^3 %.3f\n",
+                  edges[k + 1], edges[k], seeds[k], owned[k], sieve_ratio[k] / owned[k], vol_ratio[k] / owned[k],
+                  shape[k] / owned[k]);
   }
 }
