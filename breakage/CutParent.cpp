@@ -71,6 +71,10 @@ Vec3 newell_normal(const std::vector<Vec3>& v, const std::vector<int>& loop) {
   return n;
 }
 
+std::uint64_t edge_key(int a, int b) {
+  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) | static_cast<std::uint32_t>(b);
+}
+
 int find(std::vector<int>& parent, int i) {
   while (parent[i] != i) i = parent[i] = parent[parent[i]];
   return i;
@@ -112,7 +116,7 @@ bool polyhedron_from_cell(const std::vector<Vec3>& in_vertices, const std::vecto
   for (int i = 0; i < nv; ++i) {
     rep[i] = -1;
     for (int j = 0; j < static_cast<int>(verts.size()); ++j)
-      if (norm(in_vertices[i] - verts[j]) <= merge_tol) {
+      if (norm2(in_vertices[i] - verts[j]) <= merge_tol * merge_tol) {
         rep[i] = j;
         break;
       }
@@ -137,7 +141,7 @@ bool polyhedron_from_cell(const std::vector<Vec3>& in_vertices, const std::vecto
   const int nf = static_cast<int>(loops.size());
   if (nf < 4) return false;
 
-  // 2. Unit normals and offsets of the loops; directed edge -> face.
+  // 2. Unit normals and offsets of the loops; directed edges (sorted keys) -> face.
   std::vector<Vec3> n(nf);
   std::vector<double> d(nf);
   for (int f = 0; f < nf; ++f) {
@@ -149,45 +153,54 @@ bool polyhedron_from_cell(const std::vector<Vec3>& in_vertices, const std::vecto
     for (int v : loops[f]) c += verts[v];
     d[f] = dot(n[f], c / static_cast<double>(loops[f].size()));
   }
-  std::map<std::pair<int, int>, int> edge_face;
+  std::vector<std::pair<std::uint64_t, int>> edge_face;  // (from << 32 | to, face)
   for (int f = 0; f < nf; ++f)
-    for (std::size_t i = 0; i < loops[f].size(); ++i) {
-      const std::pair<int, int> e{loops[f][i], loops[f][(i + 1) % loops[f].size()]};
-      if (!edge_face.emplace(e, f).second) return false;  // edge used twice in one direction
-    }
+    for (std::size_t i = 0; i < loops[f].size(); ++i)
+      edge_face.emplace_back(edge_key(loops[f][i], loops[f][(i + 1) % loops[f].size()]), f);
+  std::sort(edge_face.begin(), edge_face.end());
+  for (std::size_t i = 1; i < edge_face.size(); ++i)
+    if (edge_face[i].first == edge_face[i - 1].first) return false;  // an edge used twice one way
+  auto twin = [&](std::uint64_t key) {
+    const std::uint64_t t = (key << 32) | (key >> 32);
+    const auto it = std::lower_bound(edge_face.begin(), edge_face.end(), std::make_pair(t, -1));
+    return it != edge_face.end() && it->first == t ? it->second : -1;
+  };
 
   // 3. Coplanar neighbours merged (every vertex of each within plane_tol of the other's plane).
   std::vector<int> group(nf);
   for (int f = 0; f < nf; ++f) group[f] = f;
   auto coplanar = [&](int f, int g) {
-    if (dot(n[f], n[g]) <= 0) return false;
+    if (dot(n[f], n[g]) < 1 - 1e-6) return false;  // quick reject: clearly not parallel
     for (int v : loops[g])
       if (std::abs(dot(n[f], verts[v]) - d[f]) > plane_tol) return false;
     for (int v : loops[f])
       if (std::abs(dot(n[g], verts[v]) - d[g]) > plane_tol) return false;
     return true;
   };
+  std::vector<int> twin_face(edge_face.size());
   bool merged_any = false;
-  for (const auto& [e, f] : edge_face) {
-    const auto it = edge_face.find({e.second, e.first});
-    if (it == edge_face.end()) return false;  // not closed
-    const int g = it->second;
+  for (std::size_t i = 0; i < edge_face.size(); ++i) {
+    const int f = edge_face[i].second, g = twin(edge_face[i].first);
+    if (g < 0) return false;  // not closed
+    twin_face[i] = g;
     if (f < g && find(group, f) != find(group, g) && coplanar(f, g)) {
       group[find(group, f)] = find(group, g);
       merged_any = true;
     }
   }
 
-  // 4. The boundary loop of each group (directed edges whose twin lies in another group).
+  // 4. The boundary loop of each group of merged faces (its directed edges whose twin lies in
+  // another group), chained.
   std::vector<std::vector<int>> faces;
   if (!merged_any) {
     faces = std::move(loops);
   } else {
-    std::map<int, std::map<int, int>> next;  // group -> (from -> to)
-    for (const auto& [e, f] : edge_face) {
-      const int g = find(group, f);
-      if (find(group, edge_face.at({e.second, e.first})) == g) continue;
-      if (!next[g].emplace(e.first, e.second).second) return false;  // not a simple loop
+    std::map<int, std::map<int, int>> next;  // group -> (from -> to); rare, so a map is fine
+    for (std::size_t i = 0; i < edge_face.size(); ++i) {
+      const int g = find(group, edge_face[i].second);
+      if (find(group, twin_face[i]) == g) continue;
+      const int from = static_cast<int>(edge_face[i].first >> 32), to = static_cast<int>(edge_face[i].first & 0xffffffffu);
+      if (!next[g].emplace(from, to).second) return false;  // not a simple loop
     }
     for (auto& [g, succ] : next) {
       std::vector<int> loop{succ.begin()->first};
@@ -215,6 +228,7 @@ bool polyhedron_from_cell(const std::vector<Vec3>& in_vertices, const std::vecto
   // 6. Compact vertices, normals, offsets (max over the face's vertices), edges.
   std::vector<int> id(verts.size(), -1);
   out = ConvexPolyhedron{};
+  out.vertices.reserve(verts.size());
   for (auto& f : faces)
     for (int& v : f) {
       if (id[v] < 0) {
@@ -224,6 +238,10 @@ bool polyhedron_from_cell(const std::vector<Vec3>& in_vertices, const std::vecto
       v = id[v];
     }
   out.faces = std::move(faces);
+  const int F = out.num_faces(), V = out.num_vertices();
+  out.face_normals.reserve(F);
+  out.face_offsets.reserve(F);
+  std::vector<std::uint64_t> directed;
   for (const auto& f : out.faces) {
     const Vec3 nn = newell_normal(out.vertices, f);
     const double len = norm(nn);
@@ -235,10 +253,36 @@ bool polyhedron_from_cell(const std::vector<Vec3>& in_vertices, const std::vecto
     out.face_offsets.push_back(off);
     for (std::size_t i = 0; i < f.size(); ++i) {
       const int a = f[i], b = f[(i + 1) % f.size()];
+      directed.push_back(edge_key(a, b));
       if (a < b) out.edges.push_back({a, b});
     }
   }
-  return out.check().empty() && polyhedron_volume(out) > 0;
+
+  // 7. What ConvexPolyhedron::check() tests, on flat arrays (check() itself builds maps and was
+  // a tenth of a cut): Euler, every directed edge once with its twin, every vertex in three
+  // faces or more, faces planar and every vertex inside every face plane within 1e-9 of the
+  // bounding-box diagonal; and a positive volume.
+  if (V - out.num_edges() + F != 2) return false;
+  std::sort(directed.begin(), directed.end());
+  for (std::size_t i = 0; i < directed.size(); ++i) {
+    if (i > 0 && directed[i] == directed[i - 1]) return false;
+    const std::uint64_t t = (directed[i] << 32) | (directed[i] >> 32);
+    if (!std::binary_search(directed.begin(), directed.end(), t)) return false;
+  }
+  if (directed.size() != 2 * out.edges.size()) return false;
+  std::vector<int> faces_of(V, 0);
+  for (const auto& f : out.faces)
+    for (int v : f) ++faces_of[v];
+  for (int c : faces_of)
+    if (c < 3) return false;
+  const double tol = 1e-9 * out.bounding_box_diagonal();
+  for (int f = 0; f < F; ++f) {
+    for (int v : out.faces[f])
+      if (std::abs(dot(out.face_normals[f], out.vertices[v]) - out.face_offsets[f]) > tol) return false;
+    for (int v = 0; v < V; ++v)
+      if (dot(out.face_normals[f], out.vertices[v]) > out.face_offsets[f] + tol) return false;
+  }
+  return polyhedron_volume(out) > 0;
 }
 
 std::vector<double> draw_fragment_sizes(const TruncatedProgenyDistribution& progeny, double parent_size,
@@ -278,6 +322,29 @@ std::vector<double> draw_fragment_sizes(const TruncatedProgenyDistribution& prog
     }
   }
   return sizes;
+}
+
+bool piece_from_cell(const std::vector<Vec3>& vertices, const std::vector<std::vector<int>>& faces, double volume,
+                     const Vec3& centroid, double min_size, const CutOptions& options, CutPiece& piece,
+                     bool* used_hull) {
+  if (used_hull) *used_hull = false;
+  piece.volume = volume;
+  piece.centroid = centroid;
+  piece.sieve_size = vertices.size() >= 2 ? sieve_size(vertices) : 0.0;
+  piece.polyhedron = ConvexPolyhedron{};
+  const double s3 = piece.sieve_size * piece.sieve_size * piece.sieve_size;
+  if (!(piece.sieve_size >= min_size) || !(volume >= options.min_shape_factor * s3) || !(volume > 0)) return false;
+  if (polyhedron_from_cell(vertices, faces, piece.polyhedron)) return true;
+  try {
+    piece.polyhedron = convex_hull(vertices);
+    if (piece.polyhedron.check().empty() && polyhedron_volume(piece.polyhedron) > 0) {
+      if (used_hull) *used_hull = true;
+      return true;
+    }
+  } catch (const std::exception&) {
+  }
+  piece.polyhedron = ConvexPolyhedron{};
+  return false;
 }
 
 CutResult cut_parent(const ConvexPolyhedron& parent, double parent_size, const TavaresParameters& p, double min_size,
@@ -329,28 +396,15 @@ CutResult cut_parent(const ConvexPolyhedron& parent, double parent_size, const T
 
   std::vector<Vec3> verts;
   for (const fragmenter::Cell& c : cells) {
-    CutPiece piece;
-    piece.volume = c.volume;
-    piece.seed = c.seed;
-    piece.centroid = {c.centroid[0], c.centroid[1], c.centroid[2]};
     verts.clear();
     for (const auto& v : c.vertices) verts.push_back({v[0], v[1], v[2]});
-    piece.sieve_size = sieve_size(verts);
-    bool valid = piece.sieve_size >= min_size && c.volume >= options.min_shape_factor * std::pow(piece.sieve_size, 3);
-    if (valid && !polyhedron_from_cell(verts, c.faces, piece.polyhedron)) {
-      try {
-        piece.polyhedron = convex_hull(verts);
-        valid = piece.polyhedron.check().empty() && polyhedron_volume(piece.polyhedron) > 0;
-      } catch (const std::exception&) {
-        valid = false;
-      }
-    }
-    if (valid) {
-      result.fragments.push_back(std::move(piece));
-    } else {
-      piece.polyhedron = ConvexPolyhedron{};
-      result.fines.push_back(std::move(piece));
-    }
+    CutPiece piece;
+    bool used_hull = false;
+    const bool fragment = piece_from_cell(verts, c.faces, c.volume, {c.centroid[0], c.centroid[1], c.centroid[2]},
+                                          min_size, options, piece, &used_hull);
+    piece.seed = c.seed;
+    result.hull_fallbacks += used_hull ? 1 : 0;
+    (fragment ? result.fragments : result.fines).push_back(std::move(piece));
   }
   result.cut = true;
   return result;

@@ -35,6 +35,7 @@ struct CutResult {
                                         ///< polyhedron is left empty
   std::vector<double> requested_sizes;  ///< the fragment sizes drawn from the progeny, m
   double truncation_size = 0;           ///< max(x_min, r_b d), m
+  int hull_fallbacks = 0;               ///< cells made valid only by convex_hull of their vertices
 };
 
 /// \brief Tuning of cut_parent (the defaults are the calibrated values, see CutParent.cpp).
@@ -75,6 +76,16 @@ CutResult cut_parent(const ConvexPolyhedron& parent, double parent_size, const T
 /// distribution is linear in ln s between its points). The finest class takes the rest.
 std::vector<double> draw_fragment_sizes(const TruncatedProgenyDistribution& progeny, double parent_size,
                                         double parent_volume, double volume_factor, std::uint64_t seed);
+
+/// \brief What one cell (vertices, CCW outward loops, exact volume and centroid) becomes: a
+/// fragment (returns true; piece.polyhedron valid for ShapeStore::add) or a fine (false; polyhedron
+/// empty) when its sieve size is below \p min_size, it is a flat sliver (volume below
+/// options.min_shape_factor * sieve_size^3), or neither polyhedron_from_cell nor convex_hull of its
+/// vertices gives a valid polyhedron. Volume, centroid and sieve size are recorded either way.
+/// \p used_hull tells whether the convex_hull fallback made the fragment.
+bool piece_from_cell(const std::vector<Vec3>& vertices, const std::vector<std::vector<int>>& faces, double volume,
+                     const Vec3& centroid, double min_size, const CutOptions& options, CutPiece& piece,
+                     bool* used_hull = nullptr);
 
 /// \brief Builds a ConvexPolyhedron from a closed convex cell (vertices, CCW outward face loops):
 /// merges vertices closer than 1e-10 of its bounding-box diagonal, merges coplanar neighbouring

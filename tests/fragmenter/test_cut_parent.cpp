@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include "breakage/CutParent.hpp"
+#include "breakage/fragmenter/Fragmenter.hpp"
 #include "core/MassProperties.hpp"
 #include "core/ShapeGenerators.hpp"
 #include "core/ShapeStore.hpp"
@@ -16,6 +17,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <random>
 #include <vector>
 
@@ -32,6 +34,12 @@ ConvexPolyhedron shape1(double d, std::uint64_t seed) {
   const MassProperties m = mass_properties(p);
   p.transform(Quat{}, -m.centroid);
   return p;
+}
+
+double thread_cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
 }
 
 breakage::TavaresParameters copper() { return breakage::test::ore_parameters(0); }
@@ -145,28 +153,45 @@ TEST_CASE("cut_parent refuses to cut when the truncation reaches the parent size
   CHECK(r.fines.empty());
 }
 
+// Informational: wall and thread CPU time per cut (the machine is shared, so the CPU time is the
+// steadier figure), and the typical numbers of fragments and fines.
 TEST_CASE("cut_parent timing and fragment counts", "[cut_parent][timing]") {
   const double d = 0.01;
   const auto p = copper();
-  for (double ratio : {10.0, 22.0}) {
+  double wall20 = 0, cpu20 = 0;
+  int n20 = 0;
+  for (double ratio : {10.0, 15.0, 22.0}) {
     const double x_min = d / ratio;
     int n = 0, fragments = 0, fines = 0, seeds = 0;
-    double ms = 0;
+    double wall = 0, cpu = 0;
     for (std::uint64_t s = 0; s < 100; ++s) {
       const ConvexPolyhedron parent = shape1(d, 1000 + s);
       const auto t0 = std::chrono::steady_clock::now();
+      const double c0 = thread_cpu_ms();
       const CutResult r = breakage::cut_parent(parent, d, p, x_min, s);
-      ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      const double c = thread_cpu_ms() - c0;
+      const double t = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      wall += t;
+      cpu += c;
       if (!r.cut) continue;
       ++n;
       fragments += static_cast<int>(r.fragments.size());
       fines += static_cast<int>(r.fines.size());
       seeds += static_cast<int>(r.requested_sizes.size());
+      const std::size_t cells = r.fragments.size() + r.fines.size();
+      if (cells >= 18 && cells <= 22) {
+        wall20 += t;
+        cpu20 += c;
+        ++n20;
+      }
     }
-    std::printf("cut_parent x_min = d/%g: %d of 100 cut, per cut %.1f seeds, %.1f fragments, %.1f fines, %.3f ms\n",
+    std::printf("cut_parent x_min = d/%g: %d of 100 cut, per cut %.1f seeds, %.1f fragments + %.1f fines, "
+                "%.3f ms wall, %.3f ms CPU\n",
                 ratio, n, double(seeds) / std::max(n, 1), double(fragments) / std::max(n, 1),
-                double(fines) / std::max(n, 1), ms / 100);
+                double(fines) / std::max(n, 1), wall / 100, cpu / 100);
   }
+  std::printf("cut_parent: cuts of 18-22 cells (%d): %.3f ms wall, %.3f ms CPU each\n", n20,
+              wall20 / std::max(n20, 1), cpu20 / std::max(n20, 1));
 }
 
 namespace {
@@ -175,7 +200,7 @@ namespace {
 // t-series sizes d/n above the truncation, and the requested (truncated) progeny there.
 struct PsdComparison {
   std::vector<double> ratio, requested, measured;
-  int cuts = 0;
+  int cuts = 0, hull_fallbacks = 0, invalid = 0;
   double fragments = 0, fines = 0;
 };
 
@@ -199,6 +224,8 @@ PsdComparison compare_psd(double d, double x_min, const breakage::CutOptions& op
     const CutResult r = breakage::cut_parent(parent, d, p, x_min, seed0 + 7919 * b, options);
     if (!r.cut) continue;
     ++c.cuts;
+    c.hull_fallbacks += r.hull_fallbacks;
+    for (const CutPiece& f : r.fragments) c.invalid += f.polyhedron.check().empty() ? 0 : 1;
     c.fragments += r.fragments.size();
     c.fines += r.fines.size();
     for (const CutPiece* piece : all_pieces(r)) {
@@ -215,7 +242,8 @@ PsdComparison compare_psd(double d, double x_min, const breakage::CutOptions& op
 }
 
 void print_psd(const char* label, const PsdComparison& c) {
-  std::printf("%s: %d cuts, %.1f fragments + %.1f fines per cut\n   d/n:", label, c.cuts, c.fragments, c.fines);
+  std::printf("%s: %d cuts, %.1f fragments + %.1f fines per cut, %d convex_hull fallbacks\n   d/n:", label, c.cuts,
+              c.fragments, c.fines, c.hull_fallbacks);
   for (double n : c.ratio) std::printf(" %7g", n);
   std::printf("\n   req:");
   for (double x : c.requested) std::printf(" %7.2f", x);
@@ -304,5 +332,161 @@ TEST_CASE("cut_parent calibration diagnostics", "[.][cut_parent_diagnostics]") {
       std::printf("  s in d/[%5.2f, %5.2f]: %5.0f seeds, %5.0f cells, sieve/s %.3f, volume/s^3 %.3f, volume/sieve^3 %.3f\n",
                   edges[k + 1], edges[k], seeds[k], owned[k], sieve_ratio[k] / owned[k], vol_ratio[k] / owned[k],
                   shape[k] / owned[k]);
+  }
+}
+
+// The verification settings: single impact (x_min = d/10) and drop weight (x_min = d/22, r_b =
+// 0.05 truncates at d/20). The samples (parent shapes and cut seeds from 20000) are not those the
+// calibration was chosen on (from 1, 5000 and 9000).
+TEST_CASE("cut_parent: 100 primary breakages follow the truncated progeny within 10 pp", "[cut_parent][psd]") {
+  const double d = 0.01;
+  for (double ratio : {10.0, 22.0}) {
+    const PsdComparison c = compare_psd(d, d / ratio, breakage::CutOptions{}, 100, 20000);
+    char label[64];
+    std::snprintf(label, sizeof label, "x_min = d/%g", ratio);
+    print_psd(label, c);
+    CHECK(c.cuts == 100);
+    CHECK(c.invalid == 0);
+    // 10 pp is the brief's tolerance. The sampling error of 100 breakages is largest at d/1.2,
+    // where a breakage has either one cell above d/1.2 (about 70 % of the parent) or none: the
+    // standard deviation of the mean is about 0.35 / sqrt(100) = 3.5 pp, so 10 pp is about three of
+    // them; the calibration's worst point over three samples of 200 was 2.8 pp.
+    for (std::size_t k = 0; k < c.ratio.size(); ++k) {
+      INFO("x_min d/" << ratio << ", passing d/" << c.ratio[k] << ": requested " << c.requested[k] << " %, got "
+                      << c.measured[k] << " %");
+      CHECK(std::abs(c.measured[k] - c.requested[k]) <= 10.0);
+    }
+  }
+}
+
+TEST_CASE("cut_parent: the progeny comparison fails for uncalibrated seed radii", "[cut_parent][psd]") {
+  // The comparison above can fail: seed spheres of 0.4 x the size (too small, the small seeds'
+  // cells take the gaps) make the cut far too fine.
+  breakage::CutOptions o;
+  o.radius_scale = 0.4;
+  const PsdComparison c = compare_psd(0.01, 0.001, o, 50, 20000);
+  double worst = 0;
+  for (std::size_t k = 0; k < c.ratio.size(); ++k) worst = std::max(worst, std::abs(c.measured[k] - c.requested[k]));
+  CHECK(worst > 10.0);
+}
+
+TEST_CASE("cut_parent is reproducible from its seed", "[cut_parent]") {
+  const double d = 0.01;
+  const ConvexPolyhedron parent = shape1(d, 3);
+  const auto p = copper();
+  const CutResult a = breakage::cut_parent(parent, d, p, d / 22, 77);
+  const CutResult b = breakage::cut_parent(parent, d, p, d / 22, 77);
+  const CutResult c = breakage::cut_parent(parent, d, p, d / 22, 78);
+  REQUIRE(a.cut);
+  CHECK(a.requested_sizes == b.requested_sizes);
+  CHECK(a.requested_sizes != c.requested_sizes);
+  REQUIRE(a.fragments.size() == b.fragments.size());
+  REQUIRE(a.fines.size() == b.fines.size());
+  auto same = [](const CutPiece& x, const CutPiece& y) {
+    if (x.volume != y.volume || x.sieve_size != y.sieve_size || x.seed != y.seed) return false;
+    if (x.centroid.x != y.centroid.x || x.centroid.y != y.centroid.y || x.centroid.z != y.centroid.z) return false;
+    if (x.polyhedron.faces != y.polyhedron.faces || x.polyhedron.vertices.size() != y.polyhedron.vertices.size())
+      return false;
+    for (std::size_t i = 0; i < x.polyhedron.vertices.size(); ++i)
+      if (norm(x.polyhedron.vertices[i] - y.polyhedron.vertices[i]) != 0) return false;
+    return true;
+  };
+  for (std::size_t i = 0; i < a.fragments.size(); ++i) CHECK(same(a.fragments[i], b.fragments[i]));
+  for (std::size_t i = 0; i < a.fines.size(); ++i) CHECK(same(a.fines[i], b.fines[i]));
+}
+
+namespace {
+
+// A unit cube as a cell: 8 vertices, 6 quads (CCW outward).
+std::vector<Vec3> cube_vertices() {
+  return {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
+}
+std::vector<std::vector<int>> cube_faces() {
+  return {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4}, {2, 3, 7, 6}, {1, 2, 6, 5}, {0, 4, 7, 3}};
+}
+
+}  // namespace
+
+TEST_CASE("polyhedron_from_cell merges coplanar faces, edge points and near-duplicate vertices", "[cut_parent]") {
+  std::vector<Vec3> v = cube_vertices();
+  v.push_back({0.5, 0, 0});          // 8: inside edge 0-1
+  v.push_back({1 + 1e-14, 1, 1});    // 9: a near-duplicate of 6
+  std::vector<std::vector<int>> f = {{0, 3, 2, 1, 8}, {4, 5, 6}, {4, 6, 7}, {0, 8, 1, 5, 4},
+                                     {2, 3, 7, 6},    {1, 2, 9, 5}, {0, 4, 7, 3}};
+  ConvexPolyhedron p;
+  REQUIRE(breakage::polyhedron_from_cell(v, f, p));
+  CHECK(p.check().empty());
+  CHECK(p.num_vertices() == 8);
+  CHECK(p.num_faces() == 6);
+  CHECK(p.num_edges() == 12);
+  CHECK(mass_properties(p).volume == Approx(1.0).epsilon(1e-12));
+  // A loop that is not closed (a face missing) is refused.
+  f.pop_back();
+  CHECK_FALSE(breakage::polyhedron_from_cell(v, f, p));
+}
+
+TEST_CASE("piece_from_cell: tiny faces, broken loops and flat slivers", "[cut_parent]") {
+  namespace fr = oredem::fragmenter;
+  const breakage::CutOptions o;
+  auto from_fr = [](const fr::Polyhedron& q, std::vector<Vec3>& v, double& vol, Vec3& c) {
+    v.clear();
+    for (const auto& x : q.vertices) v.push_back({x[0], x[1], x[2]});
+    fr::Point cc;
+    fr::volume_centroid(q.vertices, q.faces, vol, cc);
+    c = {cc[0], cc[1], cc[2]};
+  };
+  fr::Polyhedron cube;
+  for (const Vec3& x : cube_vertices()) cube.vertices.push_back({x.x, x.y, x.z});
+  cube.faces = cube_faces();
+  std::vector<Vec3> v;
+  double vol;
+  Vec3 c;
+  SECTION("a corner cut off 1e-9 deep: a triangle face of edges ~1e-9 stays a valid fragment") {
+    const fr::Polyhedron q = fr::clip(cube, {{1, 1, 1}, 3 - 3e-9});
+    REQUIRE(q.faces.size() == 7);
+    from_fr(q, v, vol, c);
+    CutPiece piece;
+    REQUIRE(breakage::piece_from_cell(v, q.faces, vol, c, 0.1, o, piece));
+    CHECK(piece.polyhedron.check().empty());
+    CHECK(piece.volume == vol);
+    CHECK(mass_properties(piece.polyhedron).volume == Approx(vol).epsilon(1e-8));
+  }
+  SECTION("faces that do not close fall back to the convex hull of the vertices") {
+    from_fr(cube, v, vol, c);
+    std::vector<std::vector<int>> f = cube.faces;
+    f[1] = {4, 5, 6};  // the top face loses vertex 7: not closed
+    CutPiece piece;
+    bool used_hull = false;
+    REQUIRE(breakage::piece_from_cell(v, f, vol, c, 0.1, o, piece, &used_hull));
+    CHECK(used_hull);
+    CHECK(piece.polyhedron.check().empty());
+    CHECK(mass_properties(piece.polyhedron).volume == Approx(1.0));
+  }
+  SECTION("a flat sliver is a fine, its volume and size kept") {
+    fr::Polyhedron t;
+    t.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0.3, 0.3, 1e-6}};
+    t.faces = {{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {2, 0, 3}};
+    from_fr(t, v, vol, c);
+    REQUIRE(vol > 0);
+    CutPiece piece;
+    CHECK_FALSE(breakage::piece_from_cell(v, t.faces, vol, c, 0.1, o, piece));
+    CHECK(piece.volume == vol);
+    CHECK(piece.sieve_size > 0.1);
+    CHECK(piece.polyhedron.vertices.empty());
+  }
+  SECTION("a flat cloud that no polyhedron fits is a fine") {
+    v = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+    const std::vector<std::vector<int>> f = {{0, 1, 2, 3}, {3, 2, 1, 0}, {0, 1, 2}, {2, 3, 0}};
+    CutPiece piece;
+    breakage::CutOptions none = o;
+    none.min_shape_factor = 0;
+    CHECK_FALSE(breakage::piece_from_cell(v, f, 1e-3, {0.5, 0.5, 0}, 0.1, none, piece));
+    CHECK(piece.volume == 1e-3);
+  }
+  SECTION("a cell below the minimum size is a fine") {
+    from_fr(cube, v, vol, c);
+    CutPiece piece;
+    CHECK_FALSE(breakage::piece_from_cell(v, cube.faces, vol, c, 2.0, o, piece));
+    CHECK(piece.sieve_size == Approx(1 + 1 / std::sqrt(3.0)));
   }
 }
