@@ -27,9 +27,9 @@ using breakage::CutResult;
 
 namespace {
 
-// Spec shape #1 scaled to sieve size d, centroid at the origin.
-ConvexPolyhedron shape1(double d, std::uint64_t seed) {
-  ConvexPolyhedron p = generate_particle_shape(spec_particle_shape(1), seed);
+// Spec shape #number (default #1) scaled to sieve size d, centroid at the origin.
+ConvexPolyhedron shape1(double d, std::uint64_t seed, int number = 1) {
+  ConvexPolyhedron p = generate_particle_shape(spec_particle_shape(number), seed);
   scale_to_sieve_size(p, d);
   const MassProperties m = mass_properties(p);
   p.transform(Quat{}, -m.centroid);
@@ -205,7 +205,7 @@ struct PsdComparison {
 };
 
 PsdComparison compare_psd(double d, double x_min, const breakage::CutOptions& options, int breakages,
-                          std::uint64_t seed0) {
+                          std::uint64_t seed0, int shape = 1) {
   const auto p = copper();
   const double trunc = std::max(x_min, p.min_breakage_ratio * d);
   const auto progeny =
@@ -220,7 +220,7 @@ PsdComparison compare_psd(double d, double x_min, const breakage::CutOptions& op
   std::vector<double> passing(c.ratio.size(), 0.0);
   double total = 0;
   for (int b = 0; b < breakages; ++b) {
-    const ConvexPolyhedron parent = shape1(d, seed0 + b);
+    const ConvexPolyhedron parent = shape1(d, seed0 + b, shape);
     const CutResult r = breakage::cut_parent(parent, d, p, x_min, seed0 + 7919 * b, options);
     if (!r.cut) continue;
     ++c.cuts;
@@ -489,4 +489,52 @@ TEST_CASE("piece_from_cell: tiny faces, broken loops and flat slivers", "[cut_pa
     CHECK_FALSE(breakage::piece_from_cell(v, cube.faces, vol, c, 2.0, o, piece));
     CHECK(piece.sieve_size == Approx(1 + 1 / std::sqrt(3.0)));
   }
+}
+
+TEST_CASE("cut_parent: many parents of all four spec shapes, far from the origin too", "[cut_parent][robust]") {
+  // Every cut partitions its parent (volume and first moment to round-off, see check_partition)
+  // and every fragment is valid and accepted by a ShapeStore; the convex_hull fallback is counted.
+  const double d = 0.02;
+  const auto p = copper();
+  int cuts = 0, fragments = 0, fallbacks = 0;
+  ShapeStore store;
+  for (int shape = 1; shape <= 4; ++shape)
+    for (std::uint64_t s = 0; s < 25; ++s) {
+      ConvexPolyhedron parent = generate_particle_shape(spec_particle_shape(shape), 300 + s);
+      scale_to_sieve_size(parent, d);
+      const Vec3 offset = s % 2 ? Vec3{5.0, 3.0, -2.0} : Vec3{};
+      parent.transform(Quat{}, offset - mass_properties(parent).centroid);
+      const CutResult r = breakage::cut_parent(parent, d, p, s % 3 ? d / 22 : d / 10, 40 + s);
+      INFO("shape " << shape << " seed " << s);
+      REQUIRE(r.cut);
+      ++cuts;
+      const MassProperties mp = mass_properties(parent);
+      double volume = 0;
+      Vec3 moment;
+      for (const CutPiece* c : all_pieces(r)) {
+        volume += c->volume;
+        moment += c->volume * (c->centroid - offset);
+      }
+      CHECK(std::abs(volume - mp.volume) <= 1e-10 * mp.volume);
+      CHECK(norm(moment - mp.volume * (mp.centroid - offset)) <= 1e-10 * mp.volume * d);
+      for (const CutPiece& c : r.fragments) {
+        CHECK(c.polyhedron.check().empty());
+        PrincipalFrameChange f;
+        store.add(c.polyhedron, &f);
+        CHECK(f.volume == Approx(c.volume).epsilon(1e-8));
+      }
+      fragments += static_cast<int>(r.fragments.size());
+      fallbacks += r.hull_fallbacks;
+    }
+  std::printf("cut_parent robustness: %d cuts, %d fragments, %d convex_hull fallbacks\n", cuts, fragments, fallbacks);
+}
+
+// How the calibration (made on shape #1) carries over to shapes #2-#4 (hidden, informational).
+TEST_CASE("cut_parent progeny for the other spec shapes", "[.][cut_parent_shapes]") {
+  for (int shape = 2; shape <= 4; ++shape)
+    for (double ratio : {10.0, 22.0}) {
+      char label[64];
+      std::snprintf(label, sizeof label, "shape #%d, x_min = d/%g", shape, ratio);
+      print_psd(label, compare_psd(0.01, 0.01 / ratio, breakage::CutOptions{}, 100, 20000, shape));
+    }
 }
