@@ -15,6 +15,7 @@
 #include "apps/Cli.hpp"
 #include "apps/Commands.hpp"
 #include "apps/Scene.hpp"
+#include "apps/Verification.hpp"
 #include "core/Units.hpp"
 #include "io/CaseFile.hpp"
 #include "io/Checkpoint.hpp"
@@ -338,6 +339,13 @@ int run_command(int argc, char** argv) {
   std::error_code ec;
   if (!o.restart.empty() && !fs::is_regular_file(o.restart, ec))
     throw CliError("run: option --restart: no such file " + o.restart);
+
+  // A breakage verification case (a `verification:` section) has its own driver.
+  if (verification::is_verification_case(o.case_file)) {
+    if (!o.restart.empty() || o.checkpoint_every > 0)
+      throw CliError("run: a verification case (" + o.case_file + ") takes neither --restart nor --checkpoint-every");
+    return verification::verification_command(o.case_file, opt.get("out", ""), o.quiet, argv[0]);
+  }
 
   // The case is read (and every error in it reported) before Kokkos starts.
   const io::CaseDescription c = io::read_case_file(o.case_file);

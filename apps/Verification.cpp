@@ -1,0 +1,695 @@
+// The verification runs (apps/Verification.hpp): single impacts, drop weight tests and repeated
+// impacts in the DEM, compared with the analytical Tavares model.
+#include "apps/Verification.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <random>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <Kokkos_Core.hpp>
+
+#include "breakage/FractureEnergy.hpp"
+#include "breakage/Population.hpp"
+#include "breakage/Progeny.hpp"
+#include "core/ConvexPolyhedron.hpp"
+#include "core/ShapeGenerators.hpp"
+#include "core/TriangleMesh.hpp"
+#include "core/WallMotion.hpp"
+#include "kernels/Simulation.hpp"
+
+namespace oredem::verification {
+
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+constexpr double kGravity = 9.81;
+constexpr int kMaxSizeClasses = 64;
+constexpr int kPrismSides = 24;
+
+double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
+
+/// A uniformly distributed rotation (Shoemake's method).
+Quat random_rotation(std::mt19937_64& rng) {
+  const double u1 = uniform01(rng), u2 = uniform01(rng), u3 = uniform01(rng);
+  const double a = std::sqrt(1 - u1), b = std::sqrt(u1), t2 = 2 * M_PI * u2, t3 = 2 * M_PI * u3;
+  return normalized(Quat{b * std::cos(t3), a * std::sin(t2), a * std::cos(t2), b * std::sin(t3)});
+}
+
+/// Lowest and highest z of a body-frame polyhedron turned by \p q, about its centroid.
+void z_extent(const ConvexPolyhedron& body, const Quat& q, double& lo, double& hi) {
+  lo = 1e300;
+  hi = -1e300;
+  for (const Vec3& v : body.vertices) {
+    const double z = rotate(q, v).z;
+    lo = std::min(lo, z);
+    hi = std::max(hi, z);
+  }
+}
+
+/// A regular prism of \p sides about the z axis, radius \p r (circumscribed), height \p h, centred.
+ConvexPolyhedron make_prism(double r, double h, int sides) {
+  std::vector<Vec3> pts;
+  for (int k = 0; k < sides; ++k) {
+    const double a = 2 * M_PI * k / sides;
+    pts.push_back(Vec3{r * std::cos(a), r * std::sin(a), -0.5 * h});
+    pts.push_back(Vec3{r * std::cos(a), r * std::sin(a), 0.5 * h});
+  }
+  return convex_hull(pts);
+}
+
+/// Host copies of the particle fields the drivers look at.
+struct HostParticles {
+  Kokkos::View<double*, Kokkos::HostSpace> strain_energy, event_peak, size, mass;
+  Kokkos::View<int*, Kokkos::HostSpace> in_event, broken, alive, material;
+  Kokkos::View<std::int64_t*, Kokkos::HostSpace> id, origin;
+  Kokkos::View<Vec3*, Kokkos::HostSpace> velocity;
+  void fetch(const ParticleStore& p, bool all) {
+    strain_energy = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.strain_energy);
+    event_peak = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.event_peak);
+    in_event = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.in_event);
+    broken = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.broken);
+    alive = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.alive);
+    id = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.id);
+    velocity = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.velocity);
+    if (all) {
+      size = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.size);
+      mass = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.mass);
+      material = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.material);
+      origin = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.origin);
+    }
+  }
+};
+
+/// One original particle and where its first contact stands.
+struct Original {
+  int slot = 0;
+  std::int64_t id = 0;
+  int energy = 0;  ///< index into VerificationCase::energies
+  double size = 0, mass = 0;
+  int shape = 0;
+  Vec3 site;  ///< lattice site (x, y)
+  int weight_slot = -1;  ///< drop weight
+  double fracture_energy = 0;  ///< at the start, J/kg
+  double peak = 0;             ///< largest E_cs of its first event (of the last drop), J/kg
+  bool touched = false, done = false, broken = false;
+  bool gone = false;  ///< removed from the run (repeated impacts)
+};
+
+class Driver {
+ public:
+  Driver(const VerificationCase& c, const VerificationOptions& o) : c_(c), o_(o), rng_(c.seed) {}
+
+  VerificationResult run();
+
+ private:
+  SimulationSettings settings() const;
+  void build_scene(Simulation& sim);
+  /// Steps until every original not yet done has finished its first stressing event (or the
+  /// step limit); updates touched/done/broken.
+  void run_first_contacts(Simulation& sim, const char* what);
+  /// Drop weight fragmentation: steps until every weight has been stopped by its particle.
+  void run_until_weights_stop(Simulation& sim, int poll_steps);
+  void update_states(Simulation& sim, HostParticles& h);
+  void probability_rows(VerificationResult& r) const;
+  void fragmentation_rows(const Simulation& sim, VerificationResult& r) const;
+  void repeated_impacts(Simulation& sim, VerificationResult& r);
+  void place_for_drop(Simulation& sim);
+  double impact_speed(const Original& p) const;
+  double time_limit() const;
+  void progress(const Simulation& sim, const std::string& what, bool force = false);
+
+  const VerificationCase& c_;
+  const VerificationOptions& o_;
+  std::mt19937_64 rng_;
+  std::vector<Original> originals_;
+  std::vector<ConvexPolyhedron> body_;  ///< per shape id (empty for the weight)
+  double weight_mass_ = 0;
+  double contact_time_ = 0;  ///< an upper estimate of one contact's duration, s
+  double max_approach_time_ = 0;
+  Clock::time_point start_ = Clock::now(), last_report_ = Clock::now();
+};
+
+SimulationSettings Driver::settings() const {
+  SimulationSettings s;
+  const bool drop_weight = c_.type == VerificationType::drop_weight || c_.type == VerificationType::drop_weight_fragmentation;
+  s.gravity = drop_weight ? Vec3{0, 0, -kGravity} : Vec3{0, 0, 0};
+  s.timestep = 0;
+  s.loading_steps = c_.loading_steps;
+  s.breakage_seed = c_.seed;
+  s.breakage_min_size = c_.min_size;
+  s.replace_broken = c_.replace_broken;
+  return s;
+}
+
+double Driver::impact_speed(const Original& p) const {
+  const double e = c_.energies[p.energy];
+  if (c_.type == VerificationType::single_impact || c_.type == VerificationType::repeated_impacts) return std::sqrt(2 * e);
+  return std::sqrt(2 * e * p.mass / weight_mass_);  // E m_k = M g h = M v^2 / 2
+}
+
+void Driver::build_scene(Simulation& sim) {
+  const bool drop_weight = c_.type == VerificationType::drop_weight || c_.type == VerificationType::drop_weight_fragmentation;
+  const int n_energies = static_cast<int>(c_.energies.size());
+  const int n = c_.particles_per_energy * n_energies;
+  const MaterialProperties& ore = c_.materials.materials[c_.material].props;
+  const MaterialProperties& steel = c_.materials.materials[c_.plate_material].props;
+
+  // Size classes: one stored shape per class.
+  const ConvexPolyhedron prototype = generate_particle_shape(c_.shape, c_.shape_seed);
+  const int classes = c_.size_max > c_.size_min ? std::min(kMaxSizeClasses, n) : 1;
+  std::vector<int> class_shape(classes);
+  double r_max = 0;
+  for (int k = 0; k < classes; ++k) {
+    const double size = classes == 1 ? c_.size_min : c_.size_min + (k + 0.5) * (c_.size_max - c_.size_min) / classes;
+    ConvexPolyhedron p = prototype;
+    scale_to_sieve_size(p, size);
+    class_shape[k] = sim.shapes().add(p);
+    body_.push_back(sim.shapes().polyhedron(class_shape[k]));
+    r_max = std::max(r_max, body_.back().bounding_radius());
+  }
+
+  // Originals: size class, then orientation, drawn in order.
+  originals_.resize(n);
+  std::vector<Quat> orientation(n);
+  double mass_sum = 0;
+  for (int i = 0; i < n; ++i) {
+    Original& p = originals_[i];
+    p.energy = i / c_.particles_per_energy;
+    const int k = std::min(classes - 1, static_cast<int>(uniform01(rng_) * classes));
+    orientation[i] = random_rotation(rng_);
+    p.shape = class_shape[k];
+    const double volume = sim.shapes().frame_change(p.shape).volume;
+    p.mass = ore.density * volume;
+    mass_sum += p.mass;
+  }
+
+  // The weight of a drop weight test.
+  int weight_shape = -1;
+  double weight_radius = 0, weight_height = 0;
+  if (drop_weight) {
+    weight_mass_ = c_.weight_mass_ratio * mass_sum / n;
+    // Squat (height about its diameter) so that neighbouring weights stay far apart, and wide
+    // enough to cover the particle.
+    const double area_factor = 0.5 * kPrismSides * std::sin(2 * M_PI / kPrismSides);  // area / r^2
+    weight_radius = std::max(1.2 * r_max, std::cbrt(weight_mass_ / (2 * steel.density * area_factor)));
+    weight_height = weight_mass_ / (steel.density * area_factor * weight_radius * weight_radius);
+    weight_shape = sim.shapes().add(make_prism(weight_radius, weight_height, kPrismSides));
+    body_.push_back(ConvexPolyhedron{});
+  }
+
+  // Lattice: far enough apart that neighbours never meet during their first contact.
+  const double weight_bounding = std::hypot(weight_radius, 0.5 * weight_height);
+  const double pitch = 2.2 * std::max(r_max, drop_weight ? weight_bounding : 0.0) + 2 * r_max;
+  const int columns = static_cast<int>(std::ceil(std::sqrt(double(n)) - 1e-9));
+  std::vector<ParticleSpec> specs;
+  std::vector<ParticleSpec> weights;
+  for (int i = 0; i < n; ++i) {
+    Original& p = originals_[i];
+    p.site = Vec3{pitch * (i % columns), pitch * (i / columns), 0};
+    double lo, hi;
+    z_extent(body_[p.shape], orientation[i], lo, hi);
+    p.size = sim.shapes().host_accessor().sieve_size(p.shape);
+    ParticleSpec s;
+    s.shape = p.shape;
+    s.material = c_.material;
+    s.orientation = orientation[i];
+    s.group = p.energy;
+    const double gap = c_.gap * p.size;
+    if (drop_weight) {
+      s.position = p.site + Vec3{0, 0, -lo};  // resting on the anvil (lowest vertex at z = 0)
+      const double top = hi - lo;
+      ParticleSpec w;
+      w.shape = weight_shape;
+      w.material = c_.plate_material;
+      w.orientation = sim.shapes().frame_change(weight_shape).rotation;
+      w.position = p.site + Vec3{0, 0, top + gap + 0.5 * weight_height} + sim.shapes().frame_change(weight_shape).centroid;
+      const double v = impact_speed(p);
+      const double v0 = std::sqrt(std::max(0.0, v * v - 2 * kGravity * gap));
+      w.velocity = Vec3{0, 0, -v0};
+      w.group = p.energy;
+      weights.push_back(w);
+      max_approach_time_ = std::max(max_approach_time_, gap / std::max(v, 1e-3));
+    } else {
+      s.position = p.site + Vec3{0, 0, gap - lo};
+      const double v = impact_speed(p);
+      s.velocity = Vec3{0, 0, -v};
+      max_approach_time_ = std::max(max_approach_time_, gap / v);
+    }
+    specs.push_back(s);
+  }
+  const std::vector<int> slots = sim.add_particles(specs);
+  for (int i = 0; i < n; ++i) originals_[i].slot = slots[i];
+  if (drop_weight) {
+    const std::vector<int> ws = sim.add_particles(weights);
+    for (int i = 0; i < n; ++i) originals_[i].weight_slot = ws[i];
+  }
+  {
+    auto id = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.particles().id);
+    auto mass = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.particles().mass);
+    for (Original& p : originals_) {
+      p.id = id(p.slot);
+      p.mass = mass(p.slot);
+    }
+  }
+
+  // The plate (anvil), covering the lattice with a margin.
+  const int rows = (n + columns - 1) / columns;
+  Wall plate;
+  plate.name = drop_weight ? "anvil" : "plate";
+  const Vec3 centre{0.5 * pitch * (columns - 1), 0.5 * pitch * (rows - 1), 0};
+  plate.mesh = make_plane(centre, Vec3{0, 0, 1}, 0.5 * pitch * columns + pitch, 0.5 * pitch * rows + pitch);
+  plate.motion = WallMotion::fixed();
+  plate.material = c_.plate_material;
+  sim.add_wall(plate);
+
+  // An upper estimate of a contact's duration: a half period of the particle on its own spring
+  // (drop weight: of the weight on the particle's spring), times 1 + 1/eps for the unloading.
+  double m_max = 0, d_min = 1e300;
+  for (const Original& p : originals_) {
+    m_max = std::max(m_max, p.mass);
+    d_min = std::min(d_min, p.size);
+  }
+  const double k_min = ore.young_modulus * d_min;
+  const double moving = drop_weight ? weight_mass_ : m_max;
+  contact_time_ = M_PI * std::sqrt(moving / (0.5 * k_min)) * 4.0;
+}
+
+double Driver::time_limit() const { return 2.0 * max_approach_time_ + 10.0 * contact_time_; }
+
+void Driver::progress(const Simulation& sim, const std::string& what, bool force) {
+  if (o_.quiet) return;
+  const auto now = Clock::now();
+  if (!force && std::chrono::duration<double>(now - last_report_).count() < 2.0) return;
+  last_report_ = now;
+  std::fprintf(stderr, "oredem: verification %s: %s, t = %.4g s, step %lld, dt %.3g s, %d particles, %.1f s\n",
+               c_.name.c_str(), what.c_str(), sim.time(), static_cast<long long>(sim.steps()), sim.timestep(),
+               sim.particles().num_alive(), std::chrono::duration<double>(now - start_).count());
+}
+
+void Driver::update_states(Simulation& sim, HostParticles& h) {
+  h.fetch(sim.particles(), false);
+  for (Original& p : originals_) {
+    if (p.done || p.gone) continue;
+    const bool present = h.alive(p.slot) && h.id(p.slot) == p.id;
+    if (!present || h.broken(p.slot)) {  // the trigger fired (and, with replacement, it was cut)
+      p.touched = p.done = p.broken = true;
+      if (present) p.peak = std::max(p.peak, h.strain_energy(p.slot));
+      continue;
+    }
+    if (h.in_event(p.slot)) p.touched = true;
+    else if (p.touched) p.done = true;
+    p.peak = std::max(p.peak, h.strain_energy(p.slot));
+  }
+}
+
+void Driver::run_first_contacts(Simulation& sim, const char* what) {
+  HostParticles h;
+  const double t_end = sim.time() + time_limit();
+  int pending = 0;
+  for (;;) {
+    update_states(sim, h);
+    pending = 0;
+    for (const Original& p : originals_) pending += !(p.done || p.gone);
+    if (pending == 0 || sim.time() >= t_end) break;
+    sim.step(1);
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "%s, %d originals still in their first contact", what, pending);
+    progress(sim, buf);
+  }
+  if (pending > 0)
+    std::fprintf(stderr, "oredem: verification %s: warning: %d originals had not finished their first contact after %.3g s "
+                         "(counted as they stand)\n", c_.name.c_str(), pending, time_limit());
+}
+
+void Driver::run_until_weights_stop(Simulation& sim, int poll_steps) {
+  HostParticles h;
+  const double t_end = sim.time() + time_limit();
+  std::vector<int> stopped(originals_.size(), 0);
+  int pending = 0;
+  for (;;) {
+    h.fetch(sim.particles(), false);
+    pending = 0;
+    for (std::size_t i = 0; i < originals_.size(); ++i) {
+      Original& p = originals_[i];
+      const bool present = h.alive(p.slot) && h.id(p.slot) == p.id;
+      if (!stopped[i]) {
+        if (!present || h.broken(p.slot)) p.broken = true;
+        if (present) p.peak = std::max(p.peak, h.strain_energy(p.slot));
+        // The weight has been stopped (or thrown back) by the particle or its fragments: the
+        // compression is over (a light particle may lose contact for a moment on the way, so
+        // the particle's own stressing events do not tell).
+        // Gravity only speeds a weight up downwards, so vz >= 0 means a contact turned it (also
+        // when the particle slipped out and the weight hit the anvil).
+        if (h.velocity(p.weight_slot).z >= 0) stopped[i] = 1;
+      }
+      pending += !stopped[i];
+    }
+    if (pending == 0 || sim.time() >= t_end) break;
+    sim.step(poll_steps);
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "%d weights still crushing", pending);
+    progress(sim, buf);
+  }
+  if (pending > 0)
+    std::fprintf(stderr, "oredem: verification %s: warning: %d weights were still moving down after %.3g s\n",
+                 c_.name.c_str(), pending, time_limit());
+}
+
+void Driver::probability_rows(VerificationResult& r) const {
+  const breakage::TavaresParameters& tp = c_.materials.materials[c_.material].props.tavares;
+  const int k = static_cast<int>(c_.energies.size());
+  for (int e = 0; e < k; ++e) {
+    VerificationRow row;
+    row.energy = c_.energies[e];
+    double p_sum = 0;
+    for (const Original& p : originals_) {
+      if (p.energy != e) continue;
+      ++row.n_particles;
+      row.broken += p.broken;
+      p_sum += breakage::single_impact_fraction_broken(tp, p.size, row.energy);
+    }
+    row.simulated = double(row.broken) / row.n_particles;
+    row.analytical = p_sum / row.n_particles;
+    const auto band = binomial_band(row.n_particles, row.analytical, 0.01 / k);
+    row.band_low = double(band.first) / row.n_particles;
+    row.band_high = double(band.second) / row.n_particles;
+    r.rows.push_back(row);
+  }
+}
+
+void Driver::fragmentation_rows(const Simulation& sim, VerificationResult& r) const {
+  const breakage::TavaresParameters& tp = c_.materials.materials[c_.material].props.tavares;
+  HostParticles h;
+  h.fetch(sim.particles(), true);
+  // Progeny of each original: live ore particles and tracked fines with that origin.
+  std::map<std::int64_t, int> index;
+  for (std::size_t i = 0; i < originals_.size(); ++i) index[originals_[i].id] = static_cast<int>(i);
+  std::map<std::int64_t, int> cut;  // originals cut at least once
+  for (const BreakageRecord& b : sim.breakage_log())
+    if (b.parent == b.origin && b.cut) cut[b.origin] = 1;
+  const double ratios[3] = {10, 4, 2};
+  struct Sums {
+    double mass = 0, passing[3] = {0, 0, 0};
+  };
+  std::vector<Sums> sums(originals_.size());
+  auto add = [&](std::int64_t origin, double mass, double size) {
+    const auto it = index.find(origin);
+    if (it == index.end()) return;
+    Sums& s = sums[it->second];
+    const double d = originals_[it->second].size;
+    s.mass += mass;
+    for (int k = 0; k < 3; ++k)
+      if (size <= d / ratios[k]) s.passing[k] += mass;
+  };
+  for (int slot = 0; slot < sim.particles().num_slots(); ++slot) {
+    if (!h.alive(slot) || h.material(slot) != c_.material) continue;
+    const std::int64_t origin = h.origin(slot) >= 0 ? h.origin(slot) : h.id(slot);
+    if (origin == h.id(slot)) continue;  // an original itself, not progeny
+    add(origin, h.mass(slot), h.size(slot));
+  }
+  for (const FinesRecord& f : sim.fines()) add(f.origin, f.mass, f.size);
+
+  for (int e = 0; e < static_cast<int>(c_.energies.size()); ++e) {
+    VerificationRow row;
+    row.energy = c_.energies[e];
+    double mass = 0, passing[3] = {0, 0, 0}, model_w = 0, model[3] = {0, 0, 0}, p_sum = 0;
+    for (std::size_t i = 0; i < originals_.size(); ++i) {
+      const Original& p = originals_[i];
+      if (p.energy != e) continue;
+      ++row.n_particles;
+      const double p0 = breakage::single_impact_fraction_broken(tp, p.size, row.energy);
+      p_sum += p0;
+      // Model: the broken particles' mass-weighted t_n, each particle weighted by P0 m.
+      const double t10 = breakage::ufrj_t10(tp, row.energy, p.size);
+      const double w = p0 * p.mass;
+      model_w += w;
+      model[0] += w * t10;
+      model[1] += w * breakage::tn_from_t10(tp, 3, t10);  // t4
+      model[2] += w * breakage::tn_from_t10(tp, 2, t10);  // t2
+      if (!p.broken) continue;
+      ++row.broken;
+      if (!cut.count(p.id)) ++row.uncut;
+      mass += sums[i].mass;
+      for (int k = 0; k < 3; ++k) passing[k] += sums[i].passing[k];
+    }
+    row.simulated = double(row.broken) / row.n_particles;
+    row.analytical = p_sum / row.n_particles;
+    const double nan = std::nan("");
+    row.t10 = mass > 0 ? 100 * passing[0] / mass : nan;
+    row.t4 = mass > 0 ? 100 * passing[1] / mass : nan;
+    row.t2 = mass > 0 ? 100 * passing[2] / mass : nan;
+    row.t10_model = model_w > 0 ? model[0] / model_w : nan;
+    row.t4_model = model_w > 0 ? model[1] / model_w : nan;
+    row.t2_model = model_w > 0 ? model[2] / model_w : nan;
+    r.rows.push_back(row);
+  }
+}
+
+void Driver::place_for_drop(Simulation& sim) {
+  ParticleStore& ps = sim.particles();
+  auto x = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), ps.position);
+  auto v = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), ps.velocity);
+  auto w = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), ps.angular_velocity);
+  auto q = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), ps.orientation);
+  for (Original& p : originals_) {
+    if (p.gone) continue;
+    const Quat o = random_rotation(rng_);
+    double lo, hi;
+    z_extent(body_[p.shape], o, lo, hi);
+    x(p.slot) = p.site + Vec3{0, 0, c_.gap * p.size - lo};
+    q(p.slot) = o;
+    v(p.slot) = Vec3{0, 0, -impact_speed(p)};
+    w(p.slot) = Vec3{0, 0, 0};
+    p.touched = p.done = false;
+  }
+  Kokkos::deep_copy(ps.position, x);
+  Kokkos::deep_copy(ps.velocity, v);
+  Kokkos::deep_copy(ps.angular_velocity, w);
+  Kokkos::deep_copy(ps.orientation, q);
+}
+
+void Driver::repeated_impacts(Simulation& sim, VerificationResult& r) {
+  const MaterialProperties& ore = c_.materials.materials[c_.material].props;
+  const breakage::TavaresModel model{ore.tavares};
+  const int n = static_cast<int>(originals_.size());
+  const double ek = c_.energies[0];
+  // Analytical: the mean over the particles of the exact cumulative fraction broken.
+  std::vector<double> analytical(c_.drops, 0.0), curve(c_.drops);
+  for (const Original& p : originals_) {
+    if (!breakage::repeated_impact_broken(model, p.size, ek, c_.drops, curve.data()))
+      std::fprintf(stderr, "oredem: verification %s: warning: the analytical repeated-impact curve did not converge\n",
+                   c_.name.c_str());
+    for (int i = 0; i < c_.drops; ++i) analytical[i] += curve[i] / n;
+  }
+  int cumulative = 0;
+  HostParticles h;
+  for (int drop = 1; drop <= c_.drops; ++drop) {
+    if (drop > 1) place_for_drop(sim);
+    char what[64];
+    std::snprintf(what, sizeof what, "drop %d/%d", drop, c_.drops);
+    run_first_contacts(sim, what);
+    // The broken originals and their fragments leave the run.
+    h.fetch(sim.particles(), true);
+    std::map<std::int64_t, int> leaving;
+    for (Original& p : originals_) {
+      if (p.gone || !p.broken) continue;
+      p.gone = true;
+      ++cumulative;
+      leaving[p.id] = 1;
+    }
+    std::vector<int> slots;
+    for (int s = 0; s < sim.particles().num_slots(); ++s) {
+      if (!h.alive(s)) continue;
+      const std::int64_t origin = h.origin(s) >= 0 ? h.origin(s) : h.id(s);
+      if (leaving.count(origin) || leaving.count(h.id(s))) slots.push_back(s);
+    }
+    if (!slots.empty()) sim.remove_particles(slots);
+    VerificationRow row;
+    row.energy = ek;
+    row.drop = drop;
+    row.n_particles = n;
+    row.broken = cumulative;
+    row.simulated = double(cumulative) / n;
+    row.analytical = analytical[drop - 1];
+    const auto band = binomial_band(n, row.analytical, 0.01 / c_.drops);
+    row.band_low = double(band.first) / n;
+    row.band_high = double(band.second) / n;
+    r.rows.push_back(row);
+    if (!o_.quiet)
+      std::fprintf(stderr, "oredem: verification %s: drop %d/%d: %d of %d broken (%.3f; model %.3f), t = %.4g s, %.1f s\n",
+                   c_.name.c_str(), drop, c_.drops, cumulative, n, row.simulated, row.analytical, sim.time(),
+                   std::chrono::duration<double>(Clock::now() - start_).count());
+    if (cumulative == n) {
+      // Everything broke: the remaining drops break nothing more.
+      for (int d = drop + 1; d <= c_.drops; ++d) {
+        VerificationRow rest = row;
+        rest.drop = d;
+        rest.analytical = analytical[d - 1];
+        const auto b = binomial_band(n, rest.analytical, 0.01 / c_.drops);
+        rest.band_low = double(b.first) / n;
+        rest.band_high = double(b.second) / n;
+        r.rows.push_back(rest);
+      }
+      break;
+    }
+  }
+}
+
+std::string python_for_plots() {
+  if (const char* p = std::getenv("OREDEM_PYTHON"); p && *p) return p;
+  if (fs::exists("/usr/bin/python3")) return "/usr/bin/python3";
+  return "python3";
+}
+
+std::string shell_quote(const std::string& s) {
+  std::string q = "'";
+  for (char ch : s) q += (ch == '\'') ? std::string("'\\''") : std::string(1, ch);
+  return q + "'";
+}
+
+std::string data_dir() {
+  if (const char* d = std::getenv("OREDEM_DATA_DIR"); d && *d) return d;
+#ifdef OREDEM_SOURCE_DIR
+  return OREDEM_SOURCE_DIR;
+#else
+  return ".";
+#endif
+}
+
+void write_csv(const VerificationCase& c, const VerificationResult& r, const std::string& path) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error("verification: cannot write " + path);
+  const bool fragmentation = c.type == VerificationType::drop_weight_fragmentation;
+  out << (fragmentation ? "energy_J_per_kg,n_particles,t10,t4,t2,t10_model,t4_model,t2_model"
+                        : "energy_J_per_kg,n_particles,simulated,analytical,band_low,band_high")
+      << '\n';
+  char buf[256];
+  for (const VerificationRow& row : r.rows) {
+    if (fragmentation)
+      std::snprintf(buf, sizeof buf, "%.10g,%d,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g", row.energy, row.broken, row.t10,
+                    row.t4, row.t2, row.t10_model, row.t4_model, row.t2_model);
+    else
+      std::snprintf(buf, sizeof buf, "%.10g,%d,%.10g,%.10g,%.10g,%.10g", row.energy, row.n_particles, row.simulated,
+                    row.analytical, row.band_low, row.band_high);
+    out << buf << '\n';
+  }
+  if (!out) throw std::runtime_error("verification: error writing " + path);
+}
+
+void write_particles_csv(const VerificationResult& r, const std::string& path) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error("verification: cannot write " + path);
+  out << "id,energy_index,energy_J_per_kg,size_m,mass_kg,fracture_energy_J_per_kg,peak_strain_energy_J_per_kg,broken\n";
+  char buf[256];
+  for (const ParticleOutcome& p : r.particles) {
+    std::snprintf(buf, sizeof buf, "%lld,%d,%.10g,%.10g,%.10g,%.10g,%.10g,%d", static_cast<long long>(p.id), p.energy_index,
+                  p.energy, p.size, p.mass, p.fracture_energy, p.peak, p.broken ? 1 : 0);
+    out << buf << '\n';
+  }
+}
+
+void print_table(const VerificationCase& c, const VerificationResult& r) {
+  const bool fragmentation = c.type == VerificationType::drop_weight_fragmentation;
+  const bool repeated = c.type == VerificationType::repeated_impacts;
+  std::printf("oredem verification %s (%s, %s): %lld steps, %.4g s simulated, dt %.3g..%.3g s, %.1f s wall time\n",
+              c.name.c_str(), type_name(c.type), c.materials.materials[c.material].name.c_str(), r.steps,
+              r.simulated_time, r.timestep_first, r.timestep_last, r.wall_seconds);
+  if (fragmentation) {
+    std::printf("  %10s %5s %6s %8s %8s %8s %8s %8s %8s\n", "E J/kg", "n", "broken", "t10", "t10_mod", "t4", "t4_mod",
+                "t2", "t2_mod");
+    for (const VerificationRow& row : r.rows)
+      std::printf("  %10.4g %5d %6d %8.3f %8.3f %8.3f %8.3f %8.3f %8.3f%s\n", row.energy, row.n_particles, row.broken,
+                  row.t10, row.t10_model, row.t4, row.t4_model, row.t2, row.t2_model,
+                  row.uncut ? "  (some uncut)" : "");
+  } else {
+    std::printf("  %10s %5s %5s %6s %9s %10s %16s\n", repeated ? "drop" : "E J/kg", "n", "broken", "sim", "analytical",
+                "", "99% band");
+    for (const VerificationRow& row : r.rows)
+      std::printf("  %10.4g %5d %5d %6.3f %9.3f %10s [%.3f, %.3f]\n", repeated ? double(row.drop) : row.energy,
+                  row.n_particles, row.broken, row.simulated, row.analytical, row.in_band() ? "in band" : "OUT",
+                  row.band_low, row.band_high);
+  }
+}
+
+VerificationResult Driver::run() {
+  VerificationResult r;
+  start_ = Clock::now();
+  Simulation sim(c_.materials, settings());
+  build_scene(sim);
+  sim.prepare();
+  {
+    auto e = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.particles().fracture_energy);
+    for (Original& p : originals_) p.fracture_energy = e(p.slot);
+  }
+  r.timestep_first = sim.timestep();
+  if (!o_.quiet)
+    std::fprintf(stderr, "oredem: verification %s (%s): %zu originals at %zu energies, %d particles, timestep %.3g s\n",
+                 c_.name.c_str(), type_name(c_.type), originals_.size(), c_.energies.size(),
+                 sim.particles().num_alive(), sim.timestep());
+  switch (c_.type) {
+    case VerificationType::single_impact:
+      run_first_contacts(sim, "first contacts");
+      probability_rows(r);
+      break;
+    case VerificationType::drop_weight:
+      run_until_weights_stop(sim, 1);
+      probability_rows(r);
+      break;
+    case VerificationType::drop_weight_fragmentation:
+      run_until_weights_stop(sim, 10);
+      fragmentation_rows(sim, r);
+      break;
+    case VerificationType::repeated_impacts:
+      repeated_impacts(sim, r);
+      break;
+  }
+  r.steps = sim.steps();
+  r.simulated_time = sim.time();
+  r.timestep_last = sim.timestep();
+  r.wall_seconds = std::chrono::duration<double>(Clock::now() - start_).count();
+  for (const Original& p : originals_)
+    r.particles.push_back({p.id, p.energy, c_.energies[p.energy], p.size, p.mass, p.fracture_energy, p.peak, p.broken});
+  return r;
+}
+
+}  // namespace
+
+VerificationResult run_verification(const VerificationCase& c, const VerificationOptions& o) {
+  Driver driver(c, o);
+  VerificationResult r = driver.run();
+  std::string dir = o.out_dir;
+  if (dir.empty()) dir = c.output.empty() ? (fs::path("out") / c.name).string() : c.output;
+  fs::create_directories(dir);
+  r.csv = (fs::path(dir) / "verification.csv").string();
+  write_csv(c, r, r.csv);
+  write_particles_csv(r, (fs::path(dir) / "particles.csv").string());
+  print_table(c, r);
+  std::printf("  wrote %s\n", r.csv.c_str());
+  if (o.plot) {
+    const std::string script = data_dir() + "/io/plot/plot_verification.py";
+    char title[200];
+    std::snprintf(title, sizeof title, "%s: %s, %.4g-%.4g mm", c.name.c_str(),
+                  c.materials.materials[c.material].name.c_str(), c.size_min * 1e3, c.size_max * 1e3);
+    const std::string cmd = python_for_plots() + " " + shell_quote(script) + " " + shell_quote(r.csv) + " " +
+                            shell_quote(type_name(c.type)) + " " + shell_quote(title);
+    std::fflush(stdout);
+    if (std::system(cmd.c_str()) != 0)
+      std::fprintf(stderr, "oredem: verification: warning: %s is written, but plotting failed (%s); install "
+                           "python3-matplotlib\n", r.csv.c_str(), cmd.c_str());
+  }
+  std::fflush(stdout);
+  return r;
+}
+
+}  // namespace oredem::verification

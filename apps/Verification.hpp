@@ -1,0 +1,153 @@
+#pragma once
+/// \file
+/// \brief The breakage verification cases (shared/spec/MATERIALS_AND_CASES.md, "Verification
+/// cases"): single impacts against a steel plate, drop weight tests (probability and
+/// fragmentation) and repeated impacts, run as DEM and compared with the analytical Tavares model
+/// (breakage/Population.hpp, breakage/Progeny.hpp). `oredem run` dispatches here when a case file
+/// has a top-level `verification:` section; the shipped cases are cases/verification/*.yaml.
+///
+/// Case file (every error is `FILE:LINE: key 'a.b': message`; unknown keys are errors):
+///
+///     materials_file: ../materials.yaml   # or embedded materials: (+ pairs:)
+///     verification:
+///       type: single_impact       # single_impact | drop_weight | drop_weight_fragmentation | repeated_impacts
+///       material: copper_ore      # the ore (any breakable material of the library)
+///       size_range: [4.75 mm, 6.3 mm]     # or size: 37.5 mm; uniform, binned in <= 64 classes
+///       shape: { preset: 1, seed: 7 }     # generated shape #1..#4 of the spec (default preset 1, seed 7)
+///       energies: [150, 300, 550, 1000, 2000 J/kg]  # specific impact energies (repeated_impacts: one)
+///       particles_per_energy: 96  # originals per energy (repeated_impacts: the population)
+///       drops: 20                 # repeated_impacts only: impacts per particle
+///       seed: 42                  # sizes, orientations and (as breakage seed) fracture energies
+///       min_size: 0.55 mm         # minimum global size x_min
+///       plate_material: steel     # plate, anvil and drop weight (must be unbreakable)
+///       gamma: 5.0                # optional: overrides the ore's damage constant
+///       weight_mass_ratio: 100    # drop weight: mass of the weight / mean particle mass
+///       gap: 0.05                 # start gap to the plate (or to the weight) over the particle size
+///       replace_broken: false     # cut broken particles into fragments (fragmentation: always true)
+///       loading_steps: 15         # N_load of the timestep rule
+///       output: out/verification/single_impact  # optional; default out/<case name>; --out wins
+///
+/// What is measured: an original counts as broken when the breakage trigger fired on it (E_cs
+/// reached its fracture energy) during its first stressing event; what happens after that first
+/// contact (rebounds, second hits) is not simulated any further for that particle. With
+/// replace_broken false a broken particle stays in place, flagged, which gives the same count as
+/// cutting it and is far cheaper (fragments shorten the timestep 20-fold).
+///
+/// Geometry: every particle of every energy is in one simulation (its `group` is the energy
+/// index), on a square lattice far enough apart that neighbours never meet, orientations
+/// uniformly random from the seed, each started `gap` x size from the plate (its lowest vertex),
+/// moving at v = sqrt(2 E) with no gravity (single and repeated impacts). Drop weight: the
+/// particle rests on the anvil, a flat-ended steel prism (24 sides, diameter 1.2 x the largest
+/// particle's bounding diameter, mass weight_mass_ratio x the mean particle mass, a free rigid
+/// particle of the plate material) starts `gap` above it at sqrt(2 E m_k / M) (gravity on), so
+/// E = M g h / m_k for each particle k. Repeated impacts: after the first contact of a drop has
+/// ended for every survivor, the broken ones (and their fragments) leave the run, the survivors
+/// are put back `gap` above the plate with a new random orientation, the impact velocity and no
+/// spin.
+///
+/// Output in DIR: verification.csv, one row per energy (per drop for repeated impacts):
+///   probabilities and repeated impacts: energy_J_per_kg,n_particles,simulated,analytical,band_low,band_high
+///   fragmentation: energy_J_per_kg,n_particles,t10,t4,t2,t10_model,t4_model,t2_model
+/// and particles.csv, one row per original: id, energy, size, mass, initial fracture energy, peak
+/// E_cs of its first stressing event, broken (0/1). (band: the 99% exact binomial band about the analytical value, Bonferroni-widened for the
+/// number of rows), and verification.png drawn by io/plot/plot_verification.py.
+
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/Material.hpp"
+#include "core/ShapeGenerators.hpp"
+
+namespace oredem::verification {
+
+enum class VerificationType { single_impact, drop_weight, drop_weight_fragmentation, repeated_impacts };
+
+/// \brief "single_impact", "drop_weight", ... as written in case files.
+const char* type_name(VerificationType t);
+
+/// \brief A parsed verification case (SI units).
+struct VerificationCase {
+  std::string file, name;  ///< the case file as given, and its stem
+  VerificationType type = VerificationType::single_impact;
+  MaterialLibrary materials;  ///< with the gamma override applied
+  int material = 0;           ///< the ore
+  int plate_material = 0;     ///< plate, anvil, weight
+  double size_min = 0, size_max = 0;  ///< sieve sizes, m
+  ParticleShapeParams shape;
+  std::uint64_t shape_seed = 7;
+  std::vector<double> energies;  ///< J/kg
+  int particles_per_energy = 0;
+  int drops = 1;
+  std::uint64_t seed = 1;
+  double min_size = 0;  ///< x_min, m
+  double weight_mass_ratio = 100;
+  double gap = 0.05;  ///< fraction of the particle size
+  bool replace_broken = false;
+  int loading_steps = 15;
+  std::string output;  ///< output folder from the case ("" : out/<name>)
+};
+
+/// \brief Whether the YAML file at \p path has a top-level `verification:` key (syntax errors
+/// are CaseErrors).
+bool is_verification_case(const std::string& path);
+
+/// \brief Reads and checks a verification case file; throws io::CaseError.
+VerificationCase read_verification_case(const std::string& path);
+/// \brief The same from text; relative files are looked up in \p base_dir.
+VerificationCase read_verification_string(const std::string& text, const std::string& file_name,
+                                          const std::string& base_dir = ".");
+
+/// \brief One row of the result: an energy (or a drop of a repeated-impact run).
+struct VerificationRow {
+  double energy = 0;     ///< J/kg
+  int drop = 0;          ///< repeated impacts: 1..drops
+  int n_particles = 0;   ///< originals at this energy (the whole population for repeated impacts)
+  int broken = 0;        ///< originals broken (cumulative for repeated impacts)
+  double simulated = 0, analytical = 0;  ///< fractions broken
+  double band_low = 0, band_high = 0;    ///< fractions, see binomial_band
+  int uncut = 0;         ///< broken originals the fragmenter could not cut
+  // fragmentation (percent passing d/n of the broken originals' progeny, mass-weighted)
+  double t10 = 0, t4 = 0, t2 = 0, t10_model = 0, t4_model = 0, t2_model = 0;
+  bool in_band() const { return broken >= band_low * n_particles - 1e-9 && broken <= band_high * n_particles + 1e-9; }
+};
+
+/// \brief What became of one original (the last drop's event for repeated impacts).
+struct ParticleOutcome {
+  std::int64_t id = 0;
+  int energy_index = 0;
+  double energy = 0, size = 0, mass = 0;  ///< J/kg, m, kg
+  double fracture_energy = 0;  ///< at the start, J/kg
+  double peak = 0;             ///< largest E_cs of its first stressing event, J/kg
+  bool broken = false;
+};
+
+struct VerificationResult {
+  std::vector<VerificationRow> rows;
+  std::vector<ParticleOutcome> particles;  ///< written to particles.csv
+  std::string csv;  ///< path of verification.csv
+  long long steps = 0;
+  double simulated_time = 0, wall_seconds = 0;
+  double timestep_first = 0, timestep_last = 0;
+};
+
+struct VerificationOptions {
+  std::string out_dir;  ///< "" : the case's output, or out/<name>
+  bool quiet = false;   ///< no progress on stderr
+  bool plot = true;     ///< draw verification.png (a failure is a warning)
+};
+
+/// \brief Runs the case (Kokkos must be initialised), writes DIR/verification.csv (+ .png) and
+/// prints a table; returns the rows.
+VerificationResult run_verification(const VerificationCase& c, const VerificationOptions& o);
+
+/// \brief The exact binomial band [lo, hi] (counts) of Binomial(n, p): lo the alpha/2 quantile,
+/// hi the 1 - alpha/2 quantile (smallest x with CDF(x) >= q).
+std::pair<int, int> binomial_band(int n, double p, double alpha);
+
+/// \brief `oredem run` of a verification case: reads it (errors before Kokkos starts), runs it
+/// with Kokkos; returns the exit code.
+int verification_command(const std::string& case_file, const std::string& out_dir, bool quiet, char* argv0);
+
+}  // namespace oredem::verification

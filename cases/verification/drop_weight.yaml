@@ -1,0 +1,20 @@
+# Drop weight test (breakage probability), full size: a flat-ended steel
+# prism (24 sides, a free rigid body 100x heavier than the mean particle) falls on a particle of
+# 5.5 mm copper ore (4.75-6.30 mm, shape #1) resting on a steel anvil, E = M g h / m for each
+# particle; the weight starts just above the particle at sqrt(2 g h). 384 particles per energy,
+# compared with P0(E) of the Tavares model.
+#     oredem run cases/verification/drop_weight.yaml    # -> out/drop_weight/verification.csv
+# The CI version (96 per energy) is drop_weight_ci.yaml; fragmentation: drop_weight_fragmentation*.yaml.
+materials_file: ../materials.yaml
+verification:
+  type: drop_weight
+  material: copper_ore
+  size_range: [4.75 mm, 6.30 mm]
+  shape: { preset: 1, seed: 7 }
+  energies: [200, 350, 550, 850, 1500 J/kg]
+  particles_per_energy: 384
+  seed: 12
+  min_size: 0.25 mm               # x_min about d / 22
+  plate_material: steel           # anvil and weight
+  weight_mass_ratio: 100
+  gap: 0.05

@@ -1,0 +1,78 @@
+#!/usr/bin/env python3
+"""Plot of a breakage verification run (apps/Verification.hpp): the simulated points on the
+analytical curve, written next to the CSV as verification.png.
+
+usage: plot_verification.py DIR/verification.csv TYPE [TITLE]
+  TYPE: single_impact | drop_weight | repeated_impacts  (columns energy_J_per_kg, n_particles,
+        simulated, analytical[, band_low, band_high]; the 99% band is drawn as error bars)
+        drop_weight_fragmentation  (columns energy_J_per_kg, n_particles, t10, t4, t2,
+        t10_model, t4_model, t2_model)
+Repeated impacts: one row per drop, in order; the x axis is the drop number.
+"""
+import csv
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def number(text):
+    try:
+        return float(text)
+    except ValueError:
+        return math.nan
+
+
+def main():
+    if len(sys.argv) < 3:
+        sys.exit(__doc__)
+    path, kind = sys.argv[1], sys.argv[2]
+    title = sys.argv[3] if len(sys.argv) > 3 else ""
+    with open(path, newline="") as f:
+        rows = [{k: number(v) for k, v in r.items()} for r in csv.DictReader(f)]
+    if not rows:
+        sys.exit("plot_verification.py: no rows in " + path)
+    fig, ax = plt.subplots(figsize=(7, 5))
+    e = [r["energy_J_per_kg"] for r in rows]
+    if kind == "drop_weight_fragmentation":
+        for name, colour in (("t10", "C0"), ("t4", "C1"), ("t2", "C2")):
+            ax.plot(e, [r[name + "_model"] for r in rows], "-", color=colour, label=name + " model (UFRJ)")
+            ax.plot(e, [r[name] for r in rows], "o", color=colour, label=name + " simulated")
+        ax.set_xscale("log")
+        ax.set_xlabel("specific impact energy (J/kg)")
+        ax.set_ylabel("percent passing d/n (%)")
+        ax.set_ylim(0, 100)
+    else:
+        if kind == "repeated_impacts":
+            x = list(range(1, len(rows) + 1))
+            ax.set_xlabel("impact number (%.4g J/kg each)" % e[0])
+            ax.set_ylabel("cumulative fraction broken")
+        else:
+            x = e
+            ax.set_xscale("log")
+            ax.set_xlabel("specific impact energy (J/kg)")
+            ax.set_ylabel("fraction broken")
+        ax.plot(x, [r["analytical"] for r in rows], "-", color="C0", label="analytical (Tavares)")
+        if "band_low" in rows[0]:
+            lo = [r["analytical"] - r["band_low"] for r in rows]
+            hi = [r["band_high"] - r["analytical"] for r in rows]
+            ax.errorbar(x, [r["analytical"] for r in rows], yerr=[lo, hi], fmt="none", ecolor="C0", alpha=0.4,
+                        capsize=3, label="99% binomial band (Bonferroni)")
+        ax.plot(x, [r["simulated"] for r in rows], "o", color="C3",
+                label="DEM (%d particles per point)" % int(rows[0]["n_particles"]))
+        ax.set_ylim(0, 1)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(loc="best", fontsize=8)
+    ax.set_title(title, fontsize=10)
+    fig.tight_layout()
+    out = os.path.join(os.path.dirname(os.path.abspath(path)), "verification.png")
+    fig.savefig(out, dpi=120)
+    print("  wrote " + out)
+
+
+if __name__ == "__main__":
+    main()
