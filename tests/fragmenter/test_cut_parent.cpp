@@ -205,8 +205,8 @@ struct PsdComparison {
 };
 
 PsdComparison compare_psd(double d, double x_min, const breakage::CutOptions& options, int breakages,
-                          std::uint64_t seed0, int shape = 1) {
-  const auto p = copper();
+                          std::uint64_t seed0, int shape = 1, int ore = 0) {
+  const auto p = breakage::test::ore_parameters(ore);
   const double trunc = std::max(x_min, p.min_breakage_ratio * d);
   const auto progeny =
       breakage::truncate_progeny(breakage::make_progeny_distribution(p, d, breakage::primary_t10(p)), trunc);
@@ -529,12 +529,19 @@ TEST_CASE("cut_parent: many parents of all four spec shapes, far from the origin
   std::printf("cut_parent robustness: %d cuts, %d fragments, %d convex_hull fallbacks\n", cuts, fragments, fallbacks);
 }
 
-// How the calibration (made on shape #1) carries over to shapes #2-#4 (hidden, informational).
+// How the calibration (made on shape #1, copper ore) carries over to shapes #2-#4 and to the
+// other ores (hidden, informational).
 TEST_CASE("cut_parent progeny for the other spec shapes", "[.][cut_parent_shapes]") {
   for (int shape = 2; shape <= 4; ++shape)
     for (double ratio : {10.0, 22.0}) {
       char label[64];
       std::snprintf(label, sizeof label, "shape #%d, x_min = d/%g", shape, ratio);
       print_psd(label, compare_psd(0.01, 0.01 / ratio, breakage::CutOptions{}, 100, 20000, shape));
+    }
+  for (int ore = 1; ore < breakage::test::kNumOres; ++ore)
+    for (double ratio : {10.0, 22.0}) {
+      char label[64];
+      std::snprintf(label, sizeof label, "shape #1, %s, x_min = d/%g", breakage::test::kOreNames[ore], ratio);
+      print_psd(label, compare_psd(0.01, 0.01 / ratio, breakage::CutOptions{}, 100, 20000, 1, ore));
     }
 }
