@@ -383,9 +383,9 @@ CutResult cut_parent(const ConvexPolyhedron& parent, double parent_size, const T
     return result;
   }
 
-  // Seed spheres packed and tessellated. With the calibrated, overlapping radii a few percent of
-  // the small seeds are hidden (own no cell); rarely (about 1 parent in 100) only one seed is
-  // left, and the packing is then redone with radii shrunk by 0.8 (at most three times).
+  // Seed spheres packed and tessellated. With the calibrated, overlapping radii about a fifth of
+  // the seeds, small ones, are hidden (own no cell); rarely (about 1 parent in 100) only one seed
+  // is left, and the packing is then redone with radii shrunk by 0.8 (at most three times).
   const fragmenter::Polyhedron fparent = to_fragmenter(parent);
   std::vector<fragmenter::Cell> cells;
   std::vector<double> radii(result.requested_sizes.size());

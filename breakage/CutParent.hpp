@@ -21,8 +21,9 @@ namespace oredem::breakage {
 /// \brief One cell of a cut parent.
 struct CutPiece {
   ConvexPolyhedron polyhedron;  ///< in the parent's coordinates
-  double volume = 0;            ///< m3
-  Vec3 centroid;                ///< m, parent's coordinates
+  double volume = 0;            ///< m3, of the cell as cut (these sum to the parent's); the polyhedron's
+                                ///< own (ShapeStore::add) agrees to 1e-8 relative (merged vertices)
+  Vec3 centroid;                ///< m, parent's coordinates, of the cell as cut
   double sieve_size = 0;        ///< m
   int seed = -1;                ///< index of the seed (into CutResult::requested_sizes) that owns the cell
 };
