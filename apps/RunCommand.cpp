@@ -6,6 +6,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -20,6 +21,7 @@
 #include "io/CaseFile.hpp"
 #include "io/Checkpoint.hpp"
 #include "io/ParticleOutput.hpp"
+#include "io/SizeDistribution.hpp"
 #include "kernels/Simulation.hpp"
 
 // Last: <signal.h> defines si_value, a parameter name in core/Units.hpp.
@@ -92,7 +94,8 @@ class SeriesFile {
 
 std::vector<std::string> series_columns(const WallStore& walls) {
   std::vector<std::string> c{"translational_kinetic_energy_J", "rotational_kinetic_energy_J", "kinetic_energy_J",
-                             "potential_energy_J", "absorbed_energy_J", "wall_work_J"};
+                             "potential_energy_J", "absorbed_energy_J", "wall_work_J", "particles",
+                             "particle_mass_kg", "fines_mass_kg", "breakage_events", "timestep_s"};
   for (int w = 0; w < walls.num_walls(); ++w) {
     const std::string n = "wall_" + walls.wall(w).name + "_";
     for (const char* k : {"force_x_N", "force_y_N", "force_z_N", "torque_x_N_m", "torque_y_N_m", "torque_z_N_m",
@@ -105,13 +108,41 @@ std::vector<std::string> series_columns(const WallStore& walls) {
 std::vector<double> series_row(const Simulation& sim) {
   const EnergyReport e = sim.energies();
   std::vector<double> r{sim.time(), e.translational, e.rotational, e.translational + e.rotational, e.potential,
-                        e.absorbed, e.wall_work};
+                        e.absorbed, e.wall_work, static_cast<double>(sim.particles().num_alive()),
+                        e.particle_mass, sim.fines_mass(), static_cast<double>(sim.breakage_events()),
+                        sim.timestep()};
   for (const WallReport& w : sim.wall_reports()) {
     for (int d = 0; d < 3; ++d) r.push_back(w.force[d]);
     for (int d = 0; d < 3; ++d) r.push_back(w.torque[d]);
     r.insert(r.end(), {w.spin_torque, w.power, w.work});
   }
   return r;
+}
+
+/// The product size distribution at the end of a run: every particle and the tracked fines, by
+/// square-hole sieve size, for the whole system, each material and each (material, particle
+/// group): DIR/size_distribution.csv (+ _mass.csv) and a PNG.
+void write_size_distribution(const Simulation& sim, const io::CaseDescription& c, const fs::path& dir, bool quiet) {
+  const ParticleStore& p = sim.particles();
+  const int n = p.num_slots();
+  const auto host = [n](const auto& v) {
+    return Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), Kokkos::subview(v, std::make_pair(0, n)));
+  };
+  std::vector<io::SizeRecord> records;
+  if (n > 0) {
+    const auto alive = host(p.alive), material = host(p.material), group = host(p.group);
+    const auto mass = host(p.mass), size = host(p.size);
+    for (int s = 0; s < n; ++s)
+      if (alive(s)) records.push_back({mass(s), size(s), material(s), group(s)});
+  }
+  for (const FinesRecord& f : sim.fines()) records.push_back({f.mass, f.size, f.material, f.group});
+  std::vector<std::string> material_names, group_names;
+  for (const auto& m : c.materials.materials) material_names.push_back(m.name);
+  for (std::size_t g = 0; g < c.particles.size(); ++g) group_names.push_back("particles" + std::to_string(g));
+  const io::SizeDistribution psd = io::size_distribution(records, material_names, group_names);
+  const std::string csv = (dir / "size_distribution.csv").string();
+  io::write_size_distribution_csv(csv, psd);
+  io::plot_size_distribution(csv, (dir / "size_distribution.png").string(), "- " + c.name, "", quiet);
 }
 
 // ---- the simulation's state in a checkpoint ----
@@ -148,6 +179,9 @@ CheckpointExtras snapshot_extras(const Simulation& sim, const RunProgress& run, 
   add_records(x, "contact_pw_history", s.pw_history);
   add_records(x, "wall_spins", s.wall_spins);
   add_records(x, "wall_reports", s.wall_reports);
+  add_records(x, "breakage_log", s.breakage_log);
+  add_records(x, "tracked_fines", s.fines);
+  x.add_ints("fresh_fragment_slots", s.fresh_slots);
   x.add_int64s("run_frames_walls_rows", std::vector<std::int64_t>{run.particle_frames, run.wall_frames, run.series_rows});
   x.add_bytes("run_case_name", case_name.data(), case_name.size());
   return x;
@@ -178,6 +212,10 @@ SimulationSnapshot snapshot_from(const CheckpointExtras& x, RunProgress& run, co
     s.pw_history = records<ContactHistory>(x, "contact_pw_history");
     s.wall_spins = records<FreeSpin>(x, "wall_spins");
     s.wall_reports = records<WallReport>(x, "wall_reports");
+    // Checkpoints written before fragments were reinserted have no breakage log and no fines.
+    if (x.has_bytes("breakage_log")) s.breakage_log = records<BreakageRecord>(x, "breakage_log");
+    if (x.has_bytes("tracked_fines")) s.fines = records<FinesRecord>(x, "tracked_fines");
+    if (x.has_ints("fresh_fragment_slots")) s.fresh_slots = x.ints("fresh_fragment_slots");
     run = {r[0], r[1], r[2]};
     return s;
   } catch (const std::out_of_range& e) {
@@ -232,10 +270,15 @@ int run_case(const io::CaseDescription& c, const RunOptions& o) {
     check_timestep(c, sim);
   }
 
+  // Output and checkpoints are scheduled in simulated time: the timestep shrinks when breakage
+  // makes smaller particles. Frame k is at k x output_interval (to the step that reaches it).
   const double dt = sim.timestep();
-  const long long total_steps = std::max(1LL, static_cast<long long>(std::ceil(c.settings.duration / dt - 1e-9)));
-  const long long output_steps = std::max(1LL, std::llround(c.settings.output_interval / dt));
-  const long long checkpoint_steps = o.checkpoint_every > 0 ? std::max(1LL, std::llround(o.checkpoint_every / dt)) : 0;
+  const double duration = c.settings.duration, interval = c.settings.output_interval;
+  // A small fraction of a step: times within it of a target count as reaching it.
+  auto reached = [&sim](double target) { return sim.time() >= target - 1e-6 * sim.timestep(); };
+  auto steps_to = [&sim](double target) {
+    return std::max(1LL, static_cast<long long>(std::ceil((target - sim.time()) / sim.timestep() - 1e-6)));
+  };
   const fs::path dir(o.out_dir);
   const std::string checkpoint_path = (dir / "checkpoint.h5").string();
 
@@ -252,7 +295,9 @@ int run_case(const io::CaseDescription& c, const RunOptions& o) {
   }
   SeriesFile series((dir / "series.csv").string(), series_columns(sim.walls()), restart ? run.series_rows : -1);
 
+  double last_output_time = -1;
   auto write_output = [&] {
+    last_output_time = sim.time();
     out.write_particles(sim.time(), sim.particles(), sim.shapes());
     if (sim.walls().num_walls() > 0) out.write_walls(sim.time(), sim.walls().triangles_to_host(), wall_ids);
     series.write(series_row(sim));
@@ -263,11 +308,18 @@ int run_case(const io::CaseDescription& c, const RunOptions& o) {
   };
 
   const long long start_steps = sim.steps();
+  const double start_time = sim.time();
   if (!o.quiet)
-    std::fprintf(stderr, "oredem: run %s: %d particles, %d shapes, %d walls, timestep %.4g s, %lld steps to %.6g s%s\n",
-                 c.file.c_str(), counts.particles, counts.shapes, sim.walls().num_walls(), dt, total_steps,
-                 c.settings.duration, restart ? " (restarted)" : "");
+    std::fprintf(stderr, "oredem: run %s: %d particles, %d shapes, %d walls, timestep %.4g s (shorter once fragments "
+                 "appear), about %.0f steps to %.6g s%s\n",
+                 c.file.c_str(), counts.particles, counts.shapes, sim.walls().num_walls(), dt,
+                 std::ceil((duration - sim.time()) / dt), duration, restart ? " (restarted)" : "");
   if (!restart) write_output();
+  // The next frame: the frames written so far are at 0, interval, 2 interval, ...
+  double next_output = static_cast<double>(out.num_particle_frames()) * interval;
+  while (reached(next_output)) next_output += interval;
+  double next_checkpoint = o.checkpoint_every > 0 ? (std::floor(sim.time() / o.checkpoint_every + 1e-9) + 1) * o.checkpoint_every
+                                                  : std::numeric_limits<double>::infinity();
 
   g_stop_signal = 0;
   auto old_int = std::signal(SIGINT, on_stop_signal);
@@ -276,15 +328,17 @@ int run_case(const io::CaseDescription& c, const RunOptions& o) {
   auto last_report = loop_start;
   constexpr long long chunk = 20;  // steps between looks at the clock and the stop flag
   bool stopped = false;
-  while (sim.steps() < total_steps) {
-    const long long s = sim.steps();
-    long long next = std::min(total_steps, (s / output_steps + 1) * output_steps);
-    if (checkpoint_steps > 0) next = std::min(next, (s / checkpoint_steps + 1) * checkpoint_steps);
-    next = std::min(next, s + chunk);
-    sim.step(static_cast<int>(next - s));
-    const long long now_steps = sim.steps();
-    if (now_steps % output_steps == 0) write_output();
-    if (checkpoint_steps > 0 && now_steps % checkpoint_steps == 0 && now_steps < total_steps) write_state();
+  while (!reached(duration)) {
+    const double target = std::min({duration, next_output, next_checkpoint});
+    sim.step(static_cast<int>(std::min(chunk, steps_to(target))));
+    if (reached(next_output)) {
+      write_output();
+      while (reached(next_output)) next_output += interval;
+    }
+    if (reached(next_checkpoint) && !reached(duration)) {
+      write_state();
+      while (reached(next_checkpoint)) next_checkpoint += o.checkpoint_every;
+    }
     if (g_stop_signal) {
       stopped = true;
       break;
@@ -293,17 +347,22 @@ int run_case(const io::CaseDescription& c, const RunOptions& o) {
     if (!o.quiet && std::chrono::duration<double>(now - last_report).count() >= 2.0) {
       last_report = now;
       const double elapsed = std::chrono::duration<double>(now - loop_start).count();
-      const double rate = (now_steps - start_steps) / elapsed;
-      std::fprintf(stderr, "oredem: t = %.6g / %.6g s (%.1f%%), step %lld, %.4g steps/s, %.4g particle-steps/s, ETA %s\n",
-                   sim.time(), c.settings.duration, 100.0 * now_steps / total_steps, now_steps, rate,
-                   rate * sim.particles().num_alive(), clock((total_steps - now_steps) / rate).c_str());
+      const double rate = (sim.steps() - start_steps) / elapsed;
+      const double sim_rate = (sim.time() - start_time) / elapsed;  // simulated s per wall s
+      std::fprintf(stderr,
+                   "oredem: t = %.6g / %.6g s (%.1f%%), step %lld, %.4g steps/s, %.4g particle-steps/s, %d particles, "
+                   "%lld breakages, ETA %s\n",
+                   sim.time(), duration, 100.0 * sim.time() / duration, static_cast<long long>(sim.steps()), rate,
+                   rate * sim.particles().num_alive(), sim.particles().num_alive(),
+                   static_cast<long long>(sim.breakage_events()), clock((duration - sim.time()) / sim_rate).c_str());
     }
   }
   std::signal(SIGINT, old_int);
   std::signal(SIGTERM, old_term);
   // The final state is always in a frame, a series row and the checkpoint.
-  if (!stopped && sim.steps() > start_steps && sim.steps() % output_steps != 0) write_output();
+  if (!stopped && sim.steps() > start_steps && last_output_time != sim.time()) write_output();
   write_state();
+  write_size_distribution(sim, c, dir, o.quiet);
 
   const double wall_s = std::chrono::duration<double>(Clock::now() - wall_start).count();
   std::printf("oredem run %s: %s at t = %.6g s after %lld steps (%lld this run), %d particles, %d neighbour-list "

@@ -46,6 +46,8 @@ SimulationSettings simulation_settings(const io::CaseDescription& c) {
   s.timestep = c.settings.timestep;
   s.loading_steps = c.settings.loading_steps;
   s.skin = c.settings.skin;
+  s.breakage_seed = c.settings.seed;
+  s.breakage_min_size = c.settings.minimum_size;
   return s;
 }
 
@@ -143,6 +145,7 @@ SceneCounts add_case_particles(const io::CaseDescription& c, Simulation& sim) {
       s.orientation = L.random_orientation ? random : sim.shapes().frame_change(s.shape).rotation;
       s.velocity = L.velocity;
       s.angular_velocity = L.angular_velocity;
+      s.group = static_cast<int>(g);
       specs.push_back(s);
     }
     sim.add_particles(specs);

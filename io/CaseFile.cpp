@@ -101,7 +101,7 @@ int material_index(const MaterialLibrary& lib, const CaseNode& node) {
 
 CaseSettings read_settings(const CaseNode& root) {
   const CaseNode s = root.map("settings");
-  s.check_keys({"duration", "output_interval", "timestep", "loading_steps", "gravity", "seed", "skin"});
+  s.check_keys({"duration", "output_interval", "timestep", "loading_steps", "gravity", "seed", "skin", "minimum_size"});
   CaseSettings out;
   out.duration = s.quantity("duration", Quantity::time, Bound::positive);
   out.output_interval = s.quantity("output_interval", Quantity::time, Bound::positive);
@@ -116,6 +116,11 @@ CaseSettings read_settings(const CaseNode& root) {
   out.seed = static_cast<std::uint64_t>(s.integer_or("seed", 1, Bound::non_negative));
   if (const auto k = s.optional_child("skin"))
     out.skin = (k->is_scalar() && k->as_string() == "auto") ? 0.0 : k->as_quantity(Quantity::length, Bound::positive);
+  out.minimum_size_at = location(s);
+  if (const auto m = s.optional_child("minimum_size")) {
+    out.minimum_size_at = location(*m);
+    out.minimum_size = m->as_quantity(Quantity::length, Bound::positive);
+  }
   if (out.output_interval > out.duration) s.child("output_interval").fail("is longer than the duration");
   return out;
 }
@@ -440,6 +445,17 @@ CaseDescription read_case(const CaseReader& reader, const std::string& base_dir)
   const CaseNode particles = root.child("particles");
   for (const CaseNode& g : particles.elements()) c.particles.push_back(read_lattice(g, c));
   if (c.particles.empty()) particles.fail("needs at least one generator");
+  // Breakable particles need the minimum global size: it bounds the fragments (smaller cells
+  // leave the DEM as tracked fines) and so the timestep.
+  if (!(c.settings.minimum_size > 0)) {
+    for (const CaseLattice& g : c.particles) {
+      const Material& m = c.materials.materials[g.material];
+      if (m.props.model == breakage::BreakageModelKind::tavares)
+        throw c.settings.minimum_size_at.error("settings.minimum_size is required: material '" + m.name +
+                                               "' breaks (give the smallest fragment size the run resolves, e.g. "
+                                               "minimum_size: 0.5 mm; smaller cells become tracked fines)");
+    }
+  }
   return c;
 }
 

@@ -18,6 +18,9 @@
 ///       gravity: [0, 0, -9.81 m/s2] # optional, default [0, 0, -9.81 m/s2]
 ///       seed: 42                    # optional, default 1, integer >= 0: orientations, sizes, shape mix
 ///       skin: auto                  # auto (0.2 x the smallest particle size) or e.g. 0.5 mm
+///       minimum_size: 0.5 mm        # minimum global size x_min (required when a particle material
+///                                   # breaks): smaller particles never break, smaller fragment
+///                                   # cells leave the DEM as tracked fines
 ///     shapes:                       # required, named; sizes are set by the particle generators
 ///       ore:    { type: generated, preset: 1, seed: 7 }   # spec shapes #1..#4, or instead of preset
 ///               # vertical_aspect_ratio, horizontal_aspect_ratio, corners, superquadric_degree
@@ -101,7 +104,9 @@ struct CaseSettings {
   Vec3 gravity{0, 0, -9.81};   ///< m/s2
   std::uint64_t seed = 1;
   double skin = 0;             ///< m; 0: auto
+  double minimum_size = 0;     ///< x_min, m; 0: not given (allowed only without breakable particles)
   CaseLocation timestep_at;    ///< settings.timestep (or settings when absent)
+  CaseLocation minimum_size_at;  ///< settings.minimum_size (or settings when absent)
 };
 
 /// \brief The kinds of `shapes:` entries.

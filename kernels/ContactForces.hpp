@@ -38,7 +38,21 @@ struct ParticleState {
   Kokkos::View<const Quat*, MemorySpace> q;
   Kokkos::View<const double*, MemorySpace> size;
   Kokkos::View<const int*, MemorySpace> shape, material, alive;
+  /// 1: the particle was just created by a breakage; its contacts start from zero force at the
+  /// current overlap (spec section 3). May be empty (no particle is fresh).
+  Kokkos::View<const int*, MemorySpace> fresh;
+
+  KOKKOS_INLINE_FUNCTION bool is_fresh(int i) const { return fresh.extent(0) > 0 && fresh(i) != 0; }
 };
+
+/// \brief The history a contact of a just-created fragment starts from: previous force 0,
+/// previous overlap = the current one (so its force rebuilds along the reloading slope).
+KOKKOS_INLINE_FUNCTION ContactHistory fresh_contact_history(const ContactGeometry& g) {
+  ContactHistory h;
+  h.overlap = g.overlap;
+  h.normal = g.normal;
+  return h;
+}
 
 /// \brief One contact's force from its geometry, the two sides' velocities at the contact
 /// point, and its history (updated in place). Returns the force on side j.
@@ -99,6 +113,7 @@ struct ParticlePairForces {
                                                  p.size(j), pp.restitution);
     const Vec3 vi = p.v(i) + cross(p.w(i), g.point - xi);
     const Vec3 vj = p.v(j) + cross(p.w(j), g.point - xj);
+    if (p.is_fresh(i) || p.is_fresh(j)) h = fresh_contact_history(g);
     out.force(pair) = contact_force<NormalLaw, TangentialLaw>(g, vi, vj, k, pp, dt, h);
     out.point(pair) = g.point;
     out.history(pair) = h;
@@ -156,7 +171,7 @@ struct ParticleWallForces {
                                                  p.size(i), pp.restitution);
     const Vec3 vi = p.v(i) + cross(p.w(i), g.point - xi);
     const Vec3 vw = walls.kinematics.velocity_at(w, g.point);
-    ContactHistory h = out.history(pair);
+    ContactHistory h = p.is_fresh(i) ? fresh_contact_history(g) : out.history(pair);
     out.force(pair) = contact_force<NormalLaw, TangentialLaw>(g, vi, vw, k, pp, dt, h);
     out.point(pair) = g.point;
     out.history(pair) = h;

@@ -161,13 +161,9 @@ double Simulation::rule_timestep() const {
   auto size = Kokkos::create_mirror_view_and_copy(HostSpace(), particles_.size);
   auto material = Kokkos::create_mirror_view_and_copy(HostSpace(), particles_.material);
   auto alive = Kokkos::create_mirror_view_and_copy(HostSpace(), particles_.alive);
-  std::set<int> particle_materials, wall_materials;
-  for (int w = 0; w < walls_.num_walls(); ++w) wall_materials.insert(walls_.wall(w).material);
+  std::set<int> particle_materials;
   for (int s = 0; s < n; ++s)
     if (alive(s)) particle_materials.insert(material(s));
-  // Contact types: each (material, size) class of particle against every particle material
-  // (reduced mass m/2, the partner taken at the same size: the stiffest and lightest case) and
-  // every wall material (whole mass, both sides at the particle's size).
   std::map<std::pair<int, double>, double> lightest;  // (material, size) -> smallest mass
   for (int s = 0; s < n; ++s) {
     if (!alive(s)) continue;
@@ -175,6 +171,16 @@ double Simulation::rule_timestep() const {
     auto it = lightest.find(key);
     if (it == lightest.end() || mass(s) < it->second) lightest[key] = mass(s);
   }
+  return timestep_for(lightest, particle_materials);
+}
+
+double Simulation::timestep_for(const std::map<std::pair<int, double>, double>& lightest,
+                                const std::set<int>& particle_materials) const {
+  // Contact types: each (material, size) class of particle against every particle material
+  // (reduced mass m/2, the partner taken at the same size: the stiffest and lightest case) and
+  // every wall material (whole mass, both sides at the particle's size).
+  std::set<int> wall_materials;
+  for (int w = 0; w < walls_.num_walls(); ++w) wall_materials.insert(walls_.wall(w).material);
   double dt = std::numeric_limits<double>::infinity();
   const auto pairs = pair_lookup(library_);
   auto pair_of = [&pairs](int a, int b) { return pairs[a][b]; };
@@ -217,6 +223,13 @@ void Simulation::prepare() {
   }
 
   const int n = particles_.num_slots();
+  particle_materials_.clear();
+  if (n > 0) {
+    auto material = Kokkos::create_mirror_view_and_copy(HostSpace(), particles_.material);
+    auto alive = Kokkos::create_mirror_view_and_copy(HostSpace(), particles_.alive);
+    for (int s = 0; s < n; ++s)
+      if (alive(s)) particle_materials_.insert(material(s));
+  }
   if (n > 0) {
     dt_ = settings_.timestep > 0 ? settings_.timestep : rule_timestep();
     if (!(dt_ > 0) || !std::isfinite(dt_)) throw std::invalid_argument("cannot derive a timestep: no contact type present");
@@ -281,7 +294,7 @@ void Simulation::compute_forces() {
   const int n = particles_.num_slots();
   const ParticleState state{particles_.position, particles_.velocity, particles_.angular_velocity,
                             particles_.orientation, particles_.size, particles_.shape, particles_.material,
-                            particles_.alive};
+                            particles_.alive, fresh_pending_ ? fresh_ : Kokkos::View<int*, MemorySpace>()};
   const DeviceShapeAccessor shapes = shapes_.device_accessor();
 
   ParticlePairForces<> pair_forces{state, shapes, materials_, pair_table_, broad_.particlePairs(), pp_row_, pp_, dt_};
@@ -296,6 +309,11 @@ void Simulation::compute_forces() {
   AccumulateContactForces sum{particles_.position, particles_.alive, broad_.particleFull(), pp_.force, pp_.point,
                               broad_.particleTriangles(), pw_.force, pw_.point, particles_.force, particles_.torque};
   Kokkos::parallel_for("oredem::accumulate_contact_forces", Policy(0, n), sum);
+  if (fresh_pending_) {
+    // The fragments' contacts have started; from now on they follow the law as any other.
+    Kokkos::deep_copy(fresh_, 0);
+    fresh_pending_ = false;
+  }
   Kokkos::Profiling::popRegion();
 }
 
@@ -411,6 +429,7 @@ void Simulation::step(int n) {
     time_ += dt_;
     ++steps_;
     walls_.update(time_);
+    if (queue_size_ > 0 && settings_.replace_broken) replace_broken();
   }
 }
 
@@ -468,6 +487,9 @@ EnergyReport Simulation::energies() const {
   Kokkos::parallel_reduce(
       "oredem::energy_potential", Policy(0, n),
       KOKKOS_LAMBDA(const int i, double& s) { s += alive(i) ? -mass(i) * dot(g, x(i)) : 0.0; }, e.potential);
+  Kokkos::parallel_reduce(
+      "oredem::particle_mass", Policy(0, n), KOKKOS_LAMBDA(const int i, double& s) { s += alive(i) ? mass(i) : 0.0; },
+      e.particle_mass);
   e.absorbed = absorbed_;
   for (const WallReport& r : wall_reports()) e.wall_work += r.work;
   return e;
@@ -537,6 +559,13 @@ SimulationSnapshot Simulation::snapshot() const {
   for (int w = 0; w < walls_.num_walls(); ++w) s.wall_spins.push_back(walls_.spin_state(w));
   s.wall_reports = wall_reports();
   s.breakage_events = breakage_events_;
+  s.breakage_log = breakage_log_;
+  s.fines = fines_;
+  if (fresh_pending_) {
+    auto h = Kokkos::create_mirror_view_and_copy(HostSpace(), fresh_);
+    for (int i = 0; i < static_cast<int>(h.extent(0)); ++i)
+      if (h(i)) s.fresh_slots.push_back(i);
+  }
   return s;
 }
 
@@ -552,6 +581,8 @@ void Simulation::restore(const SimulationSnapshot& s) {
   absorbed_ = s.absorbed;
   steps_ = s.steps;
   breakage_events_ = s.breakage_events;
+  breakage_log_ = s.breakage_log;
+  fines_ = s.fines;
   queue_size_ = 0;
   for (int w = 0; w < walls_.num_walls(); ++w)
     if (walls_.wall(w).motion.has_free_spin()) walls_.set_spin_state(w, s.wall_spins[w]);
@@ -565,6 +596,7 @@ void Simulation::restore(const SimulationSnapshot& s) {
   lists_built_ = false;
   build_lists();
   rebuilds_ = s.rebuilds;
+  mark_fresh(s.fresh_slots);
   detail::assign_history(s.pp_keys, s.pp_history, pp_keys_, pp_);
   detail::assign_history(s.pw_keys, s.pw_history, pw_keys_, pw_);
 }

@@ -6,7 +6,9 @@
 /// host sees scalars (energies, the rebuild decision) and whatever is copied for output.
 
 #include <cstdint>
+#include <map>
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -49,6 +51,7 @@ struct FinesRecord {
   std::int64_t origin = -1;  ///< id of the original particle it descends from
   std::int64_t parent = -1;  ///< id of the particle it was cut from
   double time = 0;           ///< s
+  Vec3 velocity;             ///< of its centroid when it left, m/s (the parent's velocity field there)
 };
 
 /// \brief One particle queued for breakage and what became of it.
@@ -67,6 +70,7 @@ struct EnergyReport {
   double translational = 0, rotational = 0, potential = 0;  ///< potential: -m g . x
   double absorbed = 0;    ///< work absorbed by all contacts since the start (dissipated + stored), J
   double wall_work = 0;   ///< work done by all walls on the particles since the start, J
+  double particle_mass = 0;  ///< mass of the particles in the run, kg (tracked fines not included)
 };
 
 /// \brief What one wall felt on the last step.
@@ -89,6 +93,9 @@ struct SimulationSnapshot {
   std::vector<FreeSpin> wall_spins;      ///< per wall (the initial state for walls without free spin)
   std::vector<WallReport> wall_reports;  ///< per wall, with the work done so far
   std::int64_t breakage_events = 0;      ///< particles queued for breakage since the start
+  std::vector<BreakageRecord> breakage_log;
+  std::vector<FinesRecord> fines;
+  std::vector<int> fresh_slots;  ///< fragments created on the last step whose contacts have not started yet
 };
 
 /// \brief A particle to add, placed by the centroid and body orientation of a stored shape;
@@ -149,6 +156,11 @@ class Simulation {
   const std::vector<FinesRecord>& fines() const { return fines_; }
   /// \brief Removes the particles in \p slots (one batch) and rebuilds the lists.
   void remove_particles(const std::vector<int>& slots);
+  /// \brief Total mass of the tracked fines so far, kg.
+  double fines_mass() const;
+  /// \brief Wall-clock seconds the host spent replacing broken particles (queue transfer, cutting,
+  /// reinsertion, list rebuild), since the start of this process.
+  double breakage_host_seconds() const { return breakage_host_seconds_; }
 
   /// \brief Energies, summed on the device.
   EnergyReport energies() const;
@@ -169,6 +181,12 @@ class Simulation {
   void trigger_breakage();
   void account_energy();
   void integrate();
+  /// \brief Cuts the particles queued on this step into fragments (breakage/CutParent.hpp) and
+  /// replaces them in one batch: fragments keep the parent's velocity field, spin, material,
+  /// original and class; their contacts start from zero force at the current overlap.
+  void replace_broken();
+  /// \brief Flags \p slots as fresh fragments for the next force pass.
+  void mark_fresh(const std::vector<int>& slots);
 
  private:
 
@@ -200,6 +218,13 @@ class Simulation {
   std::int64_t breakage_events_ = 0;
   std::vector<BreakageRecord> breakage_log_;
   std::vector<FinesRecord> fines_;
+  double breakage_host_seconds_ = 0;
+  /// Per slot: 1 for a particle inserted by replace_broken() whose contacts have not been seen
+  /// yet (the next force pass starts them at zero force at the current overlap).
+  Kokkos::View<int*, MemorySpace> fresh_;
+  bool fresh_pending_ = false;
+  std::set<int> particle_materials_;  ///< materials of the particles present at prepare()
+  double timestep_for(const std::map<std::pair<int, double>, double>& lightest, const std::set<int>& particle_materials) const;
 
   double absorbed_ = 0;  ///< contact work absorbed since the start, J
   double dt_ = 0, skin_ = 0, time_ = 0;

@@ -49,7 +49,10 @@ settings:
   output_interval: 0.01 s   # one ParaView frame and one series.csv row every 10 ms
   timestep: auto            # the Loading N-Steps rule (15 steps per contact's loading time)
   gravity: [0, 0, -9.81 m/s2]
-  seed: 42                  # orientations (and sizes / shape mixes where drawn) follow from it
+  seed: 42                  # orientations (and sizes / shape mixes where drawn) follow from it,
+                            # and so do fracture energies and fragments
+  minimum_size: 0.8 mm      # minimum global size x_min (required when the ore breaks): smaller
+                            # particles never break; smaller fragment cells become tracked fines
 
 shapes:
   ore:                      # a name used by the particle generators below

@@ -192,13 +192,15 @@ TEST_CASE("oredem run: a tiny case writes frames, series and a checkpoint", "[cl
   CHECK(r.err.empty());
   const fs::path out = d / "out";
   for (const char* f : {"particles_000000.h5", "particles_000004.h5", "walls_000000.h5", "particles.xmf", "walls.xmf",
-                        "centres.xmf", "series.csv", "checkpoint.h5"})
+                        "centres.xmf", "series.csv", "checkpoint.h5", "size_distribution.csv",
+                        "size_distribution_mass.csv"})
     CHECK(fs::is_regular_file(out / f));
   CHECK_FALSE(fs::exists(out / "particles_000005.h5"));
   const std::string series = read_text(out / "series.csv");
   const std::string header = series.substr(0, series.find('\n'));
   std::string expected = "time_s,translational_kinetic_energy_J,rotational_kinetic_energy_J,kinetic_energy_J,"
-                         "potential_energy_J,absorbed_energy_J,wall_work_J";
+                         "potential_energy_J,absorbed_energy_J,wall_work_J,particles,particle_mass_kg,fines_mass_kg,"
+                         "breakage_events,timestep_s";
   for (const char* w : {"box", "plate"})
     for (const char* k : {"force_x_N", "force_y_N", "force_z_N", "torque_x_N_m", "torque_y_N_m", "torque_z_N_m",
                           "spin_torque_N_m", "power_W", "work_J"})

@@ -39,6 +39,7 @@ SimulationSettings quiet_settings() {
   SimulationSettings set;
   set.gravity = Vec3{0, 0, 0};
   set.breakage_seed = 1234;
+  set.replace_broken = false;  // these tests look at the trigger alone: a broken particle stays, flagged
   return set;
 }
 

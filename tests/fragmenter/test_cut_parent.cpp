@@ -130,6 +130,12 @@ TEST_CASE("cut_parent partitions the parent into convex fragments and fines", "[
                    << " fines");
       check_partition(parent, r, 1000 + s);
       CHECK(r.truncation_size == Approx(std::max(x_min, 0.05 * d)));
+      // The minimum breakage ratio: no requested primary fragment below max(x_min, r_b d).
+      REQUIRE_FALSE(r.requested_sizes.empty());
+      for (double size : r.requested_sizes) {
+        CHECK(size >= r.truncation_size * (1 - 1e-12));
+        CHECK(size <= d);
+      }
       for (const CutPiece& c : r.fragments) CHECK(c.sieve_size >= x_min);
       for (const CutPiece& c : r.fines) CHECK(c.sieve_size < x_min);
       // Every fragment goes into a ShapeStore as the simulation will add it.

@@ -28,6 +28,7 @@ settings:
   gravity: [0, 0, -9.81 m/s2]
   seed: 42
   skin: 0.5 mm
+  minimum_size: 0.5 mm
 shapes:
   ore: { type: generated, preset: 1, seed: 7 }
   brick: { type: box, size: [1, 0.8, 0.6 mm] }
@@ -130,6 +131,8 @@ TEST_CASE("case file: a good case is parsed to exact values", "[case_file]") {
   CHECK(same(c.settings.gravity, Vec3{0, 0, -9.81}));
   CHECK(c.settings.seed == 42);
   CHECK(c.settings.skin == 0.5e-3);
+  CHECK(c.settings.minimum_size == 0.5e-3);
+  CHECK(c.settings.minimum_size_at.line == line_of("  minimum_size: 0.5 mm"));
 
   REQUIRE(c.shapes.size() == 4);
   CHECK(c.shapes[0].name == "ore");
@@ -221,6 +224,9 @@ TEST_CASE("case file: errors name the file, the line and the key", "[case_file]"
     check_edit("  brick: { type: box, size: [1, 0.8, 0.6 mm] }", "  brick: { type: box, size: [1, 0, 0.6 mm] }",
                "shapes.brick.size[1]", "must be positive");
     check_edit("  duration: 0.5 s", "  duration: 0 s", "settings.duration", "must be positive");
+    check_edit("  minimum_size: 0.5 mm", "  minimum_size: 0 mm", "settings.minimum_size", "must be positive");
+    // Breakable ore without the minimum global size: refused, at the settings block.
+    check_error(edit("  minimum_size: 0.5 mm", ""), line_of("settings:"), "settings", "minimum_size is required");
     check_edit("    size_range: [4.75 mm, 6.3 mm]", "    size_range: [6.3 mm, 4.75 mm]", "particles[1].size_range",
                "must not be smaller");
   }

@@ -1,0 +1,205 @@
+// The host side of breakage in the step pipeline (ARCHITECTURE.md): on a step where particles
+// broke, their state is gathered on the device and copied to the host in one transfer, each is
+// cut by breakage::cut_parent (Laguerre cells of the parent, CGAL inside oredem_fragmenter), the
+// fragments become new shapes and particles inserted in one batch, cells below the minimum global
+// size become tracked fines, and the lists are rebuilt.
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include "breakage/CutParent.hpp"
+#include "breakage/FractureEnergy.hpp"
+#include "core/MassProperties.hpp"
+#include "kernels/Simulation.hpp"
+
+namespace oredem {
+
+namespace {
+
+using Policy = Kokkos::RangePolicy<ExecutionSpace>;
+
+/// What the host needs of a broken particle.
+struct BrokenParent {
+  Vec3 x, v, w;
+  Quat q;
+  double mass, size, strain_energy;
+  int slot, shape, material, group;
+  std::int64_t id, origin;
+};
+
+/// Seed of the cut of particle \p id: the run's breakage seed and the id mixed (splitmix64), so a
+/// parent's fragments do not depend on what else broke on the same step.
+std::uint64_t cut_seed(std::uint64_t seed, std::int64_t id) {
+  std::uint64_t z = seed ^ (0x9E3779B97F4A7C15ull * (static_cast<std::uint64_t>(id) + 1));
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+template <class V, class T>
+void set_value(const V& view, int slot, T value) {
+  Kokkos::deep_copy(Kokkos::subview(view, slot), value);
+}
+
+}  // namespace
+
+double Simulation::fines_mass() const {
+  double m = 0;
+  for (const FinesRecord& f : fines_) m += f.mass;
+  return m;
+}
+
+void Simulation::mark_fresh(const std::vector<int>& slots) {
+  const int n = particles_.num_slots();
+  if (static_cast<int>(fresh_.extent(0)) < n) {
+    if (fresh_.data() == nullptr)
+      fresh_ = Kokkos::View<int*, MemorySpace>("oredem::fresh_fragment", particles_.capacity());
+    else
+      Kokkos::resize(fresh_, particles_.capacity());
+  }
+  if (slots.empty()) return;
+  Kokkos::View<int*, HostSpace> h("oredem::fresh_slots_host", slots.size());
+  for (std::size_t k = 0; k < slots.size(); ++k) h(k) = slots[k];
+  auto d = Kokkos::create_mirror_view_and_copy(MemorySpace(), h);
+  auto fresh = fresh_;
+  Kokkos::parallel_for(
+      "oredem::mark_fresh_fragments", Policy(0, static_cast<int>(slots.size())),
+      KOKKOS_LAMBDA(const int k) { fresh(d(k)) = 1; });
+  fresh_pending_ = true;
+}
+
+void Simulation::replace_broken() {
+  const auto start = std::chrono::steady_clock::now();
+  Kokkos::Profiling::pushRegion("oredem::replace_broken");
+  const int nq = queue_size_;
+
+  // The broken particles' state: gathered on the device, one copy to the host.
+  Kokkos::View<BrokenParent*, MemorySpace> d_parents(
+      Kokkos::view_alloc(Kokkos::WithoutInitializing, std::string("oredem::broken_parents")), nq);
+  {
+    auto queue = queue_;
+    auto x = particles_.position, v = particles_.velocity, w = particles_.angular_velocity;
+    auto q = particles_.orientation;
+    auto mass = particles_.mass, size = particles_.size, ecs = particles_.strain_energy;
+    auto shape = particles_.shape, material = particles_.material, group = particles_.group;
+    auto id = particles_.id, origin = particles_.origin;
+    Kokkos::parallel_for(
+        "oredem::gather_broken_parents", Policy(0, nq), KOKKOS_LAMBDA(const int k) {
+          const int i = queue(k);
+          BrokenParent p;
+          p.x = x(i);
+          p.v = v(i);
+          p.w = w(i);
+          p.q = q(i);
+          p.mass = mass(i);
+          p.size = size(i);
+          p.strain_energy = ecs(i);
+          p.slot = i;
+          p.shape = shape(i);
+          p.material = material(i);
+          p.group = group(i);
+          p.id = id(i);
+          p.origin = origin(i);
+          d_parents(k) = p;
+        });
+  }
+  auto parents = Kokkos::create_mirror_view_and_copy(HostSpace(), d_parents);
+
+  std::vector<ParticleInit> batch;
+  std::vector<int> cut_slots, refused_slots;
+  std::map<std::pair<int, double>, double> lightest;  // (material, size) -> smallest mass, of the fragments
+  const std::int64_t first_id = particles_.next_id();
+  for (int k = 0; k < nq; ++k) {
+    const BrokenParent& p = parents(k);
+    const MaterialProperties& mat = library_.materials.at(p.material).props;
+    BreakageRecord rec;
+    rec.time = time_;
+    rec.parent = p.id;
+    rec.origin = p.origin;
+    rec.material = p.material;
+    rec.group = p.group;
+    rec.size = p.size;
+    rec.mass = p.mass;
+    rec.strain_energy = p.strain_energy;
+
+    breakage::CutResult cut;
+    // Only polyhedra are cut (a sphere has no tessellation here): a sphere that reaches its
+    // fracture energy is counted and kept, unbreakable at its size.
+    if (shapes_.host_accessor().kind(p.shape) == ShapeKind::polyhedron)
+      cut = breakage::cut_parent(shapes_.polyhedron(p.shape), p.size, mat.tavares, settings_.breakage_min_size,
+                                 cut_seed(settings_.breakage_seed, p.id));
+    rec.cut = cut.cut;
+    if (!cut.cut) {
+      refused_slots.push_back(p.slot);
+      breakage_log_.push_back(rec);
+      continue;
+    }
+    cut_slots.push_back(p.slot);
+    const double rho = mat.density;
+    for (const breakage::CutPiece& piece : cut.fragments) {
+      // The cell is in the parent's body frame; move it into its own principal frame.
+      ConvexPolyhedron body = piece.polyhedron;
+      const PrincipalFrameChange frame = to_principal_frame(body);
+      const int s = shapes_.add_in_body_frame(body, frame.volume, frame.principal_moments, piece.sieve_size, frame);
+      // Mass and centre of mass from the cell's exact volume and centroid (the cells partition
+      // the parent, so mass and momentum are conserved to round-off); the fragment's polyhedron
+      // (vertices welded) agrees with the cell to ~1e-8 of its volume, and its inertia is scaled
+      // to the exact mass.
+      const Vec3 r = rotate(p.q, piece.centroid);
+      ParticleInit f;
+      f.position = p.x + r;
+      f.velocity = p.v + cross(p.w, r);
+      f.angular_velocity = p.w;
+      f.orientation = normalized(p.q * frame.rotation);
+      f.mass = rho * piece.volume;
+      f.inertia = (rho * piece.volume / frame.volume) * frame.principal_moments;
+      f.size = piece.sieve_size;
+      f.shape = s;
+      f.material = p.material;
+      f.origin = p.origin;
+      f.group = p.group;
+      // Its own fracture energy for its own size, keyed by the id insert() will give it.
+      const std::uint64_t id = static_cast<std::uint64_t>(first_id) + batch.size();
+      f.fracture_energy =
+          breakage::fracture_energy_quantile(mat.tavares, breakage::counter_uniform(settings_.breakage_seed, id), f.size);
+      auto key = std::make_pair(f.material, f.size);
+      auto it = lightest.find(key);
+      if (it == lightest.end() || f.mass < it->second) lightest[key] = f.mass;
+      batch.push_back(f);
+    }
+    for (const breakage::CutPiece& piece : cut.fines) {
+      FinesRecord fr;
+      fr.mass = rho * piece.volume;
+      fr.size = piece.sieve_size;
+      fr.material = p.material;
+      fr.group = p.group;
+      fr.origin = p.origin;
+      fr.parent = p.id;
+      fr.time = time_;
+      fr.velocity = p.v + cross(p.w, rotate(p.q, piece.centroid));
+      fines_.push_back(fr);
+    }
+    rec.fragments = static_cast<int>(cut.fragments.size());
+    rec.fines = static_cast<int>(cut.fines.size());
+    breakage_log_.push_back(rec);
+  }
+
+  // A particle that cannot be cut stays intact and is never queued again (spec section 3).
+  for (int slot : refused_slots) {
+    set_value(particles_.broken, slot, 0);
+    set_value(particles_.unbreakable_at_size, slot, 1);
+  }
+  if (!cut_slots.empty()) {
+    particles_.remove(cut_slots);
+    const std::vector<int> slots = particles_.insert(batch);
+    shapes_.upload();
+    mark_fresh(slots);
+    // Smaller particles need a shorter step (spec section 7), unless the case fixed it.
+    if (settings_.timestep <= 0 && !lightest.empty()) dt_ = std::min(dt_, timestep_for(lightest, particle_materials_));
+    build_lists();
+  }
+  Kokkos::Profiling::popRegion();
+  breakage_host_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace oredem
