@@ -266,7 +266,11 @@ void Simulation::build_lists() {
   const auto old_pp_keys = pp_keys_, old_pw_keys = pw_keys_;
   const PairArrays old_pp_arrays = pp_, old_pw_arrays = pw_;
 
-  broad_.build(particles_.position, radius_, particles_.alive, walls_.triangles());
+  // The store's arrays may be longer than its slots (capacity grows by doubling): the broad
+  // phase sees the slots only.
+  const Kokkos::pair<int, int> slots(0, n);
+  broad_.build(Kokkos::subview(particles_.position, slots), radius_, Kokkos::subview(particles_.alive, slots),
+               walls_.triangles());
   ++rebuilds_;
   const NeighborList& pp = broad_.particlePairs();
   const NeighborList& pw = broad_.particleTriangles();
@@ -420,7 +424,10 @@ void Simulation::integrate() {
 void Simulation::step(int n) {
   if (!lists_built_) throw std::logic_error("Simulation::step: call prepare() first");
   for (int s = 0; s < n; ++s) {
-    if (broad_.needsRebuild(particles_.position, radius_, particles_.alive, walls_.triangles())) build_lists();
+    const Kokkos::pair<int, int> slots(0, particles_.num_slots());
+    if (broad_.needsRebuild(Kokkos::subview(particles_.position, slots), radius_,
+                            Kokkos::subview(particles_.alive, slots), walls_.triangles()))
+      build_lists();
     compute_forces();
     trigger_breakage();
     integrate();
