@@ -36,6 +36,7 @@ using Clock = std::chrono::steady_clock;
 constexpr double kGravity = 9.81;
 constexpr int kMaxSizeClasses = 64;
 constexpr int kPrismSides = 24;
+constexpr int kSpareSlotsPerOriginal = 48;  ///< room for fragments (replace_broken)
 
 double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
 
@@ -104,6 +105,9 @@ struct Original {
   double peak = 0;             ///< largest E_cs of its first event (of the last drop), J/kg
   bool touched = false, done = false, broken = false;
   bool gone = false;  ///< removed from the run (repeated impacts)
+  // fragmentation: the progeny sieved when its station finished
+  bool harvested = false;
+  double progeny_mass = 0, progeny_passing[3] = {0, 0, 0};  ///< kg; passing d/10, d/4, d/2
 };
 
 class Driver {
@@ -119,7 +123,8 @@ class Driver {
   /// step limit); updates touched/done/broken.
   void run_first_contacts(Simulation& sim, const char* what);
   /// Drop weight fragmentation: steps until every weight has been stopped by its particle.
-  void run_until_weights_stop(Simulation& sim, int poll_steps);
+  void run_until_weights_stop(Simulation& sim, int poll_steps, bool harvest);
+  void harvest_stations(Simulation& sim, const HostParticles& h, const std::vector<int>& stations);
   void update_states(Simulation& sim, HostParticles& h);
   void probability_rows(VerificationResult& r) const;
   void fragmentation_rows(const Simulation& sim, VerificationResult& r) const;
@@ -127,6 +132,7 @@ class Driver {
   void place_for_drop(Simulation& sim);
   double impact_speed(const Original& p) const;
   double time_limit() const;
+  void pad_store(Simulation& sim, int originals);
   void progress(const Simulation& sim, const std::string& what, bool force = false);
 
   const VerificationCase& c_;
@@ -254,6 +260,7 @@ void Driver::build_scene(Simulation& sim) {
     const std::vector<int> ws = sim.add_particles(weights);
     for (int i = 0; i < n; ++i) originals_[i].weight_slot = ws[i];
   }
+  if (c_.replace_broken) pad_store(sim, n);
   {
     auto id = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.particles().id);
     auto mass = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.particles().mass);
@@ -285,6 +292,27 @@ void Driver::build_scene(Simulation& sim) {
   contact_time_ = M_PI * std::sqrt(moving / (0.5 * k_min)) * 4.0;
 }
 
+void Driver::pad_store(Simulation& sim, int originals) {
+  // Workaround (see /tmp/need-D.txt, reported): BroadPhase::needsRebuild rebuilds the lists on every
+  // step once the particle store's capacity differs from its number of slots, which doubling on
+  // insertion makes the rule once fragments arrive. Dummy particles, inserted in one batch so that
+  // the capacity becomes exactly the number of slots, then removed, leave dead slots that the
+  // fragments reuse (lowest first) without growing the store.
+  ParticleStore& ps = sim.particles();
+  const long long wanted = ps.num_slots() + static_cast<long long>(kSpareSlotsPerOriginal) * originals;
+  long long target = std::max(1, ps.capacity());
+  while (target < wanted) target *= 2;
+  if (target == ps.num_slots()) return;
+  std::vector<ParticleSpec> dummies(static_cast<std::size_t>(target - ps.num_slots()));
+  for (std::size_t k = 0; k < dummies.size(); ++k) {
+    dummies[k].shape = originals_[0].shape;
+    dummies[k].material = c_.material;
+    dummies[k].position = Vec3{-1.0 - 0.1 * double(k % 100), -1.0 - 0.1 * double(k / 100), 10.0};
+  }
+  const std::vector<int> slots = sim.add_particles(dummies);
+  sim.remove_particles(slots);
+}
+
 double Driver::time_limit() const { return 2.0 * max_approach_time_ + 10.0 * contact_time_; }
 
 void Driver::progress(const Simulation& sim, const std::string& what, bool force) {
@@ -292,9 +320,18 @@ void Driver::progress(const Simulation& sim, const std::string& what, bool force
   const auto now = Clock::now();
   if (!force && std::chrono::duration<double>(now - last_report_).count() < 2.0) return;
   last_report_ = now;
-  std::fprintf(stderr, "oredem: verification %s: %s, t = %.4g s, step %lld, dt %.3g s, %d particles, %.1f s\n",
-               c_.name.c_str(), what.c_str(), sim.time(), static_cast<long long>(sim.steps()), sim.timestep(),
-               sim.particles().num_alive(), std::chrono::duration<double>(now - start_).count());
+  double v_max = 0;
+  {
+    auto v = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.particles().velocity);
+    auto alive = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.particles().alive);
+    for (int i = 0; i < sim.particles().num_slots(); ++i)
+      if (alive(i)) v_max = std::max(v_max, norm(v(i)));
+  }
+  std::fprintf(stderr, "oredem: verification %s: %s, t = %.4g s, step %lld, dt %.3g s, %d particles (fastest %.3g m/s), "
+               "%lld breakages, %d list builds, skin %.3g m, %.1f s\n", c_.name.c_str(), what.c_str(), sim.time(),
+               static_cast<long long>(sim.steps()), sim.timestep(), sim.particles().num_alive(), v_max,
+               static_cast<long long>(sim.breakage_events()), sim.rebuilds(), sim.skin(),
+               std::chrono::duration<double>(now - start_).count());
 }
 
 void Driver::update_states(Simulation& sim, HostParticles& h) {
@@ -332,29 +369,35 @@ void Driver::run_first_contacts(Simulation& sim, const char* what) {
                          "(counted as they stand)\n", c_.name.c_str(), pending, time_limit());
 }
 
-void Driver::run_until_weights_stop(Simulation& sim, int poll_steps) {
+void Driver::run_until_weights_stop(Simulation& sim, int poll_steps, bool harvest) {
   HostParticles h;
   const double t_end = sim.time() + time_limit();
   std::vector<int> stopped(originals_.size(), 0);
   int pending = 0;
   for (;;) {
-    h.fetch(sim.particles(), false);
+    h.fetch(sim.particles(), harvest);
     pending = 0;
+    std::vector<int> finished;
     for (std::size_t i = 0; i < originals_.size(); ++i) {
       Original& p = originals_[i];
-      const bool present = h.alive(p.slot) && h.id(p.slot) == p.id;
       if (!stopped[i]) {
+        const bool present = h.alive(p.slot) && h.id(p.slot) == p.id;
         if (!present || h.broken(p.slot)) p.broken = true;
         if (present) p.peak = std::max(p.peak, h.strain_energy(p.slot));
         // The weight has been stopped (or thrown back) by the particle or its fragments: the
         // compression is over (a light particle may lose contact for a moment on the way, so
-        // the particle's own stressing events do not tell).
-        // Gravity only speeds a weight up downwards, so vz >= 0 means a contact turned it (also
-        // when the particle slipped out and the weight hit the anvil).
-        if (h.velocity(p.weight_slot).z >= 0) stopped[i] = 1;
+        // the particle's own stressing events do not tell). Gravity only speeds a weight up
+        // downwards, so vz >= 0 means a contact turned it (also when the particle slipped out
+        // and the weight hit the anvil).
+        const bool last = sim.time() >= t_end;
+        if (h.velocity(p.weight_slot).z >= 0 || last) {
+          stopped[i] = 1;
+          if (harvest) finished.push_back(static_cast<int>(i));
+        }
       }
       pending += !stopped[i];
     }
+    if (!finished.empty()) harvest_stations(sim, h, finished);
     if (pending == 0 || sim.time() >= t_end) break;
     sim.step(poll_steps);
     char buf[96];
@@ -364,6 +407,39 @@ void Driver::run_until_weights_stop(Simulation& sim, int poll_steps) {
   if (pending > 0)
     std::fprintf(stderr, "oredem: verification %s: warning: %d weights were still moving down after %.3g s\n",
                  c_.name.c_str(), pending, time_limit());
+}
+
+void Driver::harvest_stations(Simulation& sim, const HostParticles& h, const std::vector<int>& stations) {
+  // The progeny of each finished station (its original's fragments and tracked fines, all that
+  // descends from it) is sieved now, and the station leaves the run: fewer particles to step.
+  std::map<std::int64_t, int> station;
+  for (int i : stations) station[originals_[i].id] = i;
+  const double ratios[3] = {10, 4, 2};
+  auto add = [&](int i, double mass, double size) {
+    Original& p = originals_[i];
+    p.progeny_mass += mass;
+    for (int k = 0; k < 3; ++k)
+      if (size <= p.size / ratios[k]) p.progeny_passing[k] += mass;
+  };
+  std::vector<int> leaving;
+  for (int slot = 0; slot < sim.particles().num_slots(); ++slot) {
+    if (!h.alive(slot)) continue;
+    const std::int64_t origin = h.origin(slot) >= 0 ? h.origin(slot) : h.id(slot);
+    const auto it = station.find(origin);
+    if (it == station.end() || h.material(slot) != c_.material) continue;
+    leaving.push_back(slot);
+    if (h.id(slot) != origin) add(it->second, h.mass(slot), h.size(slot));  // progeny, not the original itself
+  }
+  for (const FinesRecord& f : sim.fines()) {
+    const auto it = station.find(f.origin);
+    if (it != station.end()) add(it->second, f.mass, f.size);
+  }
+  for (int i : stations) {
+    originals_[i].harvested = true;
+    leaving.push_back(originals_[i].weight_slot);
+  }
+  std::sort(leaving.begin(), leaving.end());
+  sim.remove_particles(leaving);
 }
 
 void Driver::probability_rows(VerificationResult& r) const {
@@ -390,36 +466,9 @@ void Driver::probability_rows(VerificationResult& r) const {
 
 void Driver::fragmentation_rows(const Simulation& sim, VerificationResult& r) const {
   const breakage::TavaresParameters& tp = c_.materials.materials[c_.material].props.tavares;
-  HostParticles h;
-  h.fetch(sim.particles(), true);
-  // Progeny of each original: live ore particles and tracked fines with that origin.
-  std::map<std::int64_t, int> index;
-  for (std::size_t i = 0; i < originals_.size(); ++i) index[originals_[i].id] = static_cast<int>(i);
   std::map<std::int64_t, int> cut;  // originals cut at least once
   for (const BreakageRecord& b : sim.breakage_log())
     if (b.parent == b.origin && b.cut) cut[b.origin] = 1;
-  const double ratios[3] = {10, 4, 2};
-  struct Sums {
-    double mass = 0, passing[3] = {0, 0, 0};
-  };
-  std::vector<Sums> sums(originals_.size());
-  auto add = [&](std::int64_t origin, double mass, double size) {
-    const auto it = index.find(origin);
-    if (it == index.end()) return;
-    Sums& s = sums[it->second];
-    const double d = originals_[it->second].size;
-    s.mass += mass;
-    for (int k = 0; k < 3; ++k)
-      if (size <= d / ratios[k]) s.passing[k] += mass;
-  };
-  for (int slot = 0; slot < sim.particles().num_slots(); ++slot) {
-    if (!h.alive(slot) || h.material(slot) != c_.material) continue;
-    const std::int64_t origin = h.origin(slot) >= 0 ? h.origin(slot) : h.id(slot);
-    if (origin == h.id(slot)) continue;  // an original itself, not progeny
-    add(origin, h.mass(slot), h.size(slot));
-  }
-  for (const FinesRecord& f : sim.fines()) add(f.origin, f.mass, f.size);
-
   for (int e = 0; e < static_cast<int>(c_.energies.size()); ++e) {
     VerificationRow row;
     row.energy = c_.energies[e];
@@ -440,8 +489,8 @@ void Driver::fragmentation_rows(const Simulation& sim, VerificationResult& r) co
       if (!p.broken) continue;
       ++row.broken;
       if (!cut.count(p.id)) ++row.uncut;
-      mass += sums[i].mass;
-      for (int k = 0; k < 3; ++k) passing[k] += sums[i].passing[k];
+      mass += p.progeny_mass;
+      for (int k = 0; k < 3; ++k) passing[k] += p.progeny_passing[k];
     }
     row.simulated = double(row.broken) / row.n_particles;
     row.analytical = p_sum / row.n_particles;
@@ -634,20 +683,20 @@ VerificationResult Driver::run() {
   }
   r.timestep_first = sim.timestep();
   if (!o_.quiet)
-    std::fprintf(stderr, "oredem: verification %s (%s): %zu originals at %zu energies, %d particles, timestep %.3g s\n",
-                 c_.name.c_str(), type_name(c_.type), originals_.size(), c_.energies.size(),
-                 sim.particles().num_alive(), sim.timestep());
+    std::fprintf(stderr, "oredem: verification %s (%s): %zu originals at %zu energies, %d particles, timestep %.3g s, "
+                 "skin %.3g m\n", c_.name.c_str(), type_name(c_.type), originals_.size(), c_.energies.size(),
+                 sim.particles().num_alive(), sim.timestep(), sim.skin());
   switch (c_.type) {
     case VerificationType::single_impact:
       run_first_contacts(sim, "first contacts");
       probability_rows(r);
       break;
     case VerificationType::drop_weight:
-      run_until_weights_stop(sim, 1);
+      run_until_weights_stop(sim, 1, false);
       probability_rows(r);
       break;
     case VerificationType::drop_weight_fragmentation:
-      run_until_weights_stop(sim, 10);
+      run_until_weights_stop(sim, 10, true);
       fragmentation_rows(sim, r);
       break;
     case VerificationType::repeated_impacts:

@@ -15,7 +15,11 @@ foreach(module ${test_modules})
   add_executable(${exe} main.cpp ${sources})
   target_link_libraries(${exe} PRIVATE oredem_io oredem_kernels oredem_breakage oredem_core Catch2::Catch2 oredem_warnings)
   target_compile_definitions(${exe} PRIVATE OREDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  foreach(threads 1 2)
+  set(thread_counts 1 2)
+  if(module STREQUAL "verification")
+    set(thread_counts 2)  # DEM runs of the verification cases: long, so on 2 threads only
+  endif()
+  foreach(threads ${thread_counts})
     add_test(NAME ${module}.omp${threads} COMMAND ${exe})
     set_tests_properties(${module}.omp${threads} PROPERTIES
       ENVIRONMENT "OMP_NUM_THREADS=${threads};OMP_PROC_BIND=false"
@@ -32,4 +36,10 @@ endif()
 # tests/fragmenter uses the host-only fragmenter (CGAL inside, plain header).
 if(TARGET oredem_test_fragmenter)
   target_link_libraries(oredem_test_fragmenter PRIVATE oredem_fragmenter)
+endif()
+
+# tests/verification runs the CI versions of cases/verification/ through the driver of apps/.
+if(TARGET oredem_test_verification)
+  target_sources(oredem_test_verification PRIVATE ${PROJECT_SOURCE_DIR}/apps/Verification.cpp
+                                                  ${PROJECT_SOURCE_DIR}/apps/VerificationCase.cpp)
 endif()

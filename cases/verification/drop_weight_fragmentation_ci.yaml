@@ -16,5 +16,5 @@ verification:
   seed: 13
   min_size: 0.25 mm               # x_min about d / 22: smaller cells become tracked fines
   plate_material: steel
-  weight_mass_ratio: 100
+  weight_mass_ratio: 50
   gap: 0.05
