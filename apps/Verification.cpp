@@ -373,7 +373,7 @@ void Driver::run_until_weights_stop(Simulation& sim, int poll_steps, bool harves
   HostParticles h;
   const double t_end = sim.time() + time_limit();
   std::vector<int> stopped(originals_.size(), 0);
-  int pending = 0;
+  int pending = 0, late = 0;
   for (;;) {
     h.fetch(sim.particles(), harvest);
     pending = 0;
@@ -393,6 +393,13 @@ void Driver::run_until_weights_stop(Simulation& sim, int poll_steps, bool harves
         if (h.velocity(p.weight_slot).z >= 0 || last) {
           stopped[i] = 1;
           if (harvest) finished.push_back(static_cast<int>(i));
+          if (h.velocity(p.weight_slot).z < 0) {
+            ++late;
+            std::fprintf(stderr, "oredem: verification %s: warning: the weight of station %zu (%.4g J/kg, %s) was "
+                                 "still moving down at %.3g m/s after %.3g s\n", c_.name.c_str(), i,
+                         c_.energies[p.energy], p.broken ? "broken" : "unbroken", h.velocity(p.weight_slot).z,
+                         time_limit());
+          }
         }
       }
       pending += !stopped[i];
@@ -404,9 +411,9 @@ void Driver::run_until_weights_stop(Simulation& sim, int poll_steps, bool harves
     std::snprintf(buf, sizeof buf, "%d weights still crushing", pending);
     progress(sim, buf);
   }
-  if (pending > 0)
-    std::fprintf(stderr, "oredem: verification %s: warning: %d weights were still moving down after %.3g s\n",
-                 c_.name.c_str(), pending, time_limit());
+  if (late > 0)
+    std::fprintf(stderr, "oredem: verification %s: warning: %d weights were still moving down after %.3g s (counted "
+                 "as they stood)\n", c_.name.c_str(), late, time_limit());
 }
 
 void Driver::harvest_stations(Simulation& sim, const HostParticles& h, const std::vector<int>& stations) {
@@ -636,6 +643,37 @@ void write_csv(const VerificationCase& c, const VerificationResult& r, const std
   if (!out) throw std::runtime_error("verification: error writing " + path);
 }
 
+/// The analytical curve at 61 log-spaced energies over the case's range (x 1/1.5 .. x 1.5), averaged
+/// over the actual particles, for the plot: verification_curve.csv.
+void write_curve_csv(const VerificationCase& c, const VerificationResult& r, const std::string& path) {
+  const breakage::TavaresParameters& tp = c.materials.materials[c.material].props.tavares;
+  const bool fragmentation = c.type == VerificationType::drop_weight_fragmentation;
+  if (c.type == VerificationType::repeated_impacts || r.particles.empty()) return;
+  std::ofstream out(path);
+  if (!out) return;
+  out << (fragmentation ? "energy_J_per_kg,t10_model,t4_model,t2_model" : "energy_J_per_kg,analytical") << '\n';
+  const double lo = c.energies.front() / 1.5, hi = c.energies.back() * 1.5;
+  char buf[160];
+  for (int k = 0; k <= 60; ++k) {
+    const double e = lo * std::pow(hi / lo, k / 60.0);
+    double p_sum = 0, w_sum = 0, t[3] = {0, 0, 0};
+    for (const ParticleOutcome& p : r.particles) {
+      const double p0 = breakage::single_impact_fraction_broken(tp, p.size, e);
+      p_sum += p0;
+      const double t10 = breakage::ufrj_t10(tp, e, p.size), w = p0 * p.mass;
+      w_sum += w;
+      t[0] += w * t10;
+      t[1] += w * breakage::tn_from_t10(tp, 3, t10);
+      t[2] += w * breakage::tn_from_t10(tp, 2, t10);
+    }
+    if (fragmentation)
+      std::snprintf(buf, sizeof buf, "%.8g,%.8g,%.8g,%.8g", e, t[0] / w_sum, t[1] / w_sum, t[2] / w_sum);
+    else
+      std::snprintf(buf, sizeof buf, "%.8g,%.8g", e, p_sum / r.particles.size());
+    out << buf << '\n';
+  }
+}
+
 void write_particles_csv(const VerificationResult& r, const std::string& path) {
   std::ofstream out(path);
   if (!out) throw std::runtime_error("verification: cannot write " + path);
@@ -723,6 +761,7 @@ VerificationResult run_verification(const VerificationCase& c, const Verificatio
   r.csv = (fs::path(dir) / "verification.csv").string();
   write_csv(c, r, r.csv);
   write_particles_csv(r, (fs::path(dir) / "particles.csv").string());
+  write_curve_csv(c, r, (fs::path(dir) / "verification_curve.csv").string());
   print_table(c, r);
   std::printf("  wrote %s\n", r.csv.c_str());
   if (o.plot) {

@@ -36,11 +36,19 @@ def main():
         rows = [{k: number(v) for k, v in r.items()} for r in csv.DictReader(f)]
     if not rows:
         sys.exit("plot_verification.py: no rows in " + path)
+    # The analytical curve on a fine grid, when the run wrote it (not for repeated impacts).
+    curve_path = os.path.join(os.path.dirname(os.path.abspath(path)), "verification_curve.csv")
+    curve = None
+    if kind != "repeated_impacts" and os.path.exists(curve_path):
+        with open(curve_path, newline="") as f:
+            curve = [{k: number(v) for k, v in r.items()} for r in csv.DictReader(f)]
     fig, ax = plt.subplots(figsize=(7, 5))
     e = [r["energy_J_per_kg"] for r in rows]
     if kind == "drop_weight_fragmentation":
         for name, colour in (("t10", "C0"), ("t4", "C1"), ("t2", "C2")):
-            ax.plot(e, [r[name + "_model"] for r in rows], "-", color=colour, label=name + " model (UFRJ)")
+            src = curve if curve else rows
+            ax.plot([r["energy_J_per_kg"] for r in src], [r[name + "_model"] for r in src], "-", color=colour,
+                    label=name + " model (UFRJ)")
             ax.plot(e, [r[name] for r in rows], "o", color=colour, label=name + " simulated")
         ax.set_xscale("log")
         ax.set_xlabel("specific impact energy (J/kg)")
@@ -56,7 +64,11 @@ def main():
             ax.set_xscale("log")
             ax.set_xlabel("specific impact energy (J/kg)")
             ax.set_ylabel("fraction broken")
-        ax.plot(x, [r["analytical"] for r in rows], "-", color="C0", label="analytical (Tavares)")
+        if curve:
+            ax.plot([r["energy_J_per_kg"] for r in curve], [r["analytical"] for r in curve], "-", color="C0",
+                    label="analytical (Tavares)")
+        else:
+            ax.plot(x, [r["analytical"] for r in rows], "-", color="C0", label="analytical (Tavares)")
         if "band_low" in rows[0]:
             lo = [r["analytical"] - r["band_low"] for r in rows]
             hi = [r["band_high"] - r["analytical"] for r in rows]
@@ -64,6 +76,7 @@ def main():
                         capsize=3, label="99% binomial band (Bonferroni)")
         ax.plot(x, [r["simulated"] for r in rows], "o", color="C3",
                 label="DEM (%d particles per point)" % int(rows[0]["n_particles"]))
+        ax.plot(x, [r["analytical"] for r in rows], "x", color="C0", label="analytical at the points")
         ax.set_ylim(0, 1)
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(loc="best", fontsize=8)
