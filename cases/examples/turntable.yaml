@@ -26,7 +26,6 @@ settings:
   output_interval: 0.01 s
   timestep: auto
   seed: 3
-  minimum_size: 0.5 mm   # minimum global size x_min (smaller fragments become tracked fines)
 
 shapes:
   ore1: { type: generated, preset: 1, seed: 1 }

@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -240,4 +241,51 @@ TEST_CASE("oredem run: a restarted run ends bit-identical to an uninterrupted on
   CHECK(read_text(d / "full" / "series.csv") == read_text(d / "split" / "series.csv"));
   CHECK(fs::is_regular_file(d / "split" / "particles_000004.h5"));
   CHECK(read_text(d / "split" / "particles.xmf").find("particles_000004.h5") != std::string::npos);
+}
+
+TEST_CASE("oredem run: the shipped breakage example keeps its mass in particles plus tracked fines", "[cli][breakage]") {
+  const fs::path d = work_dir("impact_breakage");
+  const std::string example = std::string(OREDEM_SOURCE_DIR) + "/cases/examples/impact_breakage.yaml";
+  const Result r = run(d, "run " + example + " --out out --quiet");
+  INFO("stderr: " << r.err);
+  REQUIRE(r.code == 0);
+  // series.csv: particle_mass_kg + fines_mass_kg is the initial mass on every row; breakage happened.
+  std::istringstream series(read_text(d / "out" / "series.csv"));
+  std::string line;
+  REQUIRE(std::getline(series, line));
+  std::vector<std::string> header;
+  {
+    std::istringstream h(line);
+    for (std::string c; std::getline(h, c, ',');) header.push_back(c);
+  }
+  auto column = [&header](const std::string& name) {
+    const auto it = std::find(header.begin(), header.end(), name);
+    REQUIRE(it != header.end());
+    return static_cast<std::size_t>(it - header.begin());
+  };
+  const std::size_t c_mass = column("particle_mass_kg"), c_fines = column("fines_mass_kg"),
+                    c_events = column("breakage_events"), c_n = column("particles");
+  double m0 = -1, last_events = 0, last_fines = 0, last_n = 0;
+  int rows = 0;
+  while (std::getline(series, line)) {
+    std::vector<double> v;
+    std::istringstream l(line);
+    for (std::string c; std::getline(l, c, ',');) v.push_back(std::stod(c));
+    REQUIRE(v.size() == header.size());
+    const double m = v[c_mass] + v[c_fines];
+    if (m0 < 0) m0 = m;
+    CHECK(m == Approx(m0).epsilon(1e-12));
+    last_events = v[c_events];
+    last_fines = v[c_fines];
+    last_n = v[c_n];
+    ++rows;
+  }
+  CHECK(rows >= 15);
+  CHECK(last_events > 10);      // about half of the 64 particles break at 312 J/kg
+  CHECK(last_n > 64);           // fragments replaced them
+  CHECK(last_fines > 0);        // and some cells went below x_min
+  // The size distribution ends at 100% passing and includes the fines.
+  const std::string psd = read_text(d / "out" / "size_distribution.csv");
+  CHECK(psd.rfind("sieve_mm,all,copper_ore,copper_ore/particles0\n", 0) == 0);
+  CHECK(fs::is_regular_file(d / "out" / "size_distribution_mass.csv"));
 }
