@@ -36,7 +36,8 @@ using Clock = std::chrono::steady_clock;
 constexpr double kGravity = 9.81;
 constexpr int kMaxSizeClasses = 64;
 constexpr int kPrismSides = 24;
-constexpr int kSpareSlotsPerOriginal = 48;  ///< room for fragments (replace_broken)
+constexpr int kSpareSlotsPerOriginal = 48;
+constexpr double kSpentEnergyFraction = 0.05;  ///< fragmentation: a weight with less energy left is done  ///< room for fragments (replace_broken)
 
 double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
 
@@ -390,10 +391,14 @@ void Driver::run_until_weights_stop(Simulation& sim, int poll_steps, bool harves
         // downwards, so vz >= 0 means a contact turned it (also when the particle slipped out
         // and the weight hit the anvil).
         const bool last = sim.time() >= t_end;
-        if (h.velocity(p.weight_slot).z >= 0 || last) {
+        // Fragmentation also ends once the weight has spent 95% of its energy: a weight whose
+        // fragments were squeezed out from under it can otherwise fall freely for tens of ms.
+        const double v_impact = impact_speed(p);
+        const bool spent = harvest && norm2(h.velocity(p.weight_slot)) < kSpentEnergyFraction * v_impact * v_impact;
+        if (h.velocity(p.weight_slot).z >= 0 || spent || last) {
           stopped[i] = 1;
           if (harvest) finished.push_back(static_cast<int>(i));
-          if (h.velocity(p.weight_slot).z < 0) {
+          if (h.velocity(p.weight_slot).z < 0 && !spent) {
             ++late;
             std::fprintf(stderr, "oredem: verification %s: warning: the weight of station %zu (%.4g J/kg, %s) was "
                                  "still moving down at %.3g m/s after %.3g s\n", c_.name.c_str(), i,

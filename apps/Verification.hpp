@@ -40,7 +40,9 @@
 /// particle rests on the anvil, a flat-ended steel prism (24 sides, diameter 1.2 x the largest
 /// particle's bounding diameter, mass weight_mass_ratio x the mean particle mass, a free rigid
 /// particle of the plate material) starts `gap` above it at sqrt(2 E m_k / M) (gravity on), so
-/// E = M g h / m_k for each particle k. Repeated impacts: after the first contact of a drop has
+/// E = M g h / m_k for each particle k; a station is over when its weight is turned back (vz >= 0)
+/// and, for fragmentation, also once the weight has spent 95% of its energy (the fragments are
+/// then sieved and the station leaves the run). Repeated impacts: after the first contact of a drop has
 /// ended for every survivor, the broken ones (and their fragments) leave the run, the survivors
 /// are put back `gap` above the plate with a new random orientation, the impact velocity and no
 /// spin.
