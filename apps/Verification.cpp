@@ -36,8 +36,7 @@ using Clock = std::chrono::steady_clock;
 constexpr double kGravity = 9.81;
 constexpr int kMaxSizeClasses = 64;
 constexpr int kPrismSides = 24;
-constexpr int kSpareSlotsPerOriginal = 48;
-constexpr double kSpentEnergyFraction = 0.05;  ///< fragmentation: a weight with less energy left is done  ///< room for fragments (replace_broken)
+constexpr double kSpentEnergyFraction = 0.05;  ///< fragmentation: a weight with less energy left is done
 
 double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
 
@@ -133,7 +132,6 @@ class Driver {
   void place_for_drop(Simulation& sim);
   double impact_speed(const Original& p) const;
   double time_limit() const;
-  void pad_store(Simulation& sim, int originals);
   void progress(const Simulation& sim, const std::string& what, bool force = false);
 
   const VerificationCase& c_;
@@ -261,7 +259,6 @@ void Driver::build_scene(Simulation& sim) {
     const std::vector<int> ws = sim.add_particles(weights);
     for (int i = 0; i < n; ++i) originals_[i].weight_slot = ws[i];
   }
-  if (c_.replace_broken) pad_store(sim, n);
   {
     auto id = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.particles().id);
     auto mass = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.particles().mass);
@@ -291,27 +288,6 @@ void Driver::build_scene(Simulation& sim) {
   const double k_min = ore.young_modulus * d_min;
   const double moving = drop_weight ? weight_mass_ : m_max;
   contact_time_ = M_PI * std::sqrt(moving / (0.5 * k_min)) * 4.0;
-}
-
-void Driver::pad_store(Simulation& sim, int originals) {
-  // Workaround (see /tmp/need-D.txt, reported): BroadPhase::needsRebuild rebuilds the lists on every
-  // step once the particle store's capacity differs from its number of slots, which doubling on
-  // insertion makes the rule once fragments arrive. Dummy particles, inserted in one batch so that
-  // the capacity becomes exactly the number of slots, then removed, leave dead slots that the
-  // fragments reuse (lowest first) without growing the store.
-  ParticleStore& ps = sim.particles();
-  const long long wanted = ps.num_slots() + static_cast<long long>(kSpareSlotsPerOriginal) * originals;
-  long long target = std::max(1, ps.capacity());
-  while (target < wanted) target *= 2;
-  if (target == ps.num_slots()) return;
-  std::vector<ParticleSpec> dummies(static_cast<std::size_t>(target - ps.num_slots()));
-  for (std::size_t k = 0; k < dummies.size(); ++k) {
-    dummies[k].shape = originals_[0].shape;
-    dummies[k].material = c_.material;
-    dummies[k].position = Vec3{-1.0 - 0.1 * double(k % 100), -1.0 - 0.1 * double(k / 100), 10.0};
-  }
-  const std::vector<int> slots = sim.add_particles(dummies);
-  sim.remove_particles(slots);
 }
 
 double Driver::time_limit() const { return 2.0 * max_approach_time_ + 10.0 * contact_time_; }
@@ -697,6 +673,9 @@ void print_table(const VerificationCase& c, const VerificationResult& r) {
   std::printf("oredem verification %s (%s, %s): %lld steps, %.4g s simulated, dt %.3g..%.3g s, %.1f s wall time\n",
               c.name.c_str(), type_name(c.type), c.materials.materials[c.material].name.c_str(), r.steps,
               r.simulated_time, r.timestep_first, r.timestep_last, r.wall_seconds);
+  std::printf("  %lld breakage events; host time replacing broken particles %.3g s (%.1f%% of the wall time)\n",
+              r.breakage_events, r.breakage_host_seconds,
+              r.wall_seconds > 0 ? 100.0 * r.breakage_host_seconds / r.wall_seconds : 0.0);
   if (fragmentation) {
     std::printf("  %10s %5s %6s %8s %8s %8s %8s %8s %8s\n", "E J/kg", "n", "broken", "t10", "t10_mod", "t4", "t4_mod",
                 "t2", "t2_mod");
@@ -750,6 +729,8 @@ VerificationResult Driver::run() {
   r.simulated_time = sim.time();
   r.timestep_last = sim.timestep();
   r.wall_seconds = std::chrono::duration<double>(Clock::now() - start_).count();
+  r.breakage_host_seconds = sim.breakage_host_seconds();
+  r.breakage_events = sim.breakage_events();
   for (const Original& p : originals_)
     r.particles.push_back({p.id, p.energy, c_.energies[p.energy], p.size, p.mass, p.fracture_energy, p.peak, p.broken});
   return r;

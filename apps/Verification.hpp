@@ -132,6 +132,8 @@ struct VerificationResult {
   long long steps = 0;
   double simulated_time = 0, wall_seconds = 0;
   double timestep_first = 0, timestep_last = 0;
+  double breakage_host_seconds = 0;  ///< host time spent replacing broken particles (Simulation::breakage_host_seconds)
+  long long breakage_events = 0;
 };
 
 struct VerificationOptions {
