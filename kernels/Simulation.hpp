@@ -144,9 +144,10 @@ class Simulation {
   /// \brief Number of neighbour-list builds so far.
   int rebuilds() const { return rebuilds_; }
 
-  /// \brief The slots of the particles that broke on the last step (E_cs >= E), ascending (host
-  /// copy). Until the fragmenter replaces them, a broken particle stays in the run as it was,
-  /// flagged `broken` so that it is never queued again.
+  /// \brief The slots the particles that broke on the last step (E_cs >= E) had, ascending (host
+  /// copy). With replace_broken they have been replaced by their fragments at the end of that step
+  /// (the slots may now hold fragments: use breakage_log() for what broke); without it a broken
+  /// particle stays in the run as it was, flagged `broken` so that it is never queued again.
   std::vector<int> breakage_queue() const;
   /// \brief Number of particles queued for breakage since the start.
   std::int64_t breakage_events() const { return breakage_events_; }
