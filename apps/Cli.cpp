@@ -79,9 +79,4 @@ int Options::positive_integer(const std::string& key, int fallback) const {
   return static_cast<int>(v);
 }
 
-std::string data_dir() {
-  if (const char* d = std::getenv("OREDEM_DATA_DIR"); d && *d) return d;
-  return OREDEM_SOURCE_DIR;
-}
-
 }  // namespace oredem::cli

@@ -46,7 +46,4 @@ class Options {
   std::vector<std::string> positional_;
 };
 
-/// \brief The folder holding the shipped data (cases/), from $OREDEM_DATA_DIR or the source tree.
-std::string data_dir();
-
 }  // namespace oredem::cli

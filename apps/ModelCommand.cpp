@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "apps/Cli.hpp"
+#include "io/Plot.hpp"
 #include "apps/Commands.hpp"
 #include "breakage/FractureEnergy.hpp"
 #include "breakage/Population.hpp"
@@ -48,19 +49,6 @@ void write_rows(const std::filesystem::path& path, const std::string& header, co
   if (!out) throw CliError("model: error writing " + path.string());
 }
 
-std::string python_for_plots() {
-  if (const char* p = std::getenv("OREDEM_PYTHON"); p && *p) return p;
-  // Debian's python3-matplotlib is installed for the system interpreter.
-  if (std::filesystem::exists("/usr/bin/python3")) return "/usr/bin/python3";
-  return "python3";
-}
-
-std::string shell_quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += (c == '\'') ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
 }  // namespace
 
 int model_command(int argc, char** argv) {
@@ -75,7 +63,7 @@ int model_command(int argc, char** argv) {
   if (!(d > 0)) throw CliError("model: option --size: must be positive");
   const std::filesystem::path out_dir = opt.required("out");
   const int impacts = opt.positive_integer("impacts", 20);
-  const std::string materials_path = opt.get("materials", data_dir() + "/cases/materials.yaml");
+  const std::string materials_path = opt.get("materials", io::data_dir() + "/cases/materials.yaml");
 
   const MaterialLibrary library = io::load_materials_file(materials_path);
   const int index = library.find(name);
@@ -151,13 +139,10 @@ int model_command(int argc, char** argv) {
   std::printf("\n  wrote %s/{breakage_probability,t_values,repeated_impacts,primary_progeny}.csv\n", out_dir.c_str());
 
   if (opt.flag("no-plot")) return 0;
-  const std::string script = data_dir() + "/io/plot/plot_model.py";
   char title[160];
   std::snprintf(title, sizeof title, "- %s %.4g mm", name.c_str(), d * 1e3);
-  const std::string cmd = python_for_plots() + " " + shell_quote(script) + " " + shell_quote(out_dir.string()) + " " +
-                          shell_quote(title);
-  std::fflush(stdout);
-  if (std::system(cmd.c_str()) != 0) {
+  std::string cmd;
+  if (!io::run_python_script(io::plot_script("plot_model.py"), {out_dir.string(), title}, false, &cmd)) {
     std::fprintf(stderr, "oredem: model: the CSV files are written, but plotting failed (%s); install python3-matplotlib "
                          "or pass --no-plot\n", cmd.c_str());
     return 3;

@@ -24,6 +24,7 @@
 #include "core/ShapeGenerators.hpp"
 #include "core/TriangleMesh.hpp"
 #include "core/WallMotion.hpp"
+#include "io/Plot.hpp"
 #include "kernels/Simulation.hpp"
 
 namespace oredem::verification {
@@ -583,26 +584,6 @@ void Driver::repeated_impacts(Simulation& sim, VerificationResult& r) {
   }
 }
 
-std::string python_for_plots() {
-  if (const char* p = std::getenv("OREDEM_PYTHON"); p && *p) return p;
-  if (fs::exists("/usr/bin/python3")) return "/usr/bin/python3";
-  return "python3";
-}
-
-std::string shell_quote(const std::string& s) {
-  std::string q = "'";
-  for (char ch : s) q += (ch == '\'') ? std::string("'\\''") : std::string(1, ch);
-  return q + "'";
-}
-
-std::string data_dir() {
-  if (const char* d = std::getenv("OREDEM_DATA_DIR"); d && *d) return d;
-#ifdef OREDEM_SOURCE_DIR
-  return OREDEM_SOURCE_DIR;
-#else
-  return ".";
-#endif
-}
 
 void write_csv(const VerificationCase& c, const VerificationResult& r, const std::string& path) {
   std::ofstream out(path);
@@ -751,14 +732,11 @@ VerificationResult run_verification(const VerificationCase& c, const Verificatio
   print_table(c, r);
   std::printf("  wrote %s\n", r.csv.c_str());
   if (o.plot) {
-    const std::string script = data_dir() + "/io/plot/plot_verification.py";
     char title[200];
     std::snprintf(title, sizeof title, "%s: %s, %.4g-%.4g mm", c.name.c_str(),
                   c.materials.materials[c.material].name.c_str(), c.size_min * 1e3, c.size_max * 1e3);
-    const std::string cmd = python_for_plots() + " " + shell_quote(script) + " " + shell_quote(r.csv) + " " +
-                            shell_quote(type_name(c.type)) + " " + shell_quote(title);
-    std::fflush(stdout);
-    if (std::system(cmd.c_str()) != 0)
+    std::string cmd;
+    if (!io::run_python_script(io::plot_script("plot_verification.py"), {r.csv, type_name(c.type), title}, false, &cmd))
       std::fprintf(stderr, "oredem: verification: warning: %s is written, but plotting failed (%s); install "
                            "python3-matplotlib\n", r.csv.c_str(), cmd.c_str());
   }

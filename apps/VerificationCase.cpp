@@ -12,6 +12,7 @@
 #include "apps/Verification.hpp"
 #include "breakage/Parameters.hpp"
 #include "core/Units.hpp"
+#include "io/CaseFile.hpp"
 #include "io/CaseReader.hpp"
 #include "io/MaterialsFile.hpp"
 
@@ -24,23 +25,6 @@ using io::Bound;
 using io::CaseError;
 using io::CaseNode;
 using io::CaseReader;
-
-std::string existing_file(const CaseNode& node, const std::string& base_dir) {
-  fs::path p(node.as_string());
-  if (p.is_relative()) p = fs::path(base_dir) / p;
-  std::error_code ec;
-  if (!fs::is_regular_file(p, ec)) node.fail("file not found: " + p.string());
-  return p.string();
-}
-
-int material_index(const MaterialLibrary& lib, const CaseNode& node) {
-  const std::string name = node.as_string();
-  const int m = lib.find(name);
-  if (m >= 0) return m;
-  std::vector<std::string> names;
-  for (const auto& x : lib.materials) names.push_back(x.name);
-  node.fail("unknown material '" + name + "'" + io::did_you_mean(name, names));
-}
 
 /// The unit written after the number of a scalar ("2000 J/kg" -> "J/kg"; "150" -> "").
 std::string unit_of(const CaseNode& n) {
@@ -75,7 +59,7 @@ VerificationCase read_case(const CaseReader& reader, const std::string& base_dir
   if (const auto mf = root.optional_child("materials_file")) {
     if (root.has("materials")) root.child("materials").fail("give materials or materials_file, not both");
     if (root.has("pairs")) root.child("pairs").fail("pairs belong in the materials file named by materials_file");
-    c.materials = io::load_materials_file(existing_file(*mf, base_dir));
+    c.materials = io::load_materials_file(io::existing_file(*mf, base_dir));
   } else {
     c.materials = io::read_material_library(root);
   }
@@ -94,7 +78,7 @@ VerificationCase read_case(const CaseReader& reader, const std::string& base_dir
   const bool drop_weight = c.type == VerificationType::drop_weight || fragmentation;
 
   const CaseNode mat = v.child("material");
-  c.material = material_index(c.materials, mat);
+  c.material = io::material_index(c.materials, mat);
   MaterialProperties& ore = c.materials.materials[c.material].props;
   if (ore.model != breakage::BreakageModelKind::tavares)
     mat.fail("material '" + c.materials.materials[c.material].name +
@@ -102,7 +86,7 @@ VerificationCase read_case(const CaseReader& reader, const std::string& base_dir
   if (const auto g = v.optional_child("gamma")) ore.tavares.gamma = g->as_number(Bound::positive);
 
   const auto plate = v.optional_child("plate_material");
-  c.plate_material = plate ? material_index(c.materials, *plate) : c.materials.find("steel");
+  c.plate_material = plate ? io::material_index(c.materials, *plate) : c.materials.find("steel");
   if (c.plate_material < 0) v.fail("plate_material is required (this library has no material 'steel')");
   if (c.materials.materials[c.plate_material].props.model != breakage::BreakageModelKind::unbreakable)
     (plate ? *plate : v).fail("the plate material '" + c.materials.materials[c.plate_material].name +

@@ -12,3 +12,5 @@ else()
   target_compile_definitions(oredem_io PUBLIC ${HDF5_DEFINITIONS})
   target_link_libraries(oredem_io PUBLIC ${HDF5_LIBRARIES})
 endif()
+# io::data_dir() falls back to the source tree (cases/, io/plot/) when OREDEM_DATA_DIR is not set.
+target_compile_definitions(oredem_io PRIVATE OREDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -78,25 +78,6 @@ Vec3 direction_or(const CaseNode& parent, const std::string& key, const Vec3& fa
   return normalized(d);
 }
 
-/// A path of the case relative to its folder; fails at \p node when there is no such file.
-std::string existing_file(const CaseNode& node, const std::string& base_dir) {
-  const std::string text = node.as_string();
-  fs::path p(text);
-  if (p.is_relative()) p = fs::path(base_dir) / p;
-  std::error_code ec;
-  if (!fs::is_regular_file(p, ec)) node.fail("file not found: " + p.string());
-  return p.string();
-}
-
-int material_index(const MaterialLibrary& lib, const CaseNode& node) {
-  const std::string name = node.as_string();
-  const int m = lib.find(name);
-  if (m >= 0) return m;
-  std::vector<std::string> known;
-  for (const auto& mat : lib.materials) known.push_back(mat.name);
-  node.fail("unknown material '" + name + "'" + did_you_mean(name, known) + "; materials: " + join(known));
-}
-
 // ---- settings ----
 
 CaseSettings read_settings(const CaseNode& root) {
@@ -460,6 +441,24 @@ CaseDescription read_case(const CaseReader& reader, const std::string& base_dir)
 }
 
 }  // namespace
+
+std::string existing_file(const CaseNode& node, const std::string& base_dir) {
+  const std::string text = node.as_string();
+  fs::path p(text);
+  if (p.is_relative()) p = fs::path(base_dir) / p;
+  std::error_code ec;
+  if (!fs::is_regular_file(p, ec)) node.fail("file not found: " + p.string());
+  return p.string();
+}
+
+int material_index(const MaterialLibrary& lib, const CaseNode& node) {
+  const std::string name = node.as_string();
+  const int m = lib.find(name);
+  if (m >= 0) return m;
+  std::vector<std::string> known;
+  for (const auto& mat : lib.materials) known.push_back(mat.name);
+  node.fail("unknown material '" + name + "'" + did_you_mean(name, known) + "; materials: " + join(known));
+}
 
 Vec3 vector_quantity(const CaseNode& node, Quantity q) { return vec3(quantities(node, q, 3)); }
 

@@ -166,4 +166,12 @@ CaseDescription read_case_string(const std::string& text, const std::string& fil
 /// \brief A vector of three quantities (see the file comment for the unit rule).
 Vec3 vector_quantity(const CaseNode& node, Quantity q);
 
+/// \brief A file named at \p node, relative to the case file's folder \p base_dir; fails at the
+/// node when there is no such file.
+std::string existing_file(const CaseNode& node, const std::string& base_dir);
+
+/// \brief The index in \p lib of the material named at \p node; fails at the node (with a
+/// suggestion and the list of materials) for an unknown name.
+int material_index(const MaterialLibrary& lib, const CaseNode& node);
+
 }  // namespace oredem::io

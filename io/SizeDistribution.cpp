@@ -1,5 +1,7 @@
 #include "io/SizeDistribution.hpp"
 
+#include "io/Plot.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -252,39 +254,16 @@ void write_size_distribution_csv(const std::string& path, const SizeDistribution
   if (!out.flush()) throw std::runtime_error("size distribution: error writing " + mass_path);
 }
 
-std::string plot_psd_script() {
-  if (const char* dir = std::getenv("OREDEM_DATA_DIR"); dir && *dir)
-    return (std::filesystem::path(dir) / "io" / "plot" / "plot_psd.py").string();
-  // This file is io/SizeDistribution.cpp of the source tree it was compiled from.
-  return (std::filesystem::path(__FILE__).parent_path() / "plot" / "plot_psd.py").string();
-}
-
-namespace {
-
-std::string python_for_plots() {
-  if (const char* p = std::getenv("OREDEM_PYTHON"); p && *p) return p;
-  if (std::filesystem::exists("/usr/bin/python3")) return "/usr/bin/python3";  // Debian's python3-matplotlib
-  return "python3";
-}
-
-std::string shell_quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += (c == '\'') ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-}  // namespace
+std::string plot_psd_script() { return plot_script("plot_psd.py"); }
 
 bool plot_size_distribution(const std::string& csv, const std::string& png, const std::string& title,
                             const std::string& script, bool quiet) {
   const std::string py = script.empty() ? plot_psd_script() : script;
-  std::string cmd = python_for_plots() + " " + shell_quote(py) + " " + shell_quote(csv) + " " + shell_quote(png);
-  if (!title.empty()) cmd += " " + shell_quote(title);
-  if (quiet) cmd += " >/dev/null 2>&1";
-  std::fflush(stdout);
-  std::fflush(stderr);
-  const int rc = std::system(cmd.c_str());
-  if (rc == 0 && std::filesystem::exists(png)) return true;
+  std::vector<std::string> args{csv, png};
+  if (!title.empty()) args.push_back(title);
+  std::string cmd;
+  const bool ok = run_python_script(py, args, quiet, &cmd);
+  if (ok && std::filesystem::exists(png)) return true;
   if (!quiet)
     std::fprintf(stderr, "oredem: warning: %s is written, but plotting it failed (%s); install python3-matplotlib\n",
                  csv.c_str(), cmd.c_str());
