@@ -174,7 +174,9 @@ TEST_CASE("a broken particle is replaced by fragments and fines that conserve ma
   // Round-off: the cells partition the parent (volumes to ~1e-15 relative, checked at 1e-10 by
   // the fragmenter's own tests); masses are rho V of each.
   CHECK(t.mass == Approx(parent_mass).epsilon(1e-10));
-  CHECK(b.fines_mass() + (t.mass - b.fines_mass()) == Approx(parent_mass).epsilon(1e-10));
+  double fines_mass = 0;
+  for (const FinesRecord& f : b.fines()) fines_mass += f.mass;
+  CHECK(b.fines_mass() == fines_mass);
   CHECK(t.volume == Approx(parent_volume).epsilon(1e-10));
   double fines_volume = 0;
   for (const FinesRecord& f : b.fines()) fines_volume += f.mass / rho;
