@@ -16,18 +16,6 @@
 
 namespace oredem {
 
-namespace detail {
-
-/// \brief Velocity of particle i's material point at c, averaged over the step.
-struct StepAveragedVelocity {
-  Kokkos::View<const Vec3*, MemorySpace> x0, v0, w0, v1, w1;
-  KOKKOS_INLINE_FUNCTION Vec3 operator()(int i, const Vec3& c) const {
-    return 0.5 * (v0(i) + v1(i)) + cross(0.5 * (w0(i) + w1(i)), c - x0(i));
-  }
-};
-
-}  // namespace detail
-
 namespace {
 using Policy = Kokkos::RangePolicy<ExecutionSpace>;
 
@@ -66,6 +54,7 @@ std::vector<int> Simulation::add_particles(const std::vector<ParticleSpec>& spec
     if (s.material < 0 || s.material >= static_cast<int>(library_.materials.size()))
       throw std::invalid_argument("add_particles: no material with index " + std::to_string(s.material));
     const double rho = library_.materials[s.material].props.density;
+    if (library_.materials[s.material].props.model == breakage::BreakageModelKind::tavares) breakable_present_ = true;
     ParticleInit p;
     p.position = s.position;
     p.velocity = s.velocity;
@@ -230,6 +219,9 @@ void Simulation::prepare() {
     for (int s = 0; s < n; ++s)
       if (alive(s)) particle_materials_.insert(material(s));
   }
+  breakable_present_ = false;
+  for (int m : particle_materials_)
+    if (library_.materials[m].props.model == breakage::BreakageModelKind::tavares) breakable_present_ = true;
   if (n > 0) {
     dt_ = settings_.timestep > 0 ? settings_.timestep : rule_timestep();
     if (!(dt_ > 0) || !std::isfinite(dt_)) throw std::invalid_argument("cannot derive a timestep: no contact type present");
@@ -323,46 +315,20 @@ void Simulation::compute_forces() {
 }
 
 void Simulation::account_energy() {
-  // Contact work of this step with the step-averaged velocities of the particles (so that the
-  // work received by a particle is exactly its kinetic energy change under symplectic Euler) and
-  // the walls' velocities at the contact points: absorbed = -f_j . (v_j - v_i) dt.
-  const detail::StepAveragedVelocity average_velocity_at{x_prev_, v_prev_, w_prev_, particles_.velocity,
-                                                        particles_.angular_velocity};
-  const double dt = dt_;
-  double absorbed_pp = 0, absorbed_pw = 0;
-  {
-    auto row = pp_row_;
-    auto nbr = broad_.particlePairs().neighbors;
-    auto force = pp_.force, point = pp_.point;
-    Kokkos::parallel_reduce(
-        "oredem::absorbed_particle_pairs", Policy(0, broad_.particlePairs().numPairs()),
-        KOKKOS_LAMBDA(const int p, double& s) {
-          const Vec3 f = force(p);
-          if (f.x == 0 && f.y == 0 && f.z == 0) return;
-          const Vec3 c = point(p);
-          s -= dot(f, average_velocity_at(nbr(p), c) - average_velocity_at(row(p), c)) * dt;
-        },
-        absorbed_pp);
-  }
+  // Contact work of this step: absorbed = -sum over pairs of f_j . (v_j - v_i) dt at the contact
+  // points, with the particles' step-averaged velocities (so that the work a particle receives is
+  // exactly its kinetic energy change under symplectic Euler) and the walls' velocities. Per
+  // particle, the sum over its contacts of f . (v_mean + w_mean x (c - x0)) is F . v_mean +
+  // T . w_mean (T taken about x0, as accumulate_contact_forces does), which integrate() sums as
+  // contact_work_step_; the walls' side of their contacts is their power. So
+  //     absorbed = (work done by the walls) - (work received by the particles),
+  // with no pass over the pairs.
+  double wall_work = 0;
   const int nw = walls_.num_walls();
-  const DeviceWallAccessor kin = walls_.accessor();
-  if (nw > 0) {
-    auto row = pw_row_;
-    auto nbr = broad_.particleTriangles().neighbors;
-    auto tri_wall = walls_.triangle_wall();
-    auto force = pw_.force, point = pw_.point;
-    Kokkos::parallel_reduce(
-        "oredem::absorbed_wall_pairs", Policy(0, broad_.particleTriangles().numPairs()),
-        KOKKOS_LAMBDA(const int p, double& s) {
-          const Vec3 f = force(p);
-          if (f.x == 0 && f.y == 0 && f.z == 0) return;
-          const Vec3 c = point(p);
-          s -= dot(f, kin.velocity_at(tri_wall(nbr(p)), c) - average_velocity_at(row(p), c)) * dt;
-        },
-        absorbed_pw);
+  if (nw == 0) {
+    absorbed_ -= contact_work_step_;
+    return;
   }
-  absorbed_ += absorbed_pp + absorbed_pw;
-  if (nw == 0) return;
 
   // Each wall sums its triangles' pairs in the fixed order of the triangle-side list.
   const PairIncidenceList tp = broad_.triangleParticles();
@@ -370,8 +336,10 @@ void Simulation::account_energy() {
   auto begin = wall_triangle_begin_;
   auto reports = wall_reports_;
   auto spin = spin_torque_;
-  Kokkos::parallel_for(
-      "oredem::wall_reports", Policy(0, nw), KOKKOS_LAMBDA(const int w) {
+  const DeviceWallAccessor kin = walls_.accessor();
+  const double dt = dt_;
+  Kokkos::parallel_reduce(
+      "oredem::wall_reports", Policy(0, nw), KOKKOS_LAMBDA(const int w, double& work) {
         WallReport r;
         r.work = reports(w).work;
         for (int t = begin(w); t < begin(w + 1); ++t) {
@@ -387,7 +355,10 @@ void Simulation::account_energy() {
         r.work += r.power * dt;
         reports(w) = r;
         spin(w) = r.spin_torque;
-      });
+        work += r.power * dt;
+      },
+      wall_work);
+  absorbed_ += wall_work - contact_work_step_;
 }
 
 void Simulation::integrate() {
@@ -405,21 +376,29 @@ void Simulation::integrate() {
     w_prev_ = Kokkos::View<Vec3*, MemorySpace>("oredem::angular_velocity_previous", n);
   }
   auto x0 = x_prev_, v0 = v_prev_, w0 = w_prev_;
-  Kokkos::parallel_for(
-      "oredem::integrate", Policy(0, n), KOKKOS_LAMBDA(const int i) {
+  // Also sums the work the contacts did on the particles over the step, F . v_mean + T . w_mean
+  // (see account_energy).
+  double work = 0;
+  Kokkos::parallel_reduce(
+      "oredem::integrate", Policy(0, n),
+      KOKKOS_LAMBDA(const int i, double& contact_work) {
         Vec3 xi = x(i), vi = v(i), wi = w(i);
         x0(i) = xi;
         v0(i) = vi;
         w0(i) = wi;
         if (!alive(i)) return;
         Quat qi = q(i);
-        advance_translation(xi, vi, f(i), mass(i), g, dt);
-        advance_rotation(qi, wi, t(i), inertia(i), dt);
+        const Vec3 fi = f(i), ti = t(i);
+        advance_translation(xi, vi, fi, mass(i), g, dt);
+        advance_rotation(qi, wi, ti, inertia(i), dt);
+        contact_work += (dot(fi, 0.5 * (v0(i) + vi)) + dot(ti, 0.5 * (w0(i) + wi))) * dt;
         x(i) = xi;
         v(i) = vi;
         w(i) = wi;
         q(i) = qi;
-      });
+      },
+      work);
+  contact_work_step_ = work;
 }
 
 void Simulation::step(int n) {
@@ -442,6 +421,11 @@ void Simulation::step(int n) {
 }
 
 void Simulation::trigger_breakage() {
+  if (!breakable_present_ && !settings_.strain_energy_always) {
+    // Nothing can break: no E_cs, event or damage to follow (about 6% of a settled bed's step).
+    queue_size_ = 0;
+    return;
+  }
   const int n = particles_.num_slots();
   if (static_cast<int>(queued_.extent(0)) < n) {
     queued_ = Kokkos::View<int*, MemorySpace>("oredem::breakage_queued", n);

@@ -40,6 +40,11 @@ struct SimulationSettings {
   /// true: particles that break are cut into fragments at the end of the step (breakage/CutParent.hpp)
   /// and the fragments replace them; false: they stay, flagged `broken` (trigger only).
   bool replace_broken = true;
+  /// true: every step computes each particle's specific strain energy E_cs (ParticleStore::
+  /// strain_energy) even when no particle's material can break; false: the trigger kernel runs
+  /// only while some particle has a breakable (Tavares) material, and strain_energy is not
+  /// updated otherwise.
+  bool strain_energy_always = false;
 };
 
 /// \brief A tessellation cell below the minimum global size: it leaves the DEM as tracked fines
@@ -212,7 +217,6 @@ class Simulation {
   Kokkos::View<int*, MemorySpace> pp_row_, pw_row_;
   Kokkos::View<ContactKey*, MemorySpace> pp_keys_, pw_keys_;
   PairArrays pp_, pw_;
-  Kokkos::View<double*, MemorySpace> absorbed_total_;  ///< one value, accumulated every step
 
   Kokkos::View<int*, MemorySpace> queued_, queue_;  ///< per slot: broke this step; the slots that did
   int queue_size_ = 0;
@@ -225,9 +229,11 @@ class Simulation {
   Kokkos::View<int*, MemorySpace> fresh_;
   bool fresh_pending_ = false;
   std::set<int> particle_materials_;  ///< materials of the particles present at prepare()
+  bool breakable_present_ = false;     ///< some particle (at prepare or added since) has a Tavares material
   double timestep_for(const std::map<std::pair<int, double>, double>& lightest, const std::set<int>& particle_materials) const;
 
   double absorbed_ = 0;  ///< contact work absorbed since the start, J
+  double contact_work_step_ = 0;  ///< work the contacts did on the particles in the last integrate(), J
   double dt_ = 0, skin_ = 0, time_ = 0;
   std::int64_t steps_ = 0;
   int rebuilds_ = 0;

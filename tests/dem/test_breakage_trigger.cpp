@@ -215,13 +215,22 @@ TEST_CASE("fracture energies at insertion are reproducible and follow P0", "[bre
 
 TEST_CASE("unbreakable materials and particles below the minimum size never queue", "[breakage][trigger]") {
   SECTION("unbreakable material") {
-    Simulation sim(breakable_ore(false), quiet_settings());
+    SimulationSettings set = quiet_settings();
+    set.strain_energy_always = true;  // by default nothing is computed when nothing can break
+    Simulation sim(breakable_ore(false), set);
     crusher(sim);
     CHECK(std::isinf(host_value(sim.particles().fracture_energy, 0)));
     sim.step(static_cast<int>(0.03 / sim.timestep()));
     CHECK(host_value(sim.particles().strain_energy, 0) > 20.0);  // well above the ore's fracture energies
     CHECK(sim.breakage_events() == 0);
     CHECK(host_value(sim.particles().broken, 0) == 0);
+  }
+  SECTION("unbreakable material, default settings: the trigger does not run") {
+    Simulation sim(breakable_ore(false), quiet_settings());
+    crusher(sim);
+    sim.step(static_cast<int>(0.03 / sim.timestep()));
+    CHECK(host_value(sim.particles().strain_energy, 0) == 0.0);
+    CHECK(sim.breakage_events() == 0);
   }
   SECTION("below the minimum size") {
     SimulationSettings set = quiet_settings();
