@@ -31,8 +31,10 @@ struct PairArrays {
   Kokkos::View<ContactHistory*, MemorySpace> previous_history;
 
   void resize(int n) {
-    force = Kokkos::View<Vec3*, MemorySpace>(Kokkos::view_alloc(Kokkos::WithoutInitializing, std::string("oredem::pair_force")), n);
-    point = Kokkos::View<Vec3*, MemorySpace>(Kokkos::view_alloc(Kokkos::WithoutInitializing, std::string("oredem::pair_point")), n);
+    // Zeroed: ParticlePairForces does not rewrite the force and point of a pair that had no
+    // contact on the previous step either.
+    force = Kokkos::View<Vec3*, MemorySpace>("oredem::pair_force", n);
+    point = Kokkos::View<Vec3*, MemorySpace>("oredem::pair_point", n);
     history = Kokkos::View<ContactHistory*, MemorySpace>("oredem::pair_history", n);
   }
 
@@ -104,9 +106,21 @@ struct ParticlePairForces {
   PairArrays out;
   double dt = 0;
 
+  /// Whether history \p h is one that no_contact wrote (the pair had no contact last step).
+  KOKKOS_INLINE_FUNCTION static bool was_apart(const ContactHistory& h) {
+    return h.overlap == 0 && h.normal_force == 0 && h.sliding == 0 && h.tangential_force.x == 0 &&
+           h.tangential_force.y == 0 && h.tangential_force.z == 0;
+  }
+
   /// A pair without contact: zero force and point, no history but the narrow phase's last axis
-  /// (the next step's trial axis; zero for none).
-  KOKKOS_INLINE_FUNCTION void no_contact(const int pair, const Vec3& axis) const {
+  /// (the next step's trial axis; zero for none). When it had none on the previous step either
+  /// (\p h, as read), its force and point are zero already: only a changed axis is written. Most
+  /// candidate pairs are such, and these writes were a good part of a sphere bed's step.
+  KOKKOS_INLINE_FUNCTION void no_contact(const int pair, const ContactHistory& h, const Vec3& axis) const {
+    if (was_apart(h)) {
+      if (!(axis.x == h.normal.x && axis.y == h.normal.y && axis.z == h.normal.z)) out.history(pair).normal = axis;
+      return;
+    }
     out.force(pair) = Vec3{};
     out.point(pair) = Vec3{};
     ContactHistory none;
@@ -118,19 +132,19 @@ struct ParticlePairForces {
     const int i = pair_row(pair), j = list.neighbors(pair);
     ContactHistory h = out.history(pair);
     if (!p.alive(i) || !p.alive(j)) {
-      no_contact(pair, Vec3{});
+      no_contact(pair, h, Vec3{});
       return;
     }
     const Vec3 xi = p.x(i), xj = p.x(j);
     const int si = p.shape(i), sj = p.shape(j);
     const double reach = shapes.bounding_radius(si) + shapes.bounding_radius(sj);
     if (norm2(xj - xi) >= reach * reach) {
-      no_contact(pair, h.normal);  // bounding spheres apart: most candidate pairs of a settled bed
+      no_contact(pair, h, h.normal);  // bounding spheres apart: most candidate pairs of a settled bed
       return;
     }
     const ContactGeometry g = narrow_phase(shapes.view(si), xi, p.q(i), shapes.view(sj), xj, p.q(j), h.normal);
     if (!g.touching) {
-      no_contact(pair, g.normal);
+      no_contact(pair, h, g.normal);
       return;
     }
     const int mi = p.material(i), mj = p.material(j);
@@ -252,13 +266,17 @@ struct AccumulateContactForces {
         const int j = full.getNeighbor(i, n);
         const int pair = full.getPair(i, n);
         // pp_force is the force on the pair's higher particle; the lower one gets its opposite.
-        const Vec3 fi = j > i ? -pp_force(pair) : pp_force(pair);
+        const Vec3 fp = pp_force(pair);
+        if (fp.x == 0 && fp.y == 0 && fp.z == 0) continue;  // no contact (adds exactly nothing)
+        const Vec3 fi = j > i ? -fp : fp;
         f += fi;
         t += cross(pp_point(pair) - xi, fi);
       }
       for (int n = 0; n < walls.numNeighbor(i); ++n) {
         const int pair = walls.getPair(i, n);
-        const Vec3 fi = -pw_force(pair);
+        const Vec3 fw = pw_force(pair);
+        if (fw.x == 0 && fw.y == 0 && fw.z == 0) continue;
+        const Vec3 fi = -fw;
         f += fi;
         t += cross(pw_point(pair) - xi, fi);
       }

@@ -14,11 +14,16 @@ namespace oredem {
 
 /// \brief Unit quaternion of the rotation vector \p theta (axis theta/|theta|, angle |theta|).
 KOKKOS_INLINE_FUNCTION Quat quat_from_rotation_vector(const Vec3& theta) {
-  const double angle = norm(theta);
-  if (angle < 1e-12) {
-    // Second-order series, then normalise.
-    return normalized(Quat{1.0 - angle * angle / 8.0, 0.5 * theta.x, 0.5 * theta.y, 0.5 * theta.z});
+  const double a2 = norm2(theta);
+  if (a2 < 1e-4) {
+    // |theta| < 1e-2 (a DEM step turns a body by far less): the Taylor series of cos(a/2) and
+    // sin(a/2)/a to a^4, whose first omitted terms are below a^6/46080 < 2.2e-17, i.e. exact to
+    // round-off, with no sqrt, sin or cos (they were a sixth of a sphere bed's step).
+    const double c = 1.0 - a2 / 8.0 + a2 * a2 / 384.0;
+    const double s = 0.5 - a2 / 48.0 + a2 * a2 / 3840.0;
+    return {c, s * theta.x, s * theta.y, s * theta.z};
   }
+  const double angle = math::sqrt(a2);
   const double s = math::sin(0.5 * angle) / angle;
   return {math::cos(0.5 * angle), s * theta.x, s * theta.y, s * theta.z};
 }
