@@ -169,9 +169,9 @@ KOKKOS_INLINE_FUNCTION bool continues_face_contact(const ContactHistory& h, cons
 
 /// \brief Particle-wall contacts, one pair of the particle-triangle list per thread. A flat wall
 /// made of several coplanar triangles gives one contact, not one per triangle: the narrow phase
-/// gives a face contact only to the triangle that owns the submerged vertices' centroid
-/// (kernels/ConvexContact.hpp). History is keyed by (particle, triangle); when that centroid
-/// crosses into a coplanar triangle of the same wall, the new pair takes over the history of the
+/// gives a face contact only to the triangle that owns the contact point, the vertices' soft-max
+/// centroid (kernels/ConvexContact.hpp). History is keyed by (particle, triangle); when that
+/// centroid crosses into a coplanar triangle of the same wall, the new pair takes over the history of the
 /// pair that had the face contact on the previous step (read from `out.previous_history`, so the
 /// result does not depend on the order of the threads): it is the same contact, and restarting
 /// its springs at zero would let a resting particle slip each time it rocks across the line.

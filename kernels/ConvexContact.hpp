@@ -9,9 +9,10 @@
 /// - `normal` is a unit world vector pointing from A to B; moving B by `overlap * normal`
 ///   (or A by the opposite) brings the pair to touching.
 /// - `point` is mid-way between the two surfaces along the normal.
-/// - `spring_overlap()` is the penetration at `point`, the compression the contact law uses:
-///   `overlap` itself, except for a tilted face patch on a wall (see
-///   contact_polyhedron_triangle).
+/// - `spring_overlap()` is the compression the contact law uses: `overlap` itself, except for a
+///   wall face contact, where it is the soft-max of the vertex depths (see
+///   contact_polyhedron_triangle). Either way it changes at the rate at which `point` approaches
+///   along `normal`, so the law's F ds is the work the bodies do on the contact.
 /// - `feature_a`, `feature_b` are `type << 28 | index` (see `feature`): the vertex, edge (index
 ///   into the shape's edge list) or face of each body that supports the contact along its normal.
 
@@ -43,11 +44,11 @@ struct ContactGeometry {
   Vec3 point;             ///< mid-way between the two surfaces
   int feature_a = feature::encode(feature::none, 0);  ///< feature of A, `type << 28 | index`
   int feature_b = feature::encode(feature::none, 0);  ///< feature of B
-  /// How much less than `overlap` the bodies overlap at `point`, m (>= 0): non-zero only for a
-  /// wall face contact whose submerged vertices lie at different depths.
+  /// `overlap` minus the spring overlap, m: non-zero only for a wall face contact, where it is
+  /// -tau log(sum of the vertices' soft-max weights), between -tau log(vertices) and 0.
   double overlap_relief = 0;
 
-  /// \brief The penetration at `point`: what the contact law compresses its spring by, m.
+  /// \brief What the contact law compresses its spring by, m.
   KOKKOS_INLINE_FUNCTION double spring_overlap() const { return overlap - overlap_relief; }
 };
 
@@ -67,6 +68,11 @@ inline constexpr double touch_tol = 1e-12;    ///< overlaps below touch_tol * L 
 inline constexpr double epa_tol = 1e-12;      ///< EPA stops when the support gap is below epa_tol * L
 inline constexpr double visible_tol = 1e-13;  ///< a face sees a new point above visible_tol * L
 inline constexpr double feature_tol = 1e-9;   ///< vertices within feature_tol * R tie for support
+/// Wall face contacts: temperature tau = soft_depth_tol * R of the soft-max of the vertex depths
+/// (kernels/ConvexContact.hpp, contact_polyhedron_triangle); vertices more than
+/// soft_depth_reach * tau above the deepest are left out (weight below exp(-40) = 4e-18).
+inline constexpr double soft_depth_tol = 1e-7;
+inline constexpr double soft_depth_reach = 40;
 inline constexpr int gjk_max_iterations = 64;
 inline constexpr int epa_max_vertices = 64;
 inline constexpr int epa_max_faces = 2 * epa_max_vertices;
@@ -583,17 +589,23 @@ KOKKOS_INLINE_FUNCTION ContactGeometry contact_polyhedra(const ConvexShapeView& 
 ///
 /// The wall is one-sided: only a particle whose centre lies in front of the triangle's plane
 /// (on the side its normal points to) touches it, and the normal (A to B) points into the wall.
-/// Face contact: the particle's lowest point along the wall normal is below the plane; overlap
-/// is that depth, normal = -tri.normal, and the contact belongs to this triangle only when the
-/// centroid of the particle's vertices below the plane (weighted by their depth) projects into
-/// it (half-open), so a flat wall of coplanar triangles acts as one plane: one contact, never a
-/// tilted normal from an interior edge. That centroid is the contact point (the centre of the
-/// submerged patch), and the spring is compressed by the penetration there: spring_overlap() =
-/// sum d_i^2 / sum d_i over the submerged vertices' depths d_i, for a flat patch the depth of
-/// the particle's face under the point. It equals the deepest overlap for a face, edge or vertex
-/// parallel to the wall and is less (by overlap_relief) for a tilted face, so a resting face
-/// that rocks about its contact point keeps its normal force to first order (with the deepest
-/// overlap, each rock would load and unload the contact).
+/// Face contact: overlap is the depth of the particle's lowest vertex below the plane, normal =
+/// -tri.normal. The spring is compressed by the soft-max of the vertex depths d_i,
+///     spring_overlap() = tau log sum_i exp(d_i / tau),   tau = soft_depth_tol R = 1e-7 R,
+/// and the force acts at (above) the vertices' centroid weighted by exp(d_i / tau), which is its
+/// gradient: under any rigid motion spring_overlap() changes at the rate at which that point
+/// approaches the plane, so the spring stores exactly the work done on it (a potential). Where
+/// one vertex is deepest by more than a few tau (any tilted patch, a squeezed particle rocking)
+/// that is the deepest depth and the deepest vertex; for a face resting flat, its corners tied
+/// within tau, it is the mean corner depth plus tau log(corners) at the face's centre, and a
+/// rock smaller than tau changes it only to second order (the deepest depth would change to first
+/// order, and each rock would load and unload the contact). A face thus touches already when it
+/// hovers within tau log(corners) of the plane (overlap may then be slightly negative).
+/// (The depth-weighted sum d_i^2 / sum d_i at the depth-weighted centroid, used before, did not
+/// change at that point's rate: tilted patches pumped energy into a squeezed particle.)
+/// The contact belongs to this triangle only when the soft-max centroid projects into it
+/// (half-open), so a flat wall of coplanar triangles acts as one plane: one contact, never a
+/// tilted normal from an interior edge.
 /// Edge and vertex contacts (the particle beside the triangle, over its rim: that centroid
 /// outside the triangle across a flagged edge) are taken only for edges flagged in
 /// \p sharp_edges (bit i: edge from vertex i to i + 1), through GJK/EPA on the triangle as a thin
@@ -612,33 +624,34 @@ KOKKOS_INLINE_FUNCTION ContactGeometry contact_polyhedron_triangle(const ConvexS
   if (!(front > 0)) return c;
   const Vec3 nb = rotate_inverse(qa, t.normal);
   const double h0 = -front;  // plane offset along nb in A's frame
-  // Depth-weighted centroid of the vertices below the plane, and their depth-weighted depth.
+  // Depth of the deepest vertex below the plane (the vertex depths are d_i = h0 - nb . v_i).
   double lo = dot(nb, A.vertices[0]);
-  double wsum = 0, w2sum = 0;
+  for (int i = 1; i < A.num_vertices; ++i) lo = math::min(lo, dot(nb, A.vertices[i]));
+  const double depth = h0 - lo;
+  const double tau = soft_depth_tol * R;
+  if (!(depth > -soft_depth_reach * tau)) return c;
+  // Soft-max of the vertex depths, s = depth + tau log sum_i exp((d_i - depth) / tau), and the
+  // vertices' centroid weighted by exp((d_i - depth) / tau) (the gradient of s).
+  double wsum = 0;
   Vec3 wc;
   for (int i = 0; i < A.num_vertices; ++i) {
-    const double h = dot(nb, A.vertices[i]);
-    lo = math::min(lo, h);
-    const double depth = h0 - h;
-    if (depth > 0) {
-      wsum += depth;
-      w2sum += depth * depth;
-      wc += depth * A.vertices[i];
-    }
+    const double x = (h0 - dot(nb, A.vertices[i]) - depth) / tau;
+    if (x < -soft_depth_reach) continue;
+    const double w = math::exp(x);
+    wsum += w;
+    wc += w * A.vertices[i];
   }
-  const double depth = h0 - lo;
-  if (!(depth > touch_tol * R)) return c;
+  const double soft = depth + tau * math::log(wsum);
+  if (!(soft > touch_tol * R)) return c;
   wc = wc / wsum;
   const Vec3 on_plane = xa + rotate(qa, wc + (h0 - dot(nb, wc)) * nb);
   const int outside = outside_edges(t, on_plane);
   if (outside == 0) {
-    // Penetration at the contact point (<= depth; equal when the submerged vertices tie).
-    const double at_point = math::min(w2sum / wsum, depth);
     c.touching = true;
     c.overlap = depth;
-    c.overlap_relief = depth - at_point;
+    c.overlap_relief = depth - soft;
     c.normal = -t.normal;
-    c.point = on_plane - (0.5 * at_point) * t.normal;
+    c.point = on_plane - (0.5 * math::max(depth, 0.0)) * t.normal;
     c.feature_a = supporting_feature(A, -nb);
     c.feature_b = feature::encode(feature::face, 0);
     return c;

@@ -127,8 +127,9 @@ TEST_CASE("a block on an incline above atan(mu) slides with a = g(sin - mu cos)"
 // overlap, which a tilt of the block changes to first order, so each rock unloaded the contact
 // (F_n swung between 0 and 2.3 m g cos) and let it slip; and the block sits on the plate's
 // diagonal, so its contact point crossed into the other triangle and its springs restarted from
-// zero every few rocks. The spring is now compressed by the overlap at the contact point, and a
-// face contact that moves to a coplanar triangle keeps its history (kernels/ConvexContact.hpp,
+// zero every few rocks. The spring is now compressed by the soft-max of the corner depths, which a
+// rock smaller than its temperature (1e-7 R) changes only to second order, and a face contact
+// that moves to a coplanar triangle keeps its history (kernels/ConvexContact.hpp,
 // kernels/ContactForces.hpp).
 TEST_CASE("a block on an incline below atan(mu) sticks", "[simulation]") {
   // 10 deg: the contact point crosses the plate's diagonal as the block rocks.

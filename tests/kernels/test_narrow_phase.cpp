@@ -187,7 +187,13 @@ TEST_CASE("narrow phase: polyhedron against a wall triangle", "[narrow_phase][wa
       CHECK(g.feature_a == feature::encode(feature::face, 0));
       CHECK(g.feature_b == feature::encode(feature::face, 0));
     }
-    CHECK_FALSE(narrow_phase_wall(c, Vec3{0.3, -0.2, 0.5 + 1e-9}, Quat{}, t).touching);
+    // The spring overlap is the soft-max of the corner depths: a flat face within
+    // soft_depth_tol R log 4 = 1.2e-7 of the plane already touches (with that small overlap).
+    CHECK_FALSE(narrow_phase_wall(c, Vec3{0.3, -0.2, 0.5 + 1e-6}, Quat{}, t).touching);
+    const ContactGeometry hover = narrow_phase_wall(c, Vec3{0.3, -0.2, 0.5 + 1e-8}, Quat{}, t);
+    REQUIRE(hover.touching);
+    CHECK(hover.spring_overlap() ==
+          Approx(-1e-8 + convex_detail::soft_depth_tol * c.bounding_radius * std::log(4.0)).margin(1e-15));
     // A particle behind the wall (centre below the plane) does not touch it.
     CHECK_FALSE(narrow_phase_wall(c, Vec3{0.3, -0.2, -0.2}, Quat{}, t).touching);
   }
@@ -214,37 +220,41 @@ TEST_CASE("narrow phase: polyhedron against a wall triangle", "[narrow_phase][wa
       CHECK(g.feature_a == feature::encode(feature::vertex, 7));
     }
   }
-  SECTION("tilted face: the spring is compressed by the overlap at the patch centre") {
-    // The bottom face tilted by 0.01 rad about y, its corners sunk by 0.01 -+ 0.5 sin 0.01:
-    // overlap is the deepest corners' depth; the point is the corners' depth-weighted centroid
-    // and spring_overlap() the depth of the bottom face under it.
+  SECTION("tilted face: the spring is compressed by the soft-max of the corner depths") {
+    // The bottom face tilted by 0.01 rad about y, its corners sunk by 0.01 -+ 0.5 sin 0.01: the
+    // two deeper corners tie, 0.01 deeper than the others (10^5 tau): overlap and spring overlap
+    // are their depth (the spring overlap plus tau log 2), the point is above their midpoint.
     const double a = 0.01, delta = 0.01;
     const Quat q = Quat::from_axis_angle({0, 1, 0}, a);
     const Vec3 x{0.3, -0.2, 0.5 * std::cos(a) - delta};
     const ContactGeometry g = narrow_phase_wall(c, x, q, t);
     REQUIRE(g.touching);
-    double deepest = 0, sum = 0, sum2 = 0;
-    Vec3 centre;
-    for (double sx : {-0.5, 0.5})
-      for (double sy : {-0.5, 0.5}) {
-        const Vec3 v = x + rotate(q, Vec3{sx, sy, -0.5});
-        deepest = std::max(deepest, -v.z);
-        sum += -v.z;
-        sum2 += v.z * v.z;
-        centre += -v.z * v;
-      }
-    centre = centre / sum;
-    CHECK(g.overlap == Approx(deepest).margin(tight));
+    const double tau = convex_detail::soft_depth_tol * c.bounding_radius;
+    const Vec3 deep_mid = x + rotate(q, Vec3{0.5, 0, -0.5});
     CHECK(g.overlap == Approx(delta + 0.5 * std::sin(a)).margin(tight));
-    CHECK(g.spring_overlap() == Approx(delta + 0.25 * std::sin(a) * std::sin(a) / delta).margin(tight));
-    CHECK(g.spring_overlap() == Approx(sum2 / sum).margin(tight));
-    CHECK(g.spring_overlap() < g.overlap - 1e-4);
-    // The bottom face through the centroid: n_b . (p - x) = -0.5, solved for z at (px, py).
-    const Vec3 nb = rotate(q, Vec3{0, 0, 1});
-    const double face_z = x.z + (-0.5 - nb.x * (centre.x - x.x) - nb.y * (centre.y - x.y)) / nb.z;
-    CHECK(g.spring_overlap() == Approx(-face_z).margin(tight));
-    CHECK(near(g.point, Vec3{centre.x, centre.y, -0.5 * g.spring_overlap()}, tight));
+    CHECK(g.spring_overlap() == Approx(g.overlap + tau * std::log(2.0)).margin(tight));
+    CHECK(near(g.point, Vec3{deep_mid.x, deep_mid.y, -0.5 * g.overlap}, tight));
     CHECK(near(g.normal, down, 0.0));
+  }
+  SECTION("a face rocking by less than tau keeps its spring overlap to second order") {
+    // Tilts of 1e-10 rad move the corners by up to 7e-11, well inside tau = 8.7e-8: the soft-max
+    // is the mean depth plus tau log 4, up to (7e-11)^2 / (2 tau) = 3e-14; the point moves from
+    // the face centre towards the deeper corners by about 0.5 (7e-11 / tau) = 4e-4 (the rocking
+    // face's restoring torque).
+    const double tau = convex_detail::soft_depth_tol * c.bounding_radius;
+    const double delta = 1e-4;
+    for (double a : {-1e-10, 1e-10}) {
+      const Vec3 axis = normalized(Vec3{1, 2, 0});
+      const Quat q = Quat::from_axis_angle(axis, a);
+      const ContactGeometry g = narrow_phase_wall(c, Vec3{0.3, -0.2, 0.5 - delta}, q, t);
+      REQUIRE(g.touching);
+      CHECK(g.spring_overlap() == Approx(delta + tau * std::log(4.0)).margin(1e-13));
+      const Vec3 shift = g.point - Vec3{0.3, -0.2, -0.5 * g.overlap};
+      const Vec3 deeper = cross(a * axis, Vec3{0, 0, 1});  // the side the tilt lowers
+      CHECK(std::fabs(shift.z) < 1e-15);
+      CHECK(norm(shift) < 1e-3);
+      CHECK(dot(shift, deeper) > 0.9 * norm(shift) * norm(deeper));
+    }
   }
   SECTION("near the triangle edge: the contact belongs to the triangle under the patch centre") {
     // The edge from (4,-4) to (0,4); a cube straddling it, centre just inside or just outside.
