@@ -175,15 +175,17 @@ TEST_CASE("single impact: breakage probability of 5.5 mm copper ore within the b
   check_in_band(run_case("single_impact_ci.yaml"));
 }
 
-// May fail: a known deficit. The particle lies on a stable face (the one it tips onto from its
-// random orientation). Measured (2 threads, after f2acd8a, which compresses a wall face contact by
-// its overlap at the contact point): 9, 15, 36, 61, 76 broken of 96 at 200, 350, 550, 850,
-// 1500 J/kg against P0 = 0.104, 0.288, 0.499, 0.705, 0.894: in band, two at the band's edge;
-// seeds 13-16 miss the band at 2, 0, 3, 1 energies. Unbroken particles reach a median 0.77 of E.
-// With the ore/steel friction set to 0 the full-size case (384 per energy) is in band at every
-// energy (0.102, 0.245, 0.490, 0.745, 0.898): the deficit is energy lost to friction while the
-// particle is squeezed. Before f2acd8a (spring compressed by the deepest vertex, which could store
-// up to 1.05 E) this case passed for seeds 12-16.
+// May fail: it sits near the low edge of its band. The particle lies on a stable face (the one it
+// tips onto from its random orientation). Measured (after the wall face contact became
+// energy-consistent: spring compressed by the soft-max of the vertex depths, kernels/ConvexContact.hpp):
+// 12, 22, 42, 65, 83 broken of 96 at 200, 350, 550, 850, 1500 J/kg against P0 = 0.104, 0.288,
+// 0.499, 0.705, 0.894, all in band; seeds 13-16 are in band at every energy too, two rows at the
+// band's low edge (seed 13 at 1500, seed 16 at 350 J/kg). Peak E_cs: a median 0.93 of E, at most
+// 1.04 E (time discretisation of a tumbling particle's vertex switches). Before (f2acd8a: the
+// depth-weighted spring overlap sum d^2 / sum d at the depth-weighted centroid, which did not
+// change at the rate that point approached, so squeezes pumped or drained energy): 9, 15, 36, 61,
+// 76 broken, seeds 13-16 missing the band at 2, 0, 3, 1 energies, median peak E_cs 0.79 E, and
+// with the ore/steel friction set to 0 peaks up to 1.6 E (now at most 1.02 E).
 TEST_CASE("drop weight: breakage probability of 5.5 mm copper ore within the binomial band of P0",
           "[verification][drop_weight][!mayfail]") {
   check_in_band(run_case("drop_weight_ci.yaml"));
