@@ -75,6 +75,17 @@ struct GridHierarchy {
   /// same_cell says the entry shares it: a half stencil, so that each pair of one level is found
   /// once, by the object in the earlier cell (or, in one cell, as the caller decides).
   /// Returns the number of table entries looked at.
+  /// \brief Number of cells query(x, s, l, f) scans without \p own_cell (0 for an empty level):
+  /// its cost, for a caller that must decide whether a query is worth making.
+  KOKKOS_INLINE_FUNCTION double queryCells(const Vec3& x, double s, int l) const {
+    const double level_radius = level_max_radius(l);
+    if (level_radius < 0) return 0;
+    const double inv = inverseCellSize(h0, l);
+    const double reach = (s + level_radius) * (1.0 + 1e-12) + 1e-9 / inv;
+    auto span = [&](double c) { return static_cast<double>(cellCoordinate(c + reach, inv) - cellCoordinate(c - reach, inv) + 1); };
+    return span(x.x) * span(x.y) * span(x.z);
+  }
+
   template <class F>
   KOKKOS_INLINE_FUNCTION int query(const Vec3& x, double s, int l, F& f, const long long* own_cell = nullptr) const {
     const double level_radius = level_max_radius(l);

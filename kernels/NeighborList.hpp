@@ -31,6 +31,31 @@
 /// candidate is kept when the triangle itself (exact point-triangle distance, tighter than its
 /// AABB) comes within r + skin of the particle centre.
 ///
+/// Patching (BroadPhase::patch): when a few slots change between builds (broken particles
+/// removed, their fragments inserted, slots recycled), the lists are brought up to date without
+/// a rebuild. Entries involving a changed slot are dropped; each changed slot that holds a
+/// particle now gets its reference x_ref = its current position and r_ref = its radius, and its
+/// pairs are searched with the build's own predicates on the reference state: against the
+/// untouched particles through the stored particle grid (every level, at the reference positions
+/// it was built over; entries of changed slots skipped), against the slots patched in since the
+/// last build by brute force (they are not in the grid), against the triangles through the
+/// stored triangle grid (reference triangles). The result is the list a build would make over
+/// the reference state, pair for pair, in the same sorted layout, so every invariant above holds.
+///
+/// Margin: none beyond the skin. needsRebuild() asks, before every use of the lists, that every
+/// particle (a patched-in one included, from the position it was patched in at) and every
+/// triangle vertex be within skin/2 of its reference. Two bounding spheres touching at time t,
+/// |x_i(t) - x_j(t)| <= r_i + r_j, then had |x_ref_i - x_ref_j| <= r_i + r_j + skin, which is
+/// exactly the candidate test on the reference state; for a triangle, moving each vertex by at
+/// most skin/2 moves the point-triangle distance by at most skin/2, so dist(x_ref_i, T_ref) <=
+/// r_i + skin. The enlarged radius r_f + r_j + skin + 2 d_max of a search against *current*
+/// positions is not needed because the search is made against the references, whatever the
+/// particles' displacements d <= skin/2 at the time of the patch. A patch is refused (build
+/// instead) when a rebuild is due anyway, when a slot not declared changed has a new radius, when
+/// triangles were added, when more than max(1024, N/8) slots were patched in since the build,
+/// or when the grid queries of the new particles (a big one scans many fine cells) would cost
+/// more than about 32 cells per particle and triangle.
+///
 /// Determinism: the rows are sorted, so every list depends only on the input, not on the thread
 /// count or on the order in which threads found the pairs.
 ///
@@ -51,7 +76,9 @@
 
 #include <Kokkos_Core.hpp>
 
+#include <algorithm>
 #include <string>
+#include <vector>
 
 #include "core/ShapeView.hpp"
 #include "core/Types.hpp"
@@ -220,6 +247,90 @@ struct TriangleToParticleSearch {
   }
 };
 
+/// \brief Both sides' neighbours of a slot a patch inserts (BroadPhase::patch), with the
+/// predicate of ParticlePairSearch on the reference state: the particles of the stored grid
+/// whose entry is still their reference (every level, the query's own included, so no half
+/// stencil), then, by brute force, the slots patched in since the last build (this patch's
+/// among them; they are not in the grid).
+struct PatchPairSearch {
+  GridHierarchy grid;
+  IntView grid_valid;  ///< per slot: 1 while its grid entry is its reference
+  Kokkos::View<const Vec3*, MemorySpace> x_ref;
+  Kokkos::View<const double*, MemorySpace> r_ref;
+  IntView rows;      ///< the slot of each row
+  IntView inserted;  ///< live slots patched in since the last build, ascending
+  double skin = 0;
+
+  template <class Emit>
+  KOKKOS_INLINE_FUNCTION int operator()(int k, Emit& emit) const {
+    const int f = rows(k);
+    const Vec3 xf = x_ref(f);
+    const double sf = r_ref(f) + 0.5 * skin;
+    auto visit = [&](int j, const Vec3& xj, double sj, bool) {
+      if (grid_valid(j) != 0 && norm2(xj - xf) <= math::square(sf + sj)) emit(j);
+    };
+    int looked_at = 0;
+    for (int l = 0; l < grid.num_levels; ++l) looked_at += grid.query(xf, sf, l, visit);
+    const int m = static_cast<int>(inserted.extent(0));
+    for (int e = 0; e < m; ++e) {
+      const int j = inserted(e);
+      if (j == f) continue;
+      ++looked_at;
+      const double sj = r_ref(j) + 0.5 * skin;
+      if (norm2(x_ref(j) - xf) <= math::square(sf + sj)) emit(j);
+    }
+    return looked_at;
+  }
+};
+
+/// \brief The triangles of a slot a patch inserts: every level of the stored triangle grid,
+/// with the predicate of ParticleToTriangleSearch on the reference triangles.
+struct PatchTriangleSearch {
+  GridHierarchy triangle_grid;
+  Kokkos::View<const Vec3*, MemorySpace> x_ref;
+  Kokkos::View<const double*, MemorySpace> r_ref;
+  IntView rows;
+  Kokkos::View<const Triangle*, MemorySpace> triangles;  ///< as at the last build
+  double skin = 0;
+
+  template <class Emit>
+  KOKKOS_INLINE_FUNCTION int operator()(int k, Emit& emit) const {
+    const int f = rows(k);
+    const Vec3 xf = x_ref(f);
+    const double sf = r_ref(f) + 0.5 * skin;
+    const double reach2 = math::square(sf + 0.5 * skin);  // r + skin
+    auto visit = [&](int t, const Vec3&, double, bool) {
+      const Triangle tri = triangles(t);
+      if (squaredDistancePointTriangle(xf, tri.a, tri.b, tri.c) <= reach2) emit(t);
+    };
+    int looked_at = 0;
+    for (int l = 0; l < triangle_grid.num_levels; ++l) looked_at += triangle_grid.query(xf, sf, l, visit);
+    return looked_at;
+  }
+};
+
+/// \brief Largest squared displacement of any vertex of \p now from \p ref (same length).
+inline double maxVertexDisplacement2(const Kokkos::View<const Triangle*, MemorySpace>& now,
+                                     const Kokkos::View<const Triangle*, MemorySpace>& ref) {
+  double wall2 = 0;
+  Kokkos::parallel_reduce(
+      "oredem::broadphase::wall_displacement", Policy(0, static_cast<int>(now.extent(0))),
+      KOKKOS_LAMBDA(const int t, double& m) {
+        const Triangle a = now(t), b = ref(t);
+        m = math::max(m, math::max(norm2(a.a - b.a), math::max(norm2(a.b - b.b), norm2(a.c - b.c))));
+      },
+      Kokkos::Max<double>(wall2));
+  return wall2;
+}
+
+/// \brief A device copy of a host vector of ints.
+inline IntView uploadInts(const std::string& label, const std::vector<int>& v) {
+  IntView d(Kokkos::view_alloc(Kokkos::WithoutInitializing, label), v.size());
+  Kokkos::View<const int*, Kokkos::HostSpace, Kokkos::MemoryTraits<Kokkos::Unmanaged>> h(v.data(), v.size());
+  Kokkos::deep_copy(d, h);
+  return d;
+}
+
 }  // namespace broadphase
 
 /// \brief What the last build did (for tests, benchmarks and logs).
@@ -236,7 +347,8 @@ struct BroadPhaseStats {
 ///
 /// A particle is dead (no pairs) when alive(i) == 0 (an empty alive View means all alive) or
 /// radius(i) <= 0. Lists stay valid while no particle and no triangle vertex has moved more than
-/// skin/2 since the build and neither the slots nor the radii have changed (needsRebuild).
+/// skin/2 since the build and neither the slots nor the radii have changed (needsRebuild); a
+/// patch (see "Patching" above) makes them valid again after declared slot changes.
 class BroadPhase {
  public:
   using PositionView = Kokkos::View<const Vec3*, MemorySpace>;
@@ -251,6 +363,16 @@ class BroadPhase {
 
   /// \brief Rebuilds both lists from the current state and records it as the reference state.
   void build(const PositionView& x, const RadiusView& radius, const AliveView& alive, const TriangleView& triangles);
+
+  /// \brief Brings the lists up to date after the particles in \p changed_slots were removed,
+  /// inserted or replaced (a slot may be in use beyond the last build's), without a rebuild:
+  /// the lists become those a build over the reference state would make, the changed slots'
+  /// references being their current positions and radii (see "Patching" above). Returns false,
+  /// and changes nothing, when a patch cannot be made or is not worth it (nothing built yet;
+  /// triangles added; a rebuild due anyway; an undeclared change; too many slots patched in
+  /// since the last build; queries dearer than a build): call build() then.
+  bool patch(const PositionView& x, const RadiusView& radius, const AliveView& alive, const TriangleView& triangles,
+             const std::vector<int>& changed_slots);
 
   /// \brief True when the lists built last may miss a pair now (or nothing was built yet).
   bool needsRebuild(const PositionView& x, const RadiusView& radius, const AliveView& alive,
@@ -278,6 +400,10 @@ class BroadPhase {
   }
   /// \brief The skin distance.
   double skin() const { return skin_; }
+  /// \brief Patches made since the last build.
+  int patchesSinceBuild() const { return patches_since_build_; }
+  /// \brief Live slots patched in since the last build (they are not in the stored grid).
+  int insertedSinceBuild() const { return static_cast<int>(inserted_.size()); }
 
  private:
   double skin_;
@@ -293,6 +419,12 @@ class BroadPhase {
   Kokkos::View<Vec3*, MemorySpace> x_ref_;
   Kokkos::View<double*, MemorySpace> r_ref_;  ///< radius, or -1 for a dead slot
   Kokkos::View<Triangle*, MemorySpace> triangles_ref_;
+  // What a patch needs of the last build: its grids (over the reference state) and, per slot,
+  // whether the particle grid's entry is still the slot's reference; the slots patched in since.
+  broadphase::GridHierarchy grid_, triangle_grid_;
+  Kokkos::View<int*, MemorySpace> grid_valid_;
+  std::vector<int> inserted_;  ///< live slots patched in since the last build, ascending
+  int patches_since_build_ = 0;
 };
 
 namespace broadphase {
@@ -311,11 +443,9 @@ inline Kokkos::View<double*, MemorySpace> searchRadii(const BroadPhase::RadiusVi
   return s;
 }
 
-/// \brief Full list (merge of the pairs found once with their transpose, rows sorted), then the
+/// \brief From the full list \p merged (both sides of every pair, rows sorted ascending): the
 /// half list as the upper part of each row, then each full entry's half-list pair index.
-inline void halfAndFullLists(int n, const CrsRows& found, NeighborList& half, PairIncidenceList& full) {
-  const CrsRows merged = mergeWithTranspose("oredem::broadphase::full_list", n, found, found);
-  sortRows("oredem::broadphase::sort_full", merged);
+inline void halfListOfFull(int n, const CrsRows& merged, NeighborList& half, PairIncidenceList& full) {
   auto fo = merged.offsets;
   auto fn = merged.items;
   IntView lower(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::lower"), n);
@@ -350,6 +480,14 @@ inline void halfAndFullLists(int n, const CrsRows& found, NeighborList& half, Pa
           fp(k) = ho(j) + (pos - fo(j) - lower(j));
         }
       });
+}
+
+/// \brief Full list (merge of the pairs found once with their transpose, rows sorted), then the
+/// half list as the upper part of each row, then each full entry's half-list pair index.
+inline void halfAndFullLists(int n, const CrsRows& found, NeighborList& half, PairIncidenceList& full) {
+  const CrsRows merged = mergeWithTranspose("oredem::broadphase::full_list", n, found, found);
+  sortRows("oredem::broadphase::sort_full", merged);
+  halfListOfFull(n, merged, half, full);
 }
 
 /// \brief The transpose of \p rows (num_cols rows), each entry carrying its entry index in
@@ -455,7 +593,17 @@ inline void BroadPhase::build(const PositionView& x, const RadiusView& radius, c
   stats_.triangle_candidates = pt.tests;
   stats_.refills += pt.refilled ? 1 : 0;
 
-  // Reference state for needsRebuild.
+  // Reference state for needsRebuild, and what a patch needs.
+  grid_ = grid;
+  triangle_grid_ = tgrid;
+  grid_valid_ = IntView(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::grid_valid"), n);
+  {
+    auto grid_valid = grid_valid_;
+    Kokkos::parallel_for(
+        "oredem::broadphase::grid_valid", Policy(0, n), KOKKOS_LAMBDA(const int i) { grid_valid(i) = s(i) > 0 ? 1 : 0; });
+  }
+  inserted_.clear();
+  patches_since_build_ = 0;
   x_ref_ = Kokkos::View<Vec3*, MemorySpace>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::x_ref"), n);
   Kokkos::deep_copy(x_ref_, x);
   r_ref_ = Kokkos::View<double*, MemorySpace>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::r_ref"), n);
@@ -495,17 +643,251 @@ inline bool BroadPhase::needsRebuild(const PositionView& x, const RadiusView& ra
         }
       },
       Kokkos::Max<double>(moved2));
-  double wall2 = 0;
-  Kokkos::parallel_reduce(
-      "oredem::broadphase::wall_displacement", broadphase::Policy(0, nt),
-      KOKKOS_LAMBDA(const int t, double& m) {
-        const Triangle a = triangles(t), b = t_ref(t);
-        m = math::max(m, math::max(norm2(a.a - b.a), math::max(norm2(a.b - b.b), norm2(a.c - b.c))));
-      },
-      Kokkos::Max<double>(wall2));
+  const double wall2 = broadphase::maxVertexDisplacement2(triangles, t_ref);
   Kokkos::Profiling::popRegion();
   const double half_skin2 = math::square(0.5 * skin_);
   return !(moved2 <= half_skin2) || !(wall2 <= half_skin2);
+}
+
+
+inline bool BroadPhase::patch(const PositionView& x, const RadiusView& radius, const AliveView& alive,
+                              const TriangleView& triangles, const std::vector<int>& changed_slots) {
+  using namespace broadphase;
+  const int n = static_cast<int>(x.extent(0));
+  const int n_ref = static_cast<int>(x_ref_.extent(0));
+  const int nt = static_cast<int>(triangles.extent(0));
+  if (!built_ || n < n_ref || static_cast<int>(radius.extent(0)) != n || nt != static_cast<int>(triangles_ref_.extent(0)))
+    return false;
+  Kokkos::Profiling::pushRegion("oredem::broadphase::patch");
+  struct PopRegion {
+    ~PopRegion() { Kokkos::Profiling::popRegion(); }
+  } pop_region;
+  const double skin = skin_;
+  const bool has_alive = alive.extent(0) > 0;
+
+  // The changed slots (sorted, unique) as a mask, and which of them hold a particle now.
+  std::vector<int> slots;
+  for (int c : changed_slots)
+    if (c >= 0 && c < n) slots.push_back(c);
+  std::sort(slots.begin(), slots.end());
+  slots.erase(std::unique(slots.begin(), slots.end()), slots.end());
+  const int m = static_cast<int>(slots.size());
+  const IntView d_slots = uploadInts("oredem::broadphase::patch_slots", slots);
+  IntView changed("oredem::broadphase::patch_changed", n);
+  IntView live_now(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::patch_live"), m);
+  Kokkos::parallel_for(
+      "oredem::broadphase::patch_mark", Policy(0, m), KOKKOS_LAMBDA(const int k) {
+        const int i = d_slots(k);
+        changed(i) = 1;
+        live_now(k) = radius(i) > 0 && (!has_alive || alive(i) != 0) ? 1 : 0;
+      });
+
+  // Every other slot must be as needsRebuild() wants it (same radius, within skin/2 of its
+  // reference), and so must the walls: otherwise the next step rebuilds anyway (or a change
+  // was not declared), so build now.
+  {
+    constexpr double undeclared = 1e300;
+    const auto x_ref = x_ref_;
+    const auto r_ref = r_ref_;
+    double moved2 = 0;
+    Kokkos::parallel_reduce(
+        "oredem::broadphase::patch_untouched", Policy(0, n),
+        KOKKOS_LAMBDA(const int i, double& d) {
+          if (changed(i)) return;
+          const bool live = radius(i) > 0 && (!has_alive || alive(i) != 0);
+          const double r = live ? radius(i) : -1.0;
+          const double rr = i < n_ref ? r_ref(i) : -1.0;
+          if (r != rr) {
+            d = undeclared;
+          } else if (live) {
+            d = math::max(d, norm2(x(i) - x_ref(i)));
+          }
+        },
+        Kokkos::Max<double>(moved2));
+    const double wall2 = maxVertexDisplacement2(triangles, triangles_ref_);
+    const double half_skin2 = math::square(0.5 * skin);
+    if (!(moved2 <= half_skin2) || !(wall2 <= half_skin2)) return false;
+  }
+
+  // The new particles (rows of this patch) and the slots patched in since the last build once
+  // this patch is made; past a limit, the brute force among them costs more than a build.
+  auto h_live = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), live_now);
+  std::vector<int> fresh;
+  for (int k = 0; k < m; ++k)
+    if (h_live(k)) fresh.push_back(slots[k]);
+  std::vector<int> inserted;
+  for (int j : inserted_)
+    if (!std::binary_search(slots.begin(), slots.end(), j)) inserted.push_back(j);
+  inserted.insert(inserted.end(), fresh.begin(), fresh.end());
+  std::sort(inserted.begin(), inserted.end());
+  if (static_cast<int>(inserted.size()) > std::max(1024, stats_.alive / 8)) return false;
+  const int k_rows = static_cast<int>(fresh.size());
+  const IntView rows = uploadInts("oredem::broadphase::patch_rows", fresh);
+
+  // Cost of the grid queries in cells (a big new particle scans many fine cells): less than a
+  // build's own queries (up to 27 cells in each of its levels per particle and triangle).
+  {
+    const GridHierarchy grid = grid_, tgrid = triangle_grid_;
+    double cells = 0;
+    Kokkos::parallel_reduce(
+        "oredem::broadphase::patch_cost", Policy(0, k_rows),
+        KOKKOS_LAMBDA(const int k, double& c) {
+          const int f = rows(k);
+          const double sf = radius(f) + 0.5 * skin;
+          for (int l = 0; l < grid.num_levels; ++l) c += grid.queryCells(x(f), sf, l);
+          for (int l = 0; l < tgrid.num_levels; ++l) c += tgrid.queryCells(x(f), sf, l);
+        },
+        cells);
+    if (!(cells <= 32.0 * (stats_.alive + nt) + 4096.0)) return false;
+  }
+
+  // From here on the patch is made. References: grow them to the slots in use, then the changed
+  // slots' become their current state; their grid entries are no longer references.
+  if (n > n_ref) {
+    Kokkos::View<Vec3*, MemorySpace> x_ref(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::x_ref"), n);
+    Kokkos::View<double*, MemorySpace> r_ref(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::r_ref"), n);
+    IntView grid_valid(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::grid_valid"), n);
+    const auto old_x = x_ref_;
+    const auto old_r = r_ref_;
+    const auto old_valid = grid_valid_;
+    Kokkos::parallel_for(
+        "oredem::broadphase::patch_grow_reference", Policy(0, n), KOKKOS_LAMBDA(const int i) {
+          x_ref(i) = i < n_ref ? old_x(i) : x(i);
+          r_ref(i) = i < n_ref ? old_r(i) : -1.0;
+          grid_valid(i) = i < n_ref ? old_valid(i) : 0;
+        });
+    x_ref_ = x_ref;
+    r_ref_ = r_ref;
+    grid_valid_ = grid_valid;
+  }
+  {
+    const auto x_ref = x_ref_;
+    const auto r_ref = r_ref_;
+    const auto grid_valid = grid_valid_;
+    Kokkos::parallel_for(
+        "oredem::broadphase::patch_reference", Policy(0, m), KOKKOS_LAMBDA(const int k) {
+          const int i = d_slots(k);
+          grid_valid(i) = 0;
+          x_ref(i) = x(i);
+          r_ref(i) = live_now(k) ? radius(i) : -1.0;
+        });
+  }
+  inserted_ = inserted;
+  const IntView d_inserted = uploadInts("oredem::broadphase::patch_inserted", inserted_);
+
+  // The new rows: particle neighbours (both sides) and triangles.
+  // Rows of both sides: twice the hint; a refill here does not grow the builds' hints.
+  int capacity = 2 * capacity_, triangle_capacity = triangle_capacity_;
+  SearchReport pp, pt;
+  const CrsRows new_pairs = searchRows("oredem::broadphase::patch_pairs", k_rows,
+                                       PatchPairSearch{grid_, grid_valid_, x_ref_, r_ref_, rows, d_inserted, skin}, capacity, pp);
+  const CrsRows new_triangles = searchRows("oredem::broadphase::patch_triangles", k_rows,
+                                           PatchTriangleSearch{triangle_grid_, x_ref_, r_ref_, rows, triangles_ref_, skin},
+                                           triangle_capacity, pt);
+  IntView row_of_slot(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::patch_row_of_slot"), n);
+  Kokkos::deep_copy(row_of_slot, -1);
+  Kokkos::parallel_for(
+      "oredem::broadphase::patch_row_of_slot", Policy(0, k_rows), KOKKOS_LAMBDA(const int k) { row_of_slot(rows(k)) = k; });
+
+  // Full list: an untouched row keeps its entries that are untouched and gains the new
+  // particles that found it; a new particle's row is its search row; rows sorted.
+  {
+    const auto fo = full_.offsets;
+    const auto fn = full_.neighbors;
+    const auto po = new_pairs.offsets;
+    const auto pi = new_pairs.items;
+    IntView counts(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::patch_full_count"), n);
+    Kokkos::parallel_for(
+        "oredem::broadphase::patch_full_count_own", Policy(0, n), KOKKOS_LAMBDA(const int i) {
+          int c = 0;
+          if (changed(i)) {
+            const int k = row_of_slot(i);
+            c = k >= 0 ? po(k + 1) - po(k) : 0;
+          } else if (i < n_ref) {
+            for (int e = fo(i); e < fo(i + 1); ++e) c += changed(fn(e)) ? 0 : 1;
+          }
+          counts(i) = c;
+        });
+    Kokkos::parallel_for(
+        "oredem::broadphase::patch_full_count_new", Policy(0, k_rows), KOKKOS_LAMBDA(const int k) {
+          for (int e = po(k); e < po(k + 1); ++e)
+            if (!changed(pi(e))) Kokkos::atomic_add(&counts(pi(e)), 1);
+        });
+    CrsRows merged;
+    merged.offsets = IntView(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::full_offsets"), n + 1);
+    const int total = exclusiveScan("oredem::broadphase::patch_full_scan", counts, merged.offsets);
+    merged.items = IntView(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::full_neighbors"), total);
+    const auto mo = merged.offsets;
+    const auto mi = merged.items;
+    Kokkos::parallel_for(
+        "oredem::broadphase::patch_full_fill_own", Policy(0, n), KOKKOS_LAMBDA(const int i) {
+          int p = mo(i);
+          if (changed(i)) {
+            const int k = row_of_slot(i);
+            if (k >= 0)
+              for (int e = po(k); e < po(k + 1); ++e) mi(p++) = pi(e);
+          } else if (i < n_ref) {
+            for (int e = fo(i); e < fo(i + 1); ++e)
+              if (!changed(fn(e))) mi(p++) = fn(e);
+          }
+          counts(i) = p;  // the cursor of the entries the new particles add
+        });
+    Kokkos::parallel_for(
+        "oredem::broadphase::patch_full_fill_new", Policy(0, k_rows), KOKKOS_LAMBDA(const int k) {
+          const int f = rows(k);
+          for (int e = po(k); e < po(k + 1); ++e) {
+            const int j = pi(e);
+            if (!changed(j)) mi(Kokkos::atomic_fetch_add(&counts(j), 1)) = f;
+          }
+        });
+    sortRows("oredem::broadphase::patch_sort_full", merged);
+    halfListOfFull(n, merged, half_, full_);
+  }
+
+  // Particle-triangle list: untouched rows as they were (the triangles are the same), new rows
+  // from the search; then the triangle side.
+  {
+    const auto to = particle_triangles_.offsets;
+    const auto tn = particle_triangles_.neighbors;
+    const auto qo = new_triangles.offsets;
+    const auto qi = new_triangles.items;
+    IntView counts(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::patch_triangle_count"), n);
+    Kokkos::parallel_for(
+        "oredem::broadphase::patch_triangle_count", Policy(0, n), KOKKOS_LAMBDA(const int i) {
+          int c = 0;
+          if (changed(i)) {
+            const int k = row_of_slot(i);
+            c = k >= 0 ? qo(k + 1) - qo(k) : 0;
+          } else if (i < n_ref) {
+            c = to(i + 1) - to(i);
+          }
+          counts(i) = c;
+        });
+    CrsRows merged;
+    merged.offsets = IntView(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::particle_triangle_offsets"), n + 1);
+    const int total = exclusiveScan("oredem::broadphase::patch_triangle_scan", counts, merged.offsets);
+    merged.items = IntView(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::particle_triangle_items"), total);
+    const auto mo = merged.offsets;
+    const auto mi = merged.items;
+    Kokkos::parallel_for(
+        "oredem::broadphase::patch_triangle_fill", Policy(0, n), KOKKOS_LAMBDA(const int i) {
+          int p = mo(i);
+          if (changed(i)) {
+            const int k = row_of_slot(i);
+            if (k >= 0) {
+              for (int e = qo(k); e < qo(k + 1); ++e) mi(p++) = qi(e);
+              sortAscending(mi.data() + mo(i), p - mo(i));
+            }
+          } else if (i < n_ref) {
+            for (int e = to(i); e < to(i + 1); ++e) mi(p++) = tn(e);
+          }
+        });
+    particle_triangles_.offsets = merged.offsets;
+    particle_triangles_.neighbors = merged.items;
+    triangle_particles_ = transposeWithPairs("oredem::broadphase::triangle_side", particle_triangles_, nt);
+  }
+  ++patches_since_build_;
+  return true;
 }
 
 }  // namespace oredem
