@@ -272,6 +272,14 @@ void Simulation::build_lists() {
   broad_.build(Kokkos::subview(particles_.position, slots), radius_, Kokkos::subview(particles_.alive, slots),
                walls_.triangles());
   ++rebuilds_;
+  refresh_pair_data(old_pp, old_pw, old_pp_keys, old_pw_keys, old_pp_arrays, old_pw_arrays);
+  Kokkos::Profiling::popRegion();
+}
+
+void Simulation::refresh_pair_data(const NeighborList& old_pp, const NeighborList& old_pw,
+                                   const Kokkos::View<ContactKey*, MemorySpace>& old_pp_keys,
+                                   const Kokkos::View<ContactKey*, MemorySpace>& old_pw_keys, const PairArrays& old_pp_arrays,
+                                   const PairArrays& old_pw_arrays) {
   const NeighborList& pp = broad_.particlePairs();
   const NeighborList& pw = broad_.particleTriangles();
 
@@ -290,7 +298,6 @@ void Simulation::build_lists() {
     remap_contact_history(old_pw, old_pw_keys, old_pw_arrays.history, pw, pw_row_, pw_keys_, pw_.history);
   }
   lists_built_ = true;
-  Kokkos::Profiling::popRegion();
 }
 
 void Simulation::compute_forces() {

@@ -143,6 +143,12 @@ class Simulation {
   double skin() const { return skin_; }
   /// \brief Number of neighbour-list builds so far.
   int rebuilds() const { return rebuilds_; }
+  /// \brief Number of times the lists were patched (BroadPhase::patch) after a breakage instead
+  /// of rebuilt, since the start of this process (not counted in rebuilds()).
+  int list_patches() const { return patches_; }
+  /// \brief Wall-clock seconds replace_broken() spent bringing the lists up to date (patch or
+  /// build, pair rows, keys and history remap included), since the start of this process.
+  double list_update_seconds() const { return list_update_seconds_; }
 
   /// \brief The slots the particles that broke on the last step (E_cs >= E) had, ascending (host
   /// copy). With replace_broken they have been replaced by their fragments at the end of that step
@@ -190,6 +196,13 @@ class Simulation {
   void mark_fresh(const std::vector<int>& slots);
 
  private:
+  /// \brief The per-pair part of a list update, after the broad phase was built or patched:
+  /// pair rows, contact keys, per-pair arrays, and the contact history carried over from the
+  /// lists before (\p old_*).
+  void refresh_pair_data(const NeighborList& old_pp, const NeighborList& old_pw,
+                         const Kokkos::View<ContactKey*, MemorySpace>& old_pp_keys,
+                         const Kokkos::View<ContactKey*, MemorySpace>& old_pw_keys, const PairArrays& old_pp_arrays,
+                         const PairArrays& old_pw_arrays);
 
   MaterialLibrary library_;
   SimulationSettings settings_;
@@ -231,6 +244,8 @@ class Simulation {
   double dt_ = 0, skin_ = 0, time_ = 0;
   std::int64_t steps_ = 0;
   int rebuilds_ = 0;
+  int patches_ = 0;
+  double list_update_seconds_ = 0;
 };
 
 /// \brief Which edges of each triangle of a mesh are sharp (bit e for the edge from vertex e to
