@@ -2,14 +2,18 @@
 // particles (5 mm, not touching, no gravity); each iteration sets the fracture energy of
 // per_step of them to zero (E_cs >= E holds at once) and runs one step, in which they are queued,
 // copied to the host, cut by breakage::cut_parent (x_min = d/15: about 20 cells a parent) and
-// their fragments reinserted, the lists rebuilt. The timed region is that step; the counters
-// split it:
+// their fragments reinserted, patched into the lists (or the lists rebuilt where a patch is
+// refused). The timed region is that step; the counters split it:
 //   ms_per_breakage      host seconds of the replacement (Simulation::breakage_host_seconds: the
-//                        queue transfer, cutting, shape and particle upload, list rebuild) per
+//                        queue transfer, cutting, shape and particle upload, list update) per
 //                        broken particle; the budget (issue 4) is 2 ms for 20 fragments
+//   list_ms_per_step     of that, the list update (patch or build, pair rows, keys, history
+//                        remap; Simulation::list_update_seconds) per timed step
+//   patches, rebuilds    list patches and full builds made during the timed steps
 //   cells_per_breakage   fragments + fines cells made per broken particle
 //   step_ms_no_breakage  the same step with nothing breaking (the DEM part of a step)
-//   rebuild_ms           one neighbour-list build of the final system (part of each replacement)
+//   rebuild_ms           one neighbour-list build of the final system (what each replacement
+//                        would cost without the patch)
 // Google Benchmark appends "/iterations:N/manual_time" to the names.
 #include <benchmark/benchmark.h>
 
@@ -69,6 +73,9 @@ void breakage_step(benchmark::State& state, int n, int per_step) {
   std::size_t next = 0;  // next original to break (originals keep their slots until they break)
   double host_seconds = 0;
   long long broken = 0, cells = 0;
+  const double list_seconds_before = sim.list_update_seconds();
+  const int patches_before = sim.list_patches(), rebuilds_before = sim.rebuilds();
+  long long timed_steps = 0;
   for (auto _ : state) {
     std::vector<int> chosen;
     for (int k = 0; k < per_step && next < slots.size(); ++k) chosen.push_back(slots[next++]);
@@ -81,18 +88,24 @@ void breakage_step(benchmark::State& state, int n, int per_step) {
     Kokkos::fence();
     state.SetIterationTime(std::chrono::duration<double>(Clock::now() - start).count());
     host_seconds += sim.breakage_host_seconds() - host_before;
+    ++timed_steps;
     for (std::size_t r = log_before; r < sim.breakage_log().size(); ++r) {
       ++broken;
       cells += sim.breakage_log()[r].fragments + sim.breakage_log()[r].fines;
     }
   }
-  // One neighbour-list build of the final system (part of every replacement).
+  const double list_seconds = sim.list_update_seconds() - list_seconds_before;
+  const int patches = sim.list_patches() - patches_before, rebuilds = sim.rebuilds() - rebuilds_before;
+  // One neighbour-list build of the final system (what a replacement costs without the patch).
   Kokkos::fence();
   const auto r0 = Clock::now();
   sim.build_lists();
   Kokkos::fence();
   state.counters["rebuild_ms"] = 1e3 * std::chrono::duration<double>(Clock::now() - r0).count();
   state.counters["ms_per_breakage"] = broken ? 1e3 * host_seconds / broken : 0.0;
+  state.counters["list_ms_per_step"] = timed_steps ? 1e3 * list_seconds / timed_steps : 0.0;
+  state.counters["patches"] = patches;
+  state.counters["rebuilds"] = rebuilds;
   state.counters["cells_per_breakage"] = broken ? double(cells) / broken : 0.0;
   state.counters["step_ms_no_breakage"] = step_ms;
   state.counters["particles_after"] = sim.particles().num_alive();
