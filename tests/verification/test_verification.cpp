@@ -162,50 +162,56 @@ TEST_CASE("verification case files: errors name the file, the line and the key",
 }
 
 // May fail: a known deficit. With the shipped seed (11) all five energies are in band but all
-// below the analytical value (after f2acd8a: 0.021, 0.177, 0.344, 0.573, 0.802 against 0.103,
-// 0.288, 0.497, 0.698, 0.893), three at the band's edge; with seeds 13-16 (before f2acd8a) three of
-// four runs had energies out of band, so the pass is luck. The full-size case (480 per energy) is
-// out of band at all 5 energies. The cause is the rigid-body
-// share of a random-orientation impact: the peak E_cs of an unbroken particle is a median 0.8 of
-// the impact energy (10% quantile 0.6), the rest staying kinetic at the instant of peak
-// compression; tests/dem/test_impact_energy.cpp shows the DEM gets that share exactly (a centred
-// impact stores 0.995 E, an edge impact at lever arm 0.3 a stores E m_eff/m = 0.65 E).
+// below the analytical value (after the energy-consistent wall face contact, e67e9e1: 2, 19, 35, 60,
+// 82 of 96 broken at 200, 350, 550, 850, 1500 J/kg, i.e. 0.021, 0.198, 0.365, 0.625, 0.854 against
+// 0.103, 0.288, 0.497, 0.698, 0.893); seeds 13-16 miss the band at 1, 0, 3, 2 energies, so the
+// pass is luck. The full-size case (480 per energy) is out of band at all 5 energies (0.040, 0.185,
+// 0.381, 0.619, 0.812). The cause is the rigid-body share of a random-orientation impact: the peak
+// E_cs of an unbroken particle is a median 0.8 of the impact energy (10% quantile 0.6), the rest
+// staying kinetic at the instant of peak compression; tests/dem/test_impact_energy.cpp shows the
+// DEM gets that share exactly (a centred impact stores 0.995 E, an edge impact at lever arm 0.3 a
+// stores E m_eff/m = 0.65 E).
 TEST_CASE("single impact: breakage probability of 5.5 mm copper ore within the binomial band of P0",
           "[verification][single_impact][!mayfail]") {
   check_in_band(run_case("single_impact_ci.yaml"));
 }
 
-// May fail: it sits near the low edge of its band. The particle lies on a stable face (the one it
-// tips onto from its random orientation). Measured (after the wall face contact became
-// energy-consistent: spring compressed by the soft-max of the vertex depths, kernels/ConvexContact.hpp):
-// 12, 22, 42, 65, 83 broken of 96 at 200, 350, 550, 850, 1500 J/kg against P0 = 0.104, 0.288,
-// 0.499, 0.705, 0.894, all in band; seeds 13-16 are in band at every energy too, two rows at the
-// band's low edge (seed 13 at 1500, seed 16 at 350 J/kg). Peak E_cs: a median 0.93 of E, at most
-// 1.04 E (time discretisation of a tumbling particle's vertex switches). Before (f2acd8a: the
+// The particle lies on a stable face (the one it tips onto from its random orientation).
+// Measured (after the wall face contact became energy-consistent, e67e9e1: spring compressed by
+// the soft-max of the vertex depths, kernels/ConvexContact.hpp): 12, 22, 42, 65, 83 broken of 96
+// at 200, 350, 550, 850, 1500 J/kg against P0 = 0.104, 0.288, 0.499, 0.705, 0.894, all in band;
+// seeds 13-16 are in band at every energy too, two rows at the band's low edge (seed 13 at 1500,
+// seed 16 at 350 J/kg); the full-size case (384 per energy) is in band at every energy (0.068,
+// 0.214, 0.477, 0.690, 0.880; 350 J/kg at the band's low edge). Peak E_cs: a median 0.93 of E, at
+// most 1.04 E (time discretisation of a tumbling particle's vertex switches). Before (f2acd8a: the
 // depth-weighted spring overlap sum d^2 / sum d at the depth-weighted centroid, which did not
 // change at the rate that point approached, so squeezes pumped or drained energy): 9, 15, 36, 61,
 // 76 broken, seeds 13-16 missing the band at 2, 0, 3, 1 energies, median peak E_cs 0.79 E, and
 // with the ore/steel friction set to 0 peaks up to 1.6 E (now at most 1.02 E).
 TEST_CASE("drop weight: breakage probability of 5.5 mm copper ore within the binomial band of P0",
-          "[verification][drop_weight][!mayfail]") {
+          "[verification][drop_weight]") {
   check_in_band(run_case("drop_weight_ci.yaml"));
 }
 
-// Copper misses its band (after f2acd8a: drop 7, 30 of 100 broken, band [32, 66]; 59 of 100 after
-// 20 drops against 0.731); simulated is below the analytical curve at every drop for both ores (same
-// cause as the single impact). Limestone #1 is in band (65 of 100 after 20 drops against 0.778).
+// May fail. After e67e9e1 copper is in band with the shipped seed at every drop (60 of 100 after 20
+// drops against 0.731), but seeds 14 and 16 miss it at 3 and 2 drops, and the full-size case (400
+// particles) is out of band from drop 3 on (250 of 400, 0.625, after 20 drops). Simulated is below
+// the analytical curve at every drop for both ores: the same rigid-body share as the single impact.
 TEST_CASE("repeated impacts: cumulative broken of 37.5 mm copper ore within the binomial band",
           "[verification][repeated_impacts][!mayfail]") {
   check_in_band(run_case("repeated_impacts_copper_ci.yaml"));
 }
 
+// In band with the shipped seed (65 of 100 after 20 drops against 0.778) and seeds 13, 15, 16; seed
+// 14 misses at 3 drops, and the full-size case (400 particles) is out of band from drop 2 on (267
+// of 400, 0.667, after 20 drops): below the curve, like copper.
 TEST_CASE("repeated impacts: cumulative broken of 37.5 mm limestone #1 within the binomial band",
           "[verification][repeated_impacts]") {
   check_in_band(run_case("repeated_impacts_limestone_ci.yaml"));
 }
 
-// gamma 2.5 misses its band (after f2acd8a: drops 17-20, 89 of 100 broken after 20 drops against
-// 0.980, band [92, 100]); gamma 10 is in band (44 of 100 after 20 drops, model 0.552).
+// gamma 2.5 misses its band (after e67e9e1: drops 17-20, 89-90 of 100 broken against 0.970-0.980,
+// band from [90, 100]); gamma 10 is in band (44 of 100 after 20 drops, model 0.552; also seeds 13-16).
 TEST_CASE("repeated impacts: limestone #1 with gamma 2.5 and 10 within the binomial band",
           "[verification][repeated_impacts][!mayfail]") {
   SECTION("gamma 2.5") { check_in_band(run_case("repeated_impacts_limestone_gamma2.5_ci.yaml")); }
