@@ -220,22 +220,25 @@ TEST_CASE("repeated impacts: limestone #1 with gamma 2.5 and 10 within the binom
 
 // Hidden ([.]) and may-fail. Hidden: far beyond the module's time budget with the kernels of
 // today: once a particle breaks the timestep falls 20-30-fold (fragments down to x_min = 0.25 mm: dt
-// about 1e-8 s) and the weight keeps crushing the fragment bed for a few 1e-4 s (60000 steps). A
-// run with 24 particles per energy (216 stations, particles resting on a stable face, build of
-// d7a3bd4 + the narrow-phase early exit, before f2acd8a) took 2876 s on 1 thread of the shared
-// machine (10555 breakages); May-fail: it missed the criteria (t-values in %, simulated vs UFRJ):
+// about 1e-8 s) and the weight keeps crushing the fragment bed for a few 1e-4 s (50000 steps). A
+// run with 24 particles per energy (216 stations, particles resting on a stable face, main of
+// 2026-12-13 with the energy-consistent wall contact e67e9e1 and the list patches df74fb8) took
+// 1399 s on 2 threads (10616 breakages; breakage host time 16.1% of the wall time). May-fail: it
+// misses the criteria (t-values in %, simulated vs UFRJ):
 //   E J/kg  broken  t10 (model)   t4 (model)    t2 (model)
 //    150    2/24    0.83 (2.49)   4.37 (5.84)   13.8 (18.1)
-//    250    4/24    0.25 (2.68)   5.00 (6.31)   21.0 (19.3)
-//    400    3/24    1.16 (2.99)   7.30 (7.08)   15.8 (21.4)
-//    550   10/24    1.74 (3.28)   8.06 (7.80)   20.4 (23.2)
-//    750   11/24    1.54 (3.71)  14.28 (8.87)   32.3 (25.9)
-//   1000   16/24    2.97 (4.43)  15.77 (10.7)   39.4 (30.2)
-//   1500   21/24    3.08 (5.78)  15.36 (14.0)   36.8 (37.7)
-//   2000   21/24    4.32 (7.20)  18.20 (17.5)   42.3 (44.9)
-//   3000   24/24    7.11 (10.2)  30.02 (24.7)   66.3 (57.7)
-// t4 and t2 are within 25% at 5 and 6 of the 9 energies (t4 too high at 750-1000 J/kg, t2 too low
-// at 400), not monotonic (dips at 400 and 1500 J/kg), and t10 (limited by x_min) is low everywhere.
+//    250    3/24    0.28 (2.68)   5.89 (6.31)   15.2 (19.3)
+//    400    2/24    1.95 (2.99)   9.65 (7.08)   19.8 (21.4)
+//    550    8/24    1.61 (3.28)   7.98 (7.80)   20.2 (23.2)
+//    750   11/24    0.85 (3.71)   9.02 (8.87)   25.8 (25.9)
+//   1000   16/24    2.73 (4.43)  16.76 (10.7)   40.0 (30.2)
+//   1500   21/24    3.00 (5.78)  16.09 (14.0)   37.5 (37.7)
+//   2000   21/24    4.68 (7.20)  24.13 (17.5)   47.6 (44.9)
+//   3000   24/24    6.66 (10.2)  28.65 (24.7)   61.9 (57.7)
+// t2 is within 25% at 8 of the 9 energies (1000 J/kg 32% high), t4 at 5 (150 J/kg 25% low; 400,
+// 1000, 2000 J/kg 36-57% high); neither is monotonic (t4 dips at 550 and 1500 J/kg, t2 at 1500), and
+// t10 (limited by x_min) is low everywhere. With 24 broken-or-not particles per energy, of which
+// 2-24 broke, these are noisy.
 // Run it by hand: oredem_test_verification "[fragmentation]".
 TEST_CASE("drop weight fragmentation: t4 and t2 rise with energy and follow the UFRJ model within 25%",
           "[.][verification][fragmentation][!mayfail]") {
