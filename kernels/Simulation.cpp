@@ -241,7 +241,7 @@ void Simulation::prepare() {
   build_lists();
 }
 
-void Simulation::build_lists() {
+void Simulation::build_lists(const std::vector<int>& changed) {
   Kokkos::Profiling::pushRegion("oredem::build_lists");
   const int n = particles_.num_slots();
   radius_ = Kokkos::View<double*, MemorySpace>(Kokkos::view_alloc(Kokkos::WithoutInitializing, std::string("oredem::bounding_radius")), n);
@@ -261,17 +261,17 @@ void Simulation::build_lists() {
   // The store's arrays may be longer than its slots (capacity grows by doubling): the broad
   // phase sees the slots only.
   const Kokkos::pair<int, int> slots(0, n);
-  broad_.build(Kokkos::subview(particles_.position, slots), radius_, Kokkos::subview(particles_.alive, slots),
-               walls_.triangles());
-  ++rebuilds_;
-  refresh_pair_data(old_pp, old_pw, old_pp_keys, old_pw_keys, old_pp_arrays, old_pw_arrays);
-  Kokkos::Profiling::popRegion();
-}
+  const auto x = Kokkos::subview(particles_.position, slots);
+  const auto alive = Kokkos::subview(particles_.alive, slots);
+  if (!changed.empty() && broad_.patch(x, radius_, alive, walls_.triangles(), changed)) {
+    ++patches_;
+  } else {
+    broad_.build(x, radius_, alive, walls_.triangles());
+    ++rebuilds_;
+  }
 
-void Simulation::refresh_pair_data(const NeighborList& old_pp, const NeighborList& old_pw,
-                                   const Kokkos::View<ContactKey*, MemorySpace>& old_pp_keys,
-                                   const Kokkos::View<ContactKey*, MemorySpace>& old_pw_keys, const PairArrays& old_pp_arrays,
-                                   const PairArrays& old_pw_arrays) {
+  // The per-pair part: pair rows, contact keys, per-pair arrays, and the contact history
+  // carried over from the lists before.
   const NeighborList& pp = broad_.particlePairs();
   const NeighborList& pw = broad_.particleTriangles();
 
@@ -290,6 +290,7 @@ void Simulation::refresh_pair_data(const NeighborList& old_pp, const NeighborLis
     remap_contact_history(old_pw, old_pw_keys, old_pw_arrays.history, pw, pw_row_, pw_keys_, pw_.history);
   }
   lists_built_ = true;
+  Kokkos::Profiling::popRegion();
 }
 
 void Simulation::compute_forces() {
@@ -326,16 +327,12 @@ void Simulation::account_energy() {
   // points, with the particles' step-averaged velocities (so that the work a particle receives is
   // exactly its kinetic energy change under symplectic Euler) and the walls' velocities. Per
   // particle, the sum over its contacts of f . (v_mean + w_mean x (c - x0)) is F . v_mean +
-  // T . w_mean (T taken about x0, as accumulate_contact_forces does), which integrate() sums as
-  // contact_work_step_; the walls' side of their contacts is their power. So
+  // T . w_mean (T taken about x0, as accumulate_contact_forces does), which integrate() sums and
+  // takes off absorbed_; the walls' side of their contacts is their power, added here. So
   //     absorbed = (work done by the walls) - (work received by the particles),
   // with no pass over the pairs.
-  double wall_work = 0;
   const int nw = walls_.num_walls();
-  if (nw == 0) {
-    absorbed_ -= contact_work_step_;
-    return;
-  }
+  if (nw == 0) return;
 
   // Each wall sums its triangles' pairs in the fixed order of the triangle-side list.
   const PairIncidenceList tp = broad_.triangleParticles();
@@ -345,6 +342,7 @@ void Simulation::account_energy() {
   auto spin = spin_torque_;
   const DeviceWallAccessor kin = walls_.accessor();
   const double dt = dt_;
+  double wall_work = 0;
   Kokkos::parallel_reduce(
       "oredem::wall_reports", Policy(0, nw), KOKKOS_LAMBDA(const int w, double& work) {
         WallReport r;
@@ -365,7 +363,7 @@ void Simulation::account_energy() {
         work += r.power * dt;
       },
       wall_work);
-  absorbed_ += wall_work - contact_work_step_;
+  absorbed_ += wall_work;
 }
 
 void Simulation::integrate() {
@@ -405,7 +403,7 @@ void Simulation::integrate() {
         q(i) = qi;
       },
       work);
-  contact_work_step_ = work;
+  absorbed_ -= work;  // the particles' side of the contact work (see account_energy)
 }
 
 void Simulation::step(int n) {

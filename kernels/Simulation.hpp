@@ -187,7 +187,11 @@ class Simulation {
 
   // Stages of a step, public because nvcc refuses device lambdas in private members.
   void upload_tables();
-  void build_lists();
+  /// \brief Brings the neighbour lists and the per-pair data up to date: a full build, or, when
+  /// \p changed lists the slots removed or inserted since the lists were made and the broad phase
+  /// allows it, those slots patched in (BroadPhase::patch). The contact history is carried over
+  /// either way.
+  void build_lists(const std::vector<int>& changed = {});
   void compute_forces();
   /// \brief E_cs, stressing events, damage and the breakage queue (kernels/BreakageTrigger.hpp).
   void trigger_breakage();
@@ -201,14 +205,6 @@ class Simulation {
   void mark_fresh(const std::vector<int>& slots);
 
  private:
-  /// \brief The per-pair part of a list update, after the broad phase was built or patched:
-  /// pair rows, contact keys, per-pair arrays, and the contact history carried over from the
-  /// lists before (\p old_*).
-  void refresh_pair_data(const NeighborList& old_pp, const NeighborList& old_pw,
-                         const Kokkos::View<ContactKey*, MemorySpace>& old_pp_keys,
-                         const Kokkos::View<ContactKey*, MemorySpace>& old_pw_keys, const PairArrays& old_pp_arrays,
-                         const PairArrays& old_pw_arrays);
-
   MaterialLibrary library_;
   SimulationSettings settings_;
   ShapeStore shapes_;
@@ -246,7 +242,6 @@ class Simulation {
   double timestep_for(const std::map<std::pair<int, double>, double>& lightest, const std::set<int>& particle_materials) const;
 
   double absorbed_ = 0;  ///< contact work absorbed since the start, J
-  double contact_work_step_ = 0;  ///< work the contacts did on the particles in the last integrate(), J
   double dt_ = 0, skin_ = 0, time_ = 0;
   std::int64_t steps_ = 0;
   int rebuilds_ = 0;

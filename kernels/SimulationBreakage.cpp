@@ -231,32 +231,11 @@ void Simulation::replace_broken() {
     // Smaller particles need a shorter step (spec section 7), unless the case fixed it.
     if (settings_.timestep <= 0 && !lightest.empty()) dt_ = std::min(dt_, timestep_for(lightest, particle_materials_));
     // The lists: the fragments patched into them (BroadPhase::patch) rather than a full build
-    // when the broad phase allows it; the per-pair part is the same either way.
+    // when the broad phase allows it.
     const auto lists_start = std::chrono::steady_clock::now();
     std::vector<int> changed = cut_slots;
     changed.insert(changed.end(), slots.begin(), slots.end());
-    const int n = particles_.num_slots();
-    radius_ = Kokkos::View<double*, MemorySpace>(Kokkos::view_alloc(Kokkos::WithoutInitializing, std::string("oredem::bounding_radius")), n);
-    {
-      auto radius = radius_;
-      auto alive = particles_.alive;
-      auto shape = particles_.shape;
-      const DeviceShapeAccessor shapes = shapes_.device_accessor();
-      Kokkos::parallel_for(
-          "oredem::bounding_radii", Policy(0, n),
-          KOKKOS_LAMBDA(const int i) { radius(i) = alive(i) ? shapes.bounding_radius(shape(i)) : -1.0; });
-    }
-    const NeighborList old_pp = broad_.particlePairs(), old_pw = broad_.particleTriangles();
-    const auto old_pp_keys = pp_keys_, old_pw_keys = pw_keys_;
-    const PairArrays old_pp_arrays = pp_, old_pw_arrays = pw_;
-    const Kokkos::pair<int, int> in_use(0, n);
-    if (lists_built_ && broad_.patch(Kokkos::subview(particles_.position, in_use), radius_,
-                                     Kokkos::subview(particles_.alive, in_use), walls_.triangles(), changed)) {
-      ++patches_;
-      refresh_pair_data(old_pp, old_pw, old_pp_keys, old_pw_keys, old_pp_arrays, old_pw_arrays);
-    } else {
-      build_lists();
-    }
+    build_lists(changed);
     list_update_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - lists_start).count();
   }
   Kokkos::Profiling::popRegion();
