@@ -28,6 +28,21 @@ inline MaterialLibrary two_materials(double young_ore, double young_steel, doubl
   return lib;
 }
 
+/// two_materials with an ore that breaks by the Tavares model but is far too tough to break in
+/// these tests (E_inf = 1e9 J/kg), so the trigger computes E_cs and nothing else happens.
+inline MaterialLibrary tough_ore(double young_ore, double young_steel, double friction) {
+  MaterialLibrary lib = two_materials(young_ore, young_steel, 0.3, friction, friction);
+  MaterialProperties& ore = lib.materials[0].props;
+  ore.model = breakage::BreakageModelKind::tavares;
+  ore.tavares.e_inf = 1e9;
+  ore.tavares.d0 = 0.001;
+  ore.tavares.phi = 1.0;
+  ore.tavares.sigma = 0.1;
+  ore.tavares.gamma = 5.0;
+  ore.tavares.min_specific_energy = 1e-3;
+  return lib;
+}
+
 inline Triangle triangle(const Vec3& a, const Vec3& b, const Vec3& c) {
   return Triangle{a, b, c, normalized(cross(b - a, c - a))};
 }
@@ -106,6 +121,23 @@ inline void lattice_bed(Simulation& sim, int shape, int n, std::uint64_t seed, d
   }
   sim.add_particles(specs);
   sim.add_fixed_wall(open_box(hx, hx, hz), 1);
+}
+
+/// A steel (material 1) box open at the top, inner half-widths \p half x \p half x 0.03 m centred
+/// at (0, 0, 0.03), and a press plate facing down at z = 0.0245 m, 1 mm narrower than the box,
+/// moving down at 1 m/s.
+inline void add_box_and_press(Simulation& sim, double half) {
+  Wall box;
+  box.name = "box";
+  box.mesh = make_box_mesh(Vec3{0, 0, 0.03}, Vec3{half, half, 0.03});
+  box.material = 1;
+  sim.add_wall(box);
+  Wall press;
+  press.name = "press";
+  press.mesh = make_plane(Vec3{0, 0, 0.0245}, Vec3{0, 0, -1}, half - 0.001, half - 0.001);
+  press.motion = WallMotion::translation(Vec3{0, 0, -1.0});
+  press.material = 1;
+  sim.add_wall(press);
 }
 
 }  // namespace oredem::test

@@ -45,19 +45,7 @@ SimulationSettings press_settings() {
   return set;
 }
 
-void add_walls(Simulation& sim) {
-  Wall box;
-  box.name = "box";
-  box.mesh = make_box_mesh(Vec3{0, 0, 0.03}, Vec3{0.03, 0.03, 0.03});
-  box.material = 1;
-  sim.add_wall(box);
-  Wall press;
-  press.name = "press";
-  press.mesh = make_plane(Vec3{0, 0, 0.0245}, Vec3{0, 0, -1}, 0.029, 0.029);
-  press.motion = WallMotion::translation(Vec3{0, 0, -1.0});
-  press.material = 1;
-  sim.add_wall(press);
-}
+void add_walls(Simulation& sim) { test::add_box_and_press(sim, 0.03); }
 
 /// Eight 10 mm particles of a weak ore under a press in a box: they break, and their fragments.
 std::unique_ptr<Simulation> press_scene() {

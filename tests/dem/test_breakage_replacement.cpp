@@ -231,17 +231,7 @@ TEST_CASE("over more than 1000 breakage events the total mass (particles + track
         specs.push_back(s);
       }
   sim.add_particles(specs);
-  Wall box;
-  box.name = "box";
-  box.mesh = make_box_mesh(Vec3{0, 0, 0.03}, Vec3{0.035, 0.035, 0.03});
-  box.material = 1;
-  sim.add_wall(box);
-  Wall press;
-  press.name = "press";
-  press.mesh = make_plane(Vec3{0, 0, 0.0245}, Vec3{0, 0, -1}, 0.034, 0.034);
-  press.motion = WallMotion::translation(Vec3{0, 0, -1.0});
-  press.material = 1;
-  sim.add_wall(press);
+  test::add_box_and_press(sim, 0.035);
   sim.prepare();
 
   auto total_mass = [&sim]() {

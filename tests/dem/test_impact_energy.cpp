@@ -19,20 +19,7 @@ namespace {
 
 constexpr double kYoungOre = 5e8, kYoungSteel = 1e11;
 
-// Ore that breaks by the Tavares model but is far too tough to break here, so the trigger
-// computes E_cs and nothing else happens; steel plate.
-MaterialLibrary tough_ore(double friction) {
-  MaterialLibrary lib = test::two_materials(kYoungOre, kYoungSteel, 0.3, friction, friction);
-  MaterialProperties& ore = lib.materials[0].props;
-  ore.model = breakage::BreakageModelKind::tavares;
-  ore.tavares.e_inf = 1e9;
-  ore.tavares.d0 = 0.001;
-  ore.tavares.phi = 1.0;
-  ore.tavares.sigma = 0.1;
-  ore.tavares.gamma = 5.0;
-  ore.tavares.min_specific_energy = 1e-3;
-  return lib;
-}
+MaterialLibrary tough_ore(double friction) { return test::tough_ore(kYoungOre, kYoungSteel, friction); }
 
 // Fine timesteps: the sampled peak of a half sine with N_load steps per loading quarter is low by
 // at most 1 - cos^2(pi / (4 N_load)) = 6e-5 at N_load = 100; symplectic Euler shifts the peak

@@ -25,20 +25,6 @@ namespace {
 
 constexpr double kYoungOre = 5e8, kYoungSteel = 1e11, kGravity = 9.81;
 
-// Ore too tough to break (the trigger only computes E_cs), frictionless against steel.
-MaterialLibrary frictionless_tough_ore() {
-  MaterialLibrary lib = test::two_materials(kYoungOre, kYoungSteel, 0.3, 0.0, 0.0);
-  MaterialProperties& ore = lib.materials[0].props;
-  ore.model = breakage::BreakageModelKind::tavares;
-  ore.tavares.e_inf = 1e9;
-  ore.tavares.d0 = 0.001;
-  ore.tavares.phi = 1.0;
-  ore.tavares.sigma = 0.1;
-  ore.tavares.gamma = 5.0;
-  ore.tavares.min_specific_energy = 1e-3;
-  return lib;
-}
-
 Quat random_rotation(std::mt19937_64& rng) {
   std::uniform_real_distribution<double> u(0, 1);
   const double u1 = u(rng), u2 = u(rng), u3 = u(rng);
@@ -63,7 +49,7 @@ SqueezeResult squeeze(std::uint64_t seed, double energy, int loading_steps) {
   set.loading_steps = loading_steps;
   set.breakage_seed = 3;
   set.replace_broken = false;
-  Simulation sim(frictionless_tough_ore(), set);
+  Simulation sim(test::tough_ore(kYoungOre, kYoungSteel, 0.0), set);  // frictionless against steel
   ConvexPolyhedron shape = generate_particle_shape(spec_particle_shape(1), 7);
   scale_to_sieve_size(shape, 0.0055);
   const int ore = sim.shapes().add(shape);

@@ -10,27 +10,12 @@
 #include <vector>
 
 #include "kernels/NeighborList.hpp"
+#include "tests/kernels/test_broad_phase_scene.hpp"
 
 using namespace oredem;
+using namespace oredem::test;
 
 namespace {
-
-struct Scene {
-  std::vector<Vec3> x;
-  std::vector<double> r;
-  std::vector<int> alive;
-  std::vector<Triangle> tris;
-  double skin = 0;
-};
-
-Triangle makeTriangle(const Vec3& a, const Vec3& b, const Vec3& c) {
-  Triangle t;
-  t.a = a;
-  t.b = b;
-  t.c = c;
-  t.normal = normalized(cross(b - a, c - a));
-  return t;
-}
 
 /// n particles, radii log-uniform over [r_min, ratio * r_min] (or, with \p big_fraction > 0,
 /// that fraction of radius ratio * r_min among fines of r_min), uniform in a cube sized so that
@@ -71,66 +56,6 @@ Scene randomScene(int n, double ratio, double fraction, unsigned seed, int num_t
     s.tris.push_back(makeTriangle(Vec3{0, 0, 0.5 * side}, Vec3{side, side, 0.5 * side}, Vec3{0.5 * side, 0.5 * side, 0.5 * side}));
   }
   return s;
-}
-
-template <class T>
-Kokkos::View<T*, MemorySpace> toDevice(const std::vector<T>& v, const char* label) {
-  Kokkos::View<T*, MemorySpace> d(std::string(label), v.size());
-  auto h = Kokkos::create_mirror_view(d);
-  for (size_t i = 0; i < v.size(); ++i) h(i) = v[i];
-  Kokkos::deep_copy(d, h);
-  return d;
-}
-
-std::vector<int> toHost(const Kokkos::View<int*, MemorySpace>& d) {
-  auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), d);
-  return std::vector<int>(h.data(), h.data() + h.extent(0));
-}
-
-struct DeviceScene {
-  Kokkos::View<Vec3*, MemorySpace> x;
-  Kokkos::View<double*, MemorySpace> r;
-  Kokkos::View<int*, MemorySpace> alive;
-  Kokkos::View<Triangle*, MemorySpace> tris;
-  explicit DeviceScene(const Scene& s)
-      : x(toDevice(s.x, "x")), r(toDevice(s.r, "r")), alive(toDevice(s.alive, "alive")), tris(toDevice(s.tris, "tris")) {}
-};
-
-bool live(const Scene& s, int i) { return s.alive[i] != 0 && s.r[i] > 0; }
-
-/// Brute-force half list (rows of j > i), the same arithmetic as the device test.
-std::vector<std::vector<int>> brutePairs(const Scene& s) {
-  const int n = static_cast<int>(s.x.size());
-  std::vector<std::vector<int>> rows(n);
-  for (int i = 0; i < n; ++i) {
-    if (!live(s, i)) continue;
-    for (int j = i + 1; j < n; ++j) {
-      if (!live(s, j)) continue;
-      const double si = s.r[i] + 0.5 * s.skin, sj = s.r[j] + 0.5 * s.skin;
-      if (norm2(s.x[j] - s.x[i]) <= math::square(si + sj)) rows[i].push_back(j);
-    }
-  }
-  return rows;
-}
-
-std::vector<std::vector<int>> bruteTriangles(const Scene& s) {
-  const int n = static_cast<int>(s.x.size());
-  std::vector<std::vector<int>> rows(n);
-  for (int i = 0; i < n; ++i) {
-    if (!live(s, i)) continue;
-    const double reach = s.r[i] + 0.5 * s.skin + 0.5 * s.skin;
-    for (int t = 0; t < static_cast<int>(s.tris.size()); ++t) {
-      const Triangle& tr = s.tris[t];
-      if (squaredDistancePointTriangle(s.x[i], tr.a, tr.b, tr.c) <= reach * reach) rows[i].push_back(t);
-    }
-  }
-  return rows;
-}
-
-std::vector<std::vector<int>> rowsOf(const std::vector<int>& offsets, const std::vector<int>& items) {
-  std::vector<std::vector<int>> rows(offsets.size() - 1);
-  for (size_t i = 0; i + 1 < offsets.size(); ++i) rows[i].assign(items.begin() + offsets[i], items.begin() + offsets[i + 1]);
-  return rows;
 }
 
 int rowOfEntry(const std::vector<int>& offsets, int k) {

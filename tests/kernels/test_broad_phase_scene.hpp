@@ -1,0 +1,96 @@
+#pragma once
+// Host scenes for the broad-phase tests (test_neighbor_list.cpp, test_neighbor_patch.cpp):
+// particles and triangles in host vectors, their device copies, and the O(N^2) brute-force
+// candidate lists with the build's own arithmetic.
+
+#include <Kokkos_Core.hpp>
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "kernels/NeighborList.hpp"
+
+namespace oredem::test {
+
+struct Scene {
+  std::vector<Vec3> x;
+  std::vector<double> r;
+  std::vector<int> alive;
+  std::vector<Triangle> tris;
+  double skin = 0;
+};
+
+inline Triangle makeTriangle(const Vec3& a, const Vec3& b, const Vec3& c) {
+  Triangle t;
+  t.a = a;
+  t.b = b;
+  t.c = c;
+  t.normal = normalized(cross(b - a, c - a));
+  return t;
+}
+
+template <class T>
+Kokkos::View<T*, MemorySpace> toDevice(const std::vector<T>& v, const char* label) {
+  Kokkos::View<T*, MemorySpace> d(std::string(label), v.size());
+  auto h = Kokkos::create_mirror_view(d);
+  for (std::size_t i = 0; i < v.size(); ++i) h(i) = v[i];
+  Kokkos::deep_copy(d, h);
+  return d;
+}
+
+inline std::vector<int> toHost(const Kokkos::View<int*, MemorySpace>& d) {
+  auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), d);
+  return std::vector<int>(h.data(), h.data() + h.extent(0));
+}
+
+struct DeviceScene {
+  Kokkos::View<Vec3*, MemorySpace> x;
+  Kokkos::View<double*, MemorySpace> r;
+  Kokkos::View<int*, MemorySpace> alive;
+  Kokkos::View<Triangle*, MemorySpace> tris;
+  explicit DeviceScene(const Scene& s)
+      : x(toDevice(s.x, "x")), r(toDevice(s.r, "r")), alive(toDevice(s.alive, "alive")), tris(toDevice(s.tris, "tris")) {}
+};
+
+inline bool live(const Scene& s, int i) { return s.alive[i] != 0 && s.r[i] > 0; }
+
+using Rows = std::vector<std::vector<int>>;
+
+inline Rows rowsOf(const std::vector<int>& offsets, const std::vector<int>& items) {
+  Rows rows(offsets.size() - 1);
+  for (std::size_t i = 0; i + 1 < offsets.size(); ++i) rows[i].assign(items.begin() + offsets[i], items.begin() + offsets[i + 1]);
+  return rows;
+}
+
+/// Brute-force half list (rows of j > i) with the build's arithmetic: |xi - xj| <= ri + rj + skin.
+inline Rows brutePairs(const Scene& s) {
+  const int n = static_cast<int>(s.x.size());
+  Rows rows(n);
+  for (int i = 0; i < n; ++i) {
+    if (!live(s, i)) continue;
+    for (int j = i + 1; j < n; ++j) {
+      if (!live(s, j)) continue;
+      const double si = s.r[i] + 0.5 * s.skin, sj = s.r[j] + 0.5 * s.skin;
+      if (norm2(s.x[j] - s.x[i]) <= math::square(si + sj)) rows[i].push_back(j);
+    }
+  }
+  return rows;
+}
+
+/// Brute-force particle-triangle rows: the triangle within r + skin of the centre.
+inline Rows bruteTriangles(const Scene& s) {
+  const int n = static_cast<int>(s.x.size());
+  Rows rows(n);
+  for (int i = 0; i < n; ++i) {
+    if (!live(s, i)) continue;
+    const double reach = s.r[i] + 0.5 * s.skin + 0.5 * s.skin;
+    for (int t = 0; t < static_cast<int>(s.tris.size()); ++t) {
+      const Triangle& tr = s.tris[t];
+      if (squaredDistancePointTriangle(s.x[i], tr.a, tr.b, tr.c) <= reach * reach) rows[i].push_back(t);
+    }
+  }
+  return rows;
+}
+
+}  // namespace oredem::test
