@@ -8,6 +8,7 @@
 /// Sign convention: a pair (i, j) stores the force on j (f_j = F_n n + F_t, n from i to j) and
 /// the contact point; i receives -f_j. A wall contact treats the wall as j.
 
+#include <string>
 #include <utility>
 
 #include <Kokkos_Core.hpp>
@@ -30,12 +31,16 @@ struct PairArrays {
   /// empty until the first swap.
   Kokkos::View<ContactHistory*, MemorySpace> previous_history;
 
-  void resize(int n) {
+  /// \brief \p n pairs, force and point zero; history zero too unless \p history_written: the
+  /// caller writes every pair's (remap_contact_history).
+  void resize(int n, bool history_written = false) {
     // Zeroed: ParticlePairForces does not rewrite the force and point of a pair that had no
     // contact on the previous step either.
     force = Kokkos::View<Vec3*, MemorySpace>("oredem::pair_force", n);
     point = Kokkos::View<Vec3*, MemorySpace>("oredem::pair_point", n);
-    history = Kokkos::View<ContactHistory*, MemorySpace>("oredem::pair_history", n);
+    history = history_written ? Kokkos::View<ContactHistory*, MemorySpace>(
+                                    Kokkos::view_alloc(Kokkos::WithoutInitializing, std::string("oredem::pair_history")), n)
+                              : Kokkos::View<ContactHistory*, MemorySpace>("oredem::pair_history", n);
   }
 
   /// \brief Makes `history` the previous step's (`previous_history`) and gives `history` a

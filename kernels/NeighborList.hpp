@@ -400,6 +400,11 @@ class BroadPhase {
   }
   /// \brief The skin distance.
   double skin() const { return skin_; }
+  /// \brief Changes the skin; the lists must be built again before they are used (or patched).
+  void setSkin(double skin) {
+    skin_ = skin;
+    built_ = false;
+  }
   /// \brief Patches made since the last build.
   int patchesSinceBuild() const { return patches_since_build_; }
   /// \brief Live slots patched in since the last build (they are not in the stored grid).
@@ -819,6 +824,7 @@ inline bool BroadPhase::patch(const PositionView& x, const RadiusView& radius, c
     merged.items = IntView(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::full_neighbors"), total);
     const auto mo = merged.offsets;
     const auto mi = merged.items;
+    IntView kept_end(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::patch_full_kept"), n);
     Kokkos::parallel_for(
         "oredem::broadphase::patch_full_fill_own", Policy(0, n), KOKKOS_LAMBDA(const int i) {
           int p = mo(i);
@@ -831,6 +837,7 @@ inline bool BroadPhase::patch(const PositionView& x, const RadiusView& radius, c
               if (!changed(fn(e))) mi(p++) = fn(e);
           }
           counts(i) = p;  // the cursor of the entries the new particles add
+          kept_end(i) = p;
         });
     Kokkos::parallel_for(
         "oredem::broadphase::patch_full_fill_new", Policy(0, k_rows), KOKKOS_LAMBDA(const int k) {
@@ -840,7 +847,26 @@ inline bool BroadPhase::patch(const PositionView& x, const RadiusView& radius, c
             if (!changed(j)) mi(Kokkos::atomic_fetch_add(&counts(j), 1)) = f;
           }
         });
-    sortRows("oredem::broadphase::patch_sort_full", merged);
+    // Sorted rows. An untouched row's kept entries are in order already (what is left of a
+    // sorted row): only the few entries the new particles added are inserted, and most rows have
+    // none (sorting every row was a third of a patch of a dense fragment bed).
+    Kokkos::parallel_for(
+        "oredem::broadphase::patch_sort_full", Policy(0, n), KOKKOS_LAMBDA(const int i) {
+          const int begin = mo(i), end = mo(i + 1);
+          if (changed(i)) {
+            sortAscending(mi.data() + begin, end - begin);
+            return;
+          }
+          for (int k = kept_end(i); k < end; ++k) {
+            const int v = mi(k);
+            int q = k - 1;
+            while (q >= begin && mi(q) > v) {
+              mi(q + 1) = mi(q);
+              --q;
+            }
+            mi(q + 1) = v;
+          }
+        });
     halfListOfFull(n, merged, half_, full_);
   }
 

@@ -225,20 +225,26 @@ void Simulation::prepare() {
   if (n > 0) {
     dt_ = settings_.timestep > 0 ? settings_.timestep : rule_timestep();
     if (!(dt_ > 0) || !std::isfinite(dt_)) throw std::invalid_argument("cannot derive a timestep: no contact type present");
-    auto size = particles_.size;
-    auto alive = particles_.alive;
-    double min_size = 0;
-    Kokkos::parallel_reduce(
-        "oredem::smallest_size", Policy(0, n),
-        KOKKOS_LAMBDA(const int i, double& m) {
-          if (alive(i)) m = math::min(m, size(i));
-        },
-        Kokkos::Min<double>(min_size));
-    skin_ = settings_.skin > 0 ? settings_.skin : 0.2 * min_size;
+    skin_ = settings_.skin > 0 ? settings_.skin : rule_skin();
   }
   broad_ = BroadPhase(skin_, broad_.capacity());
   lists_built_ = false;
+  skin_held_ = true;  // just set
   build_lists();
+}
+
+double Simulation::rule_skin() const {
+  const int n = particles_.num_slots();
+  auto size = particles_.size;
+  auto alive = particles_.alive;
+  double min_size = std::numeric_limits<double>::max();
+  Kokkos::parallel_reduce(
+      "oredem::smallest_size", Policy(0, n),
+      KOKKOS_LAMBDA(const int i, double& m) {
+        if (alive(i)) m = math::min(m, size(i));
+      },
+      Kokkos::Min<double>(min_size));
+  return min_size < std::numeric_limits<double>::max() ? 0.2 * min_size : skin_;
 }
 
 void Simulation::build_lists(const std::vector<int>& changed) {
@@ -266,6 +272,16 @@ void Simulation::build_lists(const std::vector<int>& changed) {
   if (!changed.empty() && broad_.patch(x, radius_, alive, walls_.triangles(), changed)) {
     ++patches_;
   } else {
+    // A full build takes the skin of the particles present now: fragments are smaller than
+    // the particles of the start, and a skin sized for those would give each fragment a
+    // neighbourhood of dozens of candidates (and every patch as many entries to copy).
+    if (settings_.skin <= 0 && !skin_held_ && particles_.num_alive() > 0) {
+      const double skin = rule_skin();
+      if (skin != skin_) {
+        skin_ = skin;
+        broad_.setSkin(skin_);
+      }
+    }
     broad_.build(x, radius_, alive, walls_.triangles());
     ++rebuilds_;
   }
@@ -283,13 +299,14 @@ void Simulation::build_lists(const std::vector<int>& changed) {
   pw_keys_ = Kokkos::View<ContactKey*, MemorySpace>(Kokkos::view_alloc(Kokkos::WithoutInitializing, std::string("oredem::pw_keys")), pw.numPairs());
   fill_contact_keys(pp, pp_row_, particles_.id, true, pp_keys_);
   fill_contact_keys(pw, pw_row_, particles_.id, false, pw_keys_);
-  pp_.resize(pp.numPairs());
-  pw_.resize(pw.numPairs());
+  pp_.resize(pp.numPairs(), lists_built_);  // remapped below: every pair's history written
+  pw_.resize(pw.numPairs(), lists_built_);
   if (lists_built_) {
     remap_contact_history(old_pp, old_pp_keys, old_pp_arrays.history, pp, pp_row_, pp_keys_, pp_.history);
     remap_contact_history(old_pw, old_pw_keys, old_pw_arrays.history, pw, pw_row_, pw_keys_, pw_.history);
   }
   lists_built_ = true;
+  skin_held_ = false;
   Kokkos::Profiling::popRegion();
 }
 
@@ -592,6 +609,7 @@ void Simulation::restore(const SimulationSnapshot& s) {
   walls_.update(time_);
   broad_ = BroadPhase(skin_, broad_.capacity());
   lists_built_ = false;
+  skin_held_ = true;  // the checkpoint's skin, as the run that wrote it had it until its next build
   build_lists();
   rebuilds_ = s.rebuilds;
   mark_fresh(s.fresh_slots);

@@ -30,7 +30,9 @@ struct SimulationSettings {
   Vec3 gravity{0, 0, -9.81};  ///< m/s2
   double timestep = 0;        ///< s; 0: from the Loading N-Steps rule
   int loading_steps = 15;     ///< N_load of the timestep rule
-  double skin = 0;            ///< Verlet skin, m; 0: 0.2 x the smallest particle size
+  /// Verlet skin, m; 0: 0.2 x the smallest particle size present, taken again at each full
+  /// build of the lists (so it follows the fragments of a breakage run down).
+  double skin = 0;
   /// Seed of the fracture energies drawn at insertion: particle id k gets
   /// E = fracture_energy_quantile(tavares, counter_uniform(breakage_seed, k), size).
   std::uint64_t breakage_seed = 0;
@@ -184,6 +186,9 @@ class Simulation {
   void restore(const SimulationSnapshot& snapshot);
   /// \brief The timestep the Loading N-Steps rule gives for the particles and walls present.
   double rule_timestep() const;
+  /// \brief The skin rule: 0.2 x the smallest size of the particles present (the current skin
+  /// when there is none).
+  double rule_skin() const;
 
   // Stages of a step, public because nvcc refuses device lambdas in private members.
   void upload_tables();
@@ -243,6 +248,8 @@ class Simulation {
 
   double absorbed_ = 0;  ///< contact work absorbed since the start, J
   double dt_ = 0, skin_ = 0, time_ = 0;
+  /// The next full build keeps skin_ (set by prepare() or restore()) instead of the skin rule.
+  bool skin_held_ = false;
   std::int64_t steps_ = 0;
   int rebuilds_ = 0;
   int patches_ = 0;

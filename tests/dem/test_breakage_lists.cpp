@@ -5,6 +5,7 @@
 // went on.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cstring>
 #include <filesystem>
 #include <memory>
@@ -131,4 +132,23 @@ TEST_CASE("breakage: a restart after patched lists is bit-identical to the run t
   CHECK(same_bits(positions(restarted), positions(*straight)));
   CHECK(restarted.energies().wall_work == straight->energies().wall_work);
   fs::remove_all(dir);
+}
+
+TEST_CASE("breakage: a full build takes the skin of the particles present, not of those at the start",
+          "[breakage][skin]") {
+  auto sim = press_scene();
+  const double initial_skin = sim->skin();
+  CHECK(initial_skin == Approx(0.2 * 0.01).epsilon(1e-12));  // 0.2 x the 10 mm particles' sieve size
+  sim->step(kSteps);
+  REQUIRE(sim->breakage_events() >= 10);
+  sim->build_lists();  // a full build (no slots named)
+  auto size = Kokkos::create_mirror_view_and_copy(HostSpace(), sim->particles().size);
+  auto alive = Kokkos::create_mirror_view_and_copy(HostSpace(), sim->particles().alive);
+  double smallest = 1e300;
+  for (int i = 0; i < sim->particles().num_slots(); ++i)
+    if (alive(i)) smallest = std::min(smallest, size(i));
+  INFO("smallest particle " << smallest << " m after " << sim->breakage_events() << " breakage events");
+  REQUIRE(smallest < 0.5 * 0.01);  // fragments much smaller than the parents are present
+  CHECK(sim->skin() == 0.2 * smallest);
+  CHECK(sim->skin() < initial_skin);
 }
