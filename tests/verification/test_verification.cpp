@@ -223,7 +223,8 @@ TEST_CASE("repeated impacts: limestone #1 with gamma 2.5 and 10 within the binom
 // about 1e-8 s) and the weight keeps crushing the fragment bed for a few 1e-4 s (50000 steps). A
 // run with 24 particles per energy (216 stations, particles resting on a stable face, main of
 // 2026-12-13 with the energy-consistent wall contact e67e9e1 and the list patches df74fb8) took
-// 1399 s on 2 threads (10616 breakages; breakage host time 16.1% of the wall time). May-fail: it
+// 1399 s on 2 threads (10616 breakages; breakage host time 16.1% of the wall time); since 4512e7a
+// (the skin follows the fragments down) 861 s and 7.0%, with the same t-values. May-fail: it
 // misses the criteria (t-values in %, simulated vs UFRJ):
 //   E J/kg  broken  t10 (model)   t4 (model)    t2 (model)
 //    150    2/24    0.83 (2.49)   4.37 (5.84)   13.8 (18.1)
