@@ -26,6 +26,11 @@ namespace oredem {
 struct PairArrays {
   Kokkos::View<Vec3*, MemorySpace> force;  ///< force on the pair's second body (j or the wall), N
   Kokkos::View<Vec3*, MemorySpace> point;  ///< contact point, m
+  /// 1 where the pair touched on the last force pass (its force and point are set), else 0:
+  /// one byte per pair, so that the per-particle sums read the force only of the pairs that
+  /// touch (a settled bed has about three candidates per contact, and the force loads, scattered
+  /// over the pairs of the lower rows, were most of the sums' time). Particle-particle list only.
+  Kokkos::View<unsigned char*, MemorySpace> touching;
   Kokkos::View<ContactHistory*, MemorySpace> history;
   /// The history of the previous step while a kernel writes `history` (see swap_history);
   /// empty until the first swap.
@@ -38,6 +43,7 @@ struct PairArrays {
     // contact on the previous step either.
     force = Kokkos::View<Vec3*, MemorySpace>("oredem::pair_force", n);
     point = Kokkos::View<Vec3*, MemorySpace>("oredem::pair_point", n);
+    touching = Kokkos::View<unsigned char*, MemorySpace>("oredem::pair_touching", n);
     history = history_written ? Kokkos::View<ContactHistory*, MemorySpace>(
                                     Kokkos::view_alloc(Kokkos::WithoutInitializing, std::string("oredem::pair_history")), n)
                               : Kokkos::View<ContactHistory*, MemorySpace>("oredem::pair_history", n);
@@ -128,6 +134,7 @@ struct ParticlePairForces {
     }
     out.force(pair) = Vec3{};
     out.point(pair) = Vec3{};
+    out.touching(pair) = 0;
     ContactHistory none;
     none.normal = axis;
     out.history(pair) = none;
@@ -147,7 +154,11 @@ struct ParticlePairForces {
       no_contact(pair, h, h.normal);  // bounding spheres apart: most candidate pairs of a settled bed
       return;
     }
-    const ContactGeometry g = narrow_phase(shapes.view(si), xi, p.q(i), shapes.view(sj), xj, p.q(j), h.normal);
+    // Two spheres (a ball bed, grinding media) need neither orientation nor the shape views.
+    const ContactGeometry g =
+        shapes.kind(si) == ShapeKind::sphere && shapes.kind(sj) == ShapeKind::sphere
+            ? contact_spheres(shapes.radius(si), xi, shapes.radius(sj), xj)
+            : narrow_phase(shapes.view(si), xi, p.q(i), shapes.view(sj), xj, p.q(j), h.normal);
     if (!g.touching) {
       no_contact(pair, h, g.normal);
       return;
@@ -161,6 +172,7 @@ struct ParticlePairForces {
     if (p.is_fresh(i) || p.is_fresh(j)) h = fresh_contact_history(g);
     out.force(pair) = contact_force<NormalLaw, TangentialLaw>(g, vi, vj, k, pp, dt, h);
     out.point(pair) = g.point;
+    out.touching(pair) = 1;
     out.history(pair) = h;
   }
 };
@@ -259,6 +271,7 @@ struct AccumulateContactForces {
   Kokkos::View<const int*, MemorySpace> alive;
   PairIncidenceList full;
   Kokkos::View<const Vec3*, MemorySpace> pp_force, pp_point;
+  Kokkos::View<const unsigned char*, MemorySpace> pp_touching;
   NeighborList walls;
   Kokkos::View<const Vec3*, MemorySpace> pw_force, pw_point;
   Kokkos::View<Vec3*, MemorySpace> force, torque;
@@ -270,9 +283,9 @@ struct AccumulateContactForces {
       for (int n = 0; n < full.numNeighbor(i); ++n) {
         const int j = full.getNeighbor(i, n);
         const int pair = full.getPair(i, n);
+        if (!pp_touching(pair)) continue;  // no contact: its force is zero (adds exactly nothing)
         // pp_force is the force on the pair's higher particle; the lower one gets its opposite.
         const Vec3 fp = pp_force(pair);
-        if (fp.x == 0 && fp.y == 0 && fp.z == 0) continue;  // no contact (adds exactly nothing)
         const Vec3 fi = j > i ? -fp : fp;
         f += fi;
         t += cross(pp_point(pair) - xi, fi);

@@ -329,7 +329,7 @@ void Simulation::compute_forces() {
   Kokkos::parallel_for("oredem::particle_wall_forces", Policy(0, broad_.particleTriangles().numPairs()), wall_forces);
 
   AccumulateContactForces sum{particles_.position, particles_.alive, broad_.particleFull(), pp_.force, pp_.point,
-                              broad_.particleTriangles(), pw_.force, pw_.point, particles_.force, particles_.torque};
+                              pp_.touching, broad_.particleTriangles(), pw_.force, pw_.point, particles_.force, particles_.torque};
   Kokkos::parallel_for("oredem::accumulate_contact_forces", Policy(0, n), sum);
   if (fresh_pending_) {
     // The fragments' contacts have started; from now on they follow the law as any other.
