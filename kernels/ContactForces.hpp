@@ -26,10 +26,12 @@ namespace oredem {
 struct PairArrays {
   Kokkos::View<Vec3*, MemorySpace> force;  ///< force on the pair's second body (j or the wall), N
   Kokkos::View<Vec3*, MemorySpace> point;  ///< contact point, m
-  /// 1 where the pair touched on the last force pass (its force and point are set), else 0:
-  /// one byte per pair, so that the per-particle sums read the force only of the pairs that
-  /// touch (a settled bed has about three candidates per contact, and the force loads, scattered
-  /// over the pairs of the lower rows, were most of the sums' time). Particle-particle list only.
+  /// 1 where the pair's history is not the no-contact form (history_apart), else 0; after a
+  /// force pass, 1 exactly where the pair touched (its force and point set). One byte per pair:
+  /// the per-particle sums read the force only of the pairs that touch (a settled bed has about
+  /// three candidates per contact, and the force loads, scattered over the pairs of the lower
+  /// rows, were most of the sums' time), and the force pass reads no history of a pair whose
+  /// bounding spheres are apart and that had no contact. Particle-particle list only.
   Kokkos::View<unsigned char*, MemorySpace> touching;
   Kokkos::View<ContactHistory*, MemorySpace> history;
   /// The history of the previous step while a kernel writes `history` (see swap_history);
@@ -49,6 +51,9 @@ struct PairArrays {
                               : Kokkos::View<ContactHistory*, MemorySpace>("oredem::pair_history", n);
   }
 
+  /// \brief Sets `touching` from `history` (after the history was remapped or restored).
+  void mark_touching_from_history() const;
+
   /// \brief Makes `history` the previous step's (`previous_history`) and gives `history` a
   /// buffer of the same length for a kernel that writes every pair's history from it.
   void swap_history() {
@@ -58,6 +63,21 @@ struct PairArrays {
     std::swap(previous_history, history);
   }
 };
+
+/// \brief Whether \p h is the history of a pair without contact on its last step (as
+/// ParticlePairForces::no_contact writes it, or zero): no force, overlap or slip to carry.
+KOKKOS_INLINE_FUNCTION bool history_apart(const ContactHistory& h) {
+  return h.overlap == 0 && h.normal_force == 0 && h.sliding == 0 && h.tangential_force.x == 0 &&
+         h.tangential_force.y == 0 && h.tangential_force.z == 0;
+}
+
+inline void PairArrays::mark_touching_from_history() const {
+  const auto h = history;
+  const auto t = touching;
+  Kokkos::parallel_for(
+      "oredem::mark_touching", Kokkos::RangePolicy<ExecutionSpace>(0, static_cast<int>(h.extent(0))),
+      KOKKOS_LAMBDA(const int p) { t(p) = history_apart(h(p)) ? 0 : 1; });
+}
 
 /// \brief Read-only particle state the contact loops need.
 struct ParticleState {
@@ -117,18 +137,13 @@ struct ParticlePairForces {
   PairArrays out;
   double dt = 0;
 
-  /// Whether history \p h is one that no_contact wrote (the pair had no contact last step).
-  KOKKOS_INLINE_FUNCTION static bool was_apart(const ContactHistory& h) {
-    return h.overlap == 0 && h.normal_force == 0 && h.sliding == 0 && h.tangential_force.x == 0 &&
-           h.tangential_force.y == 0 && h.tangential_force.z == 0;
-  }
 
   /// A pair without contact: zero force and point, no history but the narrow phase's last axis
   /// (the next step's trial axis; zero for none). When it had none on the previous step either
   /// (\p h, as read), its force and point are zero already: only a changed axis is written. Most
   /// candidate pairs are such, and these writes were a good part of a sphere bed's step.
   KOKKOS_INLINE_FUNCTION void no_contact(const int pair, const ContactHistory& h, const Vec3& axis) const {
-    if (was_apart(h)) {
+    if (history_apart(h)) {
       if (!(axis.x == h.normal.x && axis.y == h.normal.y && axis.z == h.normal.z)) out.history(pair).normal = axis;
       return;
     }
@@ -142,18 +157,24 @@ struct ParticlePairForces {
 
   KOKKOS_INLINE_FUNCTION void operator()(const int pair) const {
     const int i = pair_row(pair), j = list.neighbors(pair);
-    ContactHistory h = out.history(pair);
     if (!p.alive(i) || !p.alive(j)) {
-      no_contact(pair, h, Vec3{});
+      no_contact(pair, out.history(pair), Vec3{});
       return;
     }
     const Vec3 xi = p.x(i), xj = p.x(j);
     const int si = p.shape(i), sj = p.shape(j);
     const double reach = shapes.bounding_radius(si) + shapes.bounding_radius(sj);
     if (norm2(xj - xi) >= reach * reach) {
-      no_contact(pair, h, h.normal);  // bounding spheres apart: most candidate pairs of a settled bed
+      // Bounding spheres apart: most candidate pairs of a settled bed. Without a contact on the
+      // last step the history is the no-contact form with this axis already: nothing to read
+      // (72 bytes a pair) or to write.
+      if (out.touching(pair)) {
+        const ContactHistory h = out.history(pair);
+        no_contact(pair, h, h.normal);
+      }
       return;
     }
+    ContactHistory h = out.history(pair);
     // Two spheres (a ball bed, grinding media) need neither orientation nor the shape views.
     const ContactGeometry g =
         shapes.kind(si) == ShapeKind::sphere && shapes.kind(sj) == ShapeKind::sphere

@@ -304,6 +304,7 @@ void Simulation::build_lists(const std::vector<int>& changed) {
   if (lists_built_) {
     remap_contact_history(old_pp, old_pp_keys, old_pp_arrays.history, pp, pp_row_, pp_keys_, pp_.history);
     remap_contact_history(old_pw, old_pw_keys, old_pw_arrays.history, pw, pw_row_, pw_keys_, pw_.history);
+    pp_.mark_touching_from_history();
   }
   lists_built_ = true;
   skin_held_ = false;
@@ -615,6 +616,7 @@ void Simulation::restore(const SimulationSnapshot& s) {
   mark_fresh(s.fresh_slots);
   detail::assign_history(s.pp_keys, s.pp_history, pp_keys_, pp_);
   detail::assign_history(s.pw_keys, s.pw_history, pw_keys_, pw_);
+  pp_.mark_touching_from_history();
 }
 
 std::vector<int> sharp_edge_flags(const std::vector<Triangle>& triangles, double cos_flat) {
