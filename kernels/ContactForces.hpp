@@ -161,7 +161,8 @@ struct ParticlePairForces {
       no_contact(pair, out.history(pair), Vec3{});
       return;
     }
-    const Vec3 xi = p.x(i), xj = p.x(j);
+    const Vec3& xi = p.x(i);  // references: a copy to the stack was reloaded across its stores (store-forwarding stalls)
+    const Vec3& xj = p.x(j);
     const int si = p.shape(i), sj = p.shape(j);
     const double reach = shapes.bounding_radius(si) + shapes.bounding_radius(sj);
     if (norm2(xj - xi) >= reach * reach) {
