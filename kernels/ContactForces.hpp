@@ -26,12 +26,13 @@ namespace oredem {
 struct PairArrays {
   Kokkos::View<Vec3*, MemorySpace> force;  ///< force on the pair's second body (j or the wall), N
   Kokkos::View<Vec3*, MemorySpace> point;  ///< contact point, m
-  /// 1 where the pair's history is not the no-contact form (history_apart), else 0; after a
-  /// force pass, 1 exactly where the pair touched (its force and point set). One byte per pair:
-  /// the per-particle sums read the force only of the pairs that touch (a settled bed has about
-  /// three candidates per contact, and the force loads, scattered over the pairs of the lower
-  /// rows, were most of the sums' time), and the force pass reads no history of a pair whose
-  /// bounding spheres are apart and that had no contact. Particle-particle list only.
+  /// After a force pass, 1 exactly where the pair touched (its force and point set), else 0.
+  /// One byte per pair: the per-particle sums read the force only of the pairs that touch (a
+  /// settled bed has about three candidates per contact, and the force loads, scattered over the
+  /// pairs of the lower rows, were most of the sums' time). In the particle-particle list it is
+  /// also kept equal to "the history is not the no-contact form" (history_apart) between passes,
+  /// so that the force pass reads no history of a pair whose bounding spheres are apart and that
+  /// had no contact.
   Kokkos::View<unsigned char*, MemorySpace> touching;
   Kokkos::View<ContactHistory*, MemorySpace> history;
   /// The history of the previous step while a kernel writes `history` (see swap_history);
@@ -136,7 +137,6 @@ struct ParticlePairForces {
   Kokkos::View<const int*, MemorySpace> pair_row;  ///< row i of each pair
   PairArrays out;
   double dt = 0;
-
 
   /// A pair without contact: zero force and point, no history but the narrow phase's last axis
   /// (the next step's trial axis; zero for none). When it had none on the previous step either
@@ -244,9 +244,10 @@ struct ParticleWallForces {
   KOKKOS_INLINE_FUNCTION void operator()(const int pair) const {
     const int i = pair_row(pair), t = list.neighbors(pair);
     const int w = walls.triangle_wall(t);
-    // Every pair is summed: a pair without contact gets zero force and a zero point.
+    // Every pair is written: a pair without contact gets zero force and point, touching 0.
     out.force(pair) = Vec3{};
     out.point(pair) = Vec3{};
+    out.touching(pair) = 0;
     if (!p.alive(i) || !walls.kinematics.active(w)) {
       out.history(pair) = ContactHistory{};
       return;
@@ -282,6 +283,7 @@ struct ParticleWallForces {
     }
     out.force(pair) = contact_force<NormalLaw, TangentialLaw>(g, vi, vw, k, pp, dt, h);
     out.point(pair) = g.point;
+    out.touching(pair) = 1;
     out.history(pair) = h;
   }
 };
@@ -296,6 +298,7 @@ struct AccumulateContactForces {
   Kokkos::View<const unsigned char*, MemorySpace> pp_touching;
   NeighborList walls;
   Kokkos::View<const Vec3*, MemorySpace> pw_force, pw_point;
+  Kokkos::View<const unsigned char*, MemorySpace> pw_touching;
   Kokkos::View<Vec3*, MemorySpace> force, torque;
 
   KOKKOS_INLINE_FUNCTION void operator()(const int i) const {
@@ -314,9 +317,8 @@ struct AccumulateContactForces {
       }
       for (int n = 0; n < walls.numNeighbor(i); ++n) {
         const int pair = walls.getPair(i, n);
-        const Vec3 fw = pw_force(pair);
-        if (fw.x == 0 && fw.y == 0 && fw.z == 0) continue;
-        const Vec3 fi = -fw;
+        if (!pw_touching(pair)) continue;
+        const Vec3 fi = -pw_force(pair);
         f += fi;
         t += cross(pw_point(pair) - xi, fi);
       }

@@ -229,7 +229,6 @@ void Simulation::prepare() {
   }
   broad_ = BroadPhase(skin_, broad_.capacity());
   lists_built_ = false;
-  skin_held_ = true;  // just set
   build_lists();
 }
 
@@ -274,8 +273,10 @@ void Simulation::build_lists(const std::vector<int>& changed) {
   } else {
     // A full build takes the skin of the particles present now: fragments are smaller than
     // the particles of the start, and a skin sized for those would give each fragment a
-    // neighbourhood of dozens of candidates (and every patch as many entries to copy).
-    if (settings_.skin <= 0 && !skin_held_ && particles_.num_alive() > 0) {
+    // neighbourhood of dozens of candidates (and every patch as many entries to copy). The
+    // first build after prepare() or restore() keeps the skin they set (restore: the
+    // checkpoint's, as the run that wrote it had it until its next build).
+    if (settings_.skin <= 0 && lists_built_) {
       const double skin = rule_skin();
       if (skin != skin_) {
         skin_ = skin;
@@ -307,7 +308,6 @@ void Simulation::build_lists(const std::vector<int>& changed) {
     pp_.mark_touching_from_history();
   }
   lists_built_ = true;
-  skin_held_ = false;
   Kokkos::Profiling::popRegion();
 }
 
@@ -330,7 +330,8 @@ void Simulation::compute_forces() {
   Kokkos::parallel_for("oredem::particle_wall_forces", Policy(0, broad_.particleTriangles().numPairs()), wall_forces);
 
   AccumulateContactForces sum{particles_.position, particles_.alive, broad_.particleFull(), pp_.force, pp_.point,
-                              pp_.touching, broad_.particleTriangles(), pw_.force, pw_.point, particles_.force, particles_.torque};
+                              pp_.touching, broad_.particleTriangles(), pw_.force, pw_.point, pw_.touching,
+                              particles_.force, particles_.torque};
   Kokkos::parallel_for("oredem::accumulate_contact_forces", Policy(0, n), sum);
   if (fresh_pending_) {
     // The fragments' contacts have started; from now on they follow the law as any other.
@@ -609,8 +610,7 @@ void Simulation::restore(const SimulationSnapshot& s) {
   }
   walls_.update(time_);
   broad_ = BroadPhase(skin_, broad_.capacity());
-  lists_built_ = false;
-  skin_held_ = true;  // the checkpoint's skin, as the run that wrote it had it until its next build
+  lists_built_ = false;  // the build below keeps the checkpoint's skin
   build_lists();
   rebuilds_ = s.rebuilds;
   mark_fresh(s.fresh_slots);

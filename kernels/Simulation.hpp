@@ -248,8 +248,6 @@ class Simulation {
 
   double absorbed_ = 0;  ///< contact work absorbed since the start, J
   double dt_ = 0, skin_ = 0, time_ = 0;
-  /// The next full build keeps skin_ (set by prepare() or restore()) instead of the skin rule.
-  bool skin_held_ = false;
   std::int64_t steps_ = 0;
   int rebuilds_ = 0;
   int patches_ = 0;
