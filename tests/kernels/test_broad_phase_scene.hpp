@@ -1,10 +1,14 @@
 #pragma once
 // Host scenes for the broad-phase tests (test_neighbor_list.cpp, test_neighbor_patch.cpp):
 // particles and triangles in host vectors, their device copies, and the O(N^2) brute-force
-// candidate lists with the build's own arithmetic.
+// candidate lists with the build's own arithmetic, and the invariants every built or patched
+// BroadPhase must keep (checkInvariants).
+
+#include <catch2/catch.hpp>
 
 #include <Kokkos_Core.hpp>
 
+#include <algorithm>
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -91,6 +95,59 @@ inline Rows bruteTriangles(const Scene& s) {
     }
   }
   return rows;
+}
+
+/// The invariants of NeighborList.hpp: the full list is both sides of the half list with the
+/// pair index of each entry; the triangle side is the transpose with the entry index.
+inline void checkInvariants(const BroadPhase& bp) {
+  const auto half_off = toHost(bp.particlePairs().offsets);
+  const auto half_nb = toHost(bp.particlePairs().neighbors);
+  const Rows half = rowsOf(half_off, half_nb);
+  const int n = static_cast<int>(half.size());
+  Rows expected_full(n);
+  for (int i = 0; i < n; ++i)
+    for (size_t k = 0; k < half[i].size(); ++k) {
+      const int j = half[i][k];
+      CHECK(j > i);
+      if (k > 0) CHECK(half[i][k - 1] < j);
+      expected_full[i].push_back(j);
+      expected_full[j].push_back(i);
+    }
+  for (auto& row : expected_full) std::sort(row.begin(), row.end());
+  const auto full_off = toHost(bp.particleFull().offsets);
+  const auto full_nb = toHost(bp.particleFull().neighbors);
+  const auto full_pairs = toHost(bp.particleFull().pairs);
+  CHECK(rowsOf(full_off, full_nb) == expected_full);
+  int bad = 0;
+  for (int i = 0; i < n; ++i)
+    for (int k = full_off[i]; k < full_off[i + 1]; ++k) {
+      const int j = full_nb[k], p = full_pairs[k];
+      const int row = static_cast<int>(std::upper_bound(half_off.begin(), half_off.end(), p) - half_off.begin()) - 1;
+      if (p < 0 || p >= static_cast<int>(half_nb.size()) || row != std::min(i, j) || half_nb[p] != std::max(i, j)) ++bad;
+    }
+  CHECK(bad == 0);
+  const auto pt_off = toHost(bp.particleTriangles().offsets);
+  const auto pt_nb = toHost(bp.particleTriangles().neighbors);
+  const Rows pt = rowsOf(pt_off, pt_nb);
+  const int nt = bp.triangleParticles().numRows();
+  Rows expected_tp(nt);
+  for (int i = 0; i < static_cast<int>(pt.size()); ++i)
+    for (size_t k = 0; k < pt[i].size(); ++k) {
+      if (k > 0) CHECK(pt[i][k - 1] < pt[i][k]);
+      expected_tp[pt[i][k]].push_back(i);
+    }
+  const auto tp_off = toHost(bp.triangleParticles().offsets);
+  const auto tp_nb = toHost(bp.triangleParticles().neighbors);
+  const auto tp_pairs = toHost(bp.triangleParticles().pairs);
+  CHECK(rowsOf(tp_off, tp_nb) == expected_tp);
+  int bad_wall = 0;
+  for (int t = 0; t < nt; ++t)
+    for (int k = tp_off[t]; k < tp_off[t + 1]; ++k) {
+      const int p = tp_pairs[k];
+      if (p < 0 || p >= static_cast<int>(pt_nb.size()) || pt_nb[p] != t || p < pt_off[tp_nb[k]] || p >= pt_off[tp_nb[k] + 1])
+        ++bad_wall;
+    }
+  CHECK(bad_wall == 0);
 }
 
 }  // namespace oredem::test

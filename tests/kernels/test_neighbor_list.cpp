@@ -58,72 +58,19 @@ Scene randomScene(int n, double ratio, double fraction, unsigned seed, int num_t
   return s;
 }
 
-int rowOfEntry(const std::vector<int>& offsets, int k) {
-  return static_cast<int>(std::upper_bound(offsets.begin(), offsets.end(), k) - offsets.begin()) - 1;
-}
-
-bool strictlyAscending(const std::vector<std::vector<int>>& rows) {
-  for (const auto& row : rows)
-    for (size_t k = 1; k < row.size(); ++k)
-      if (!(row[k - 1] < row[k])) return false;
-  return true;
-}
-
 /// Checks every list of \p bp against brute force for the scene.
 void checkAgainstBruteForce(const Scene& s, const BroadPhase& bp) {
   const int n = static_cast<int>(s.x.size());
   const int nt = static_cast<int>(s.tris.size());
-  // Half list: rows sorted and equal to brute force.
-  const auto half_off = toHost(bp.particlePairs().offsets);
-  const auto half = rowsOf(half_off, toHost(bp.particlePairs().neighbors));
-  const auto expected = brutePairs(s);
+  // Half list and particle-triangle list equal to brute force; the full list and the triangle
+  // side as the invariants require (both sides of the half list with the pair index of each
+  // entry; the transpose with the entry index), rows sorted.
+  const auto half = rowsOf(toHost(bp.particlePairs().offsets), toHost(bp.particlePairs().neighbors));
   REQUIRE(static_cast<int>(half.size()) == n);
-  CHECK(strictlyAscending(half));
-  CHECK(half == expected);
-  // Full list: row i = every j paired with i, ascending; pair ids point at the half entry.
-  std::vector<std::vector<int>> expected_full(n);
-  for (int i = 0; i < n; ++i)
-    for (int j : expected[i]) {
-      expected_full[i].push_back(j);
-      expected_full[j].push_back(i);
-    }
-  for (auto& row : expected_full) std::sort(row.begin(), row.end());
-  const auto full_off = toHost(bp.particleFull().offsets);
-  const auto full_nb = toHost(bp.particleFull().neighbors);
-  const auto full_pairs = toHost(bp.particleFull().pairs);
-  const auto half_nb = toHost(bp.particlePairs().neighbors);
-  CHECK(rowsOf(full_off, full_nb) == expected_full);
-  int bad_pairs = 0;
-  for (int i = 0; i < n; ++i)
-    for (int k = full_off[i]; k < full_off[i + 1]; ++k) {
-      const int j = full_nb[k], p = full_pairs[k];
-      if (p < 0 || p >= static_cast<int>(half_nb.size()) || rowOfEntry(half_off, p) != std::min(i, j) ||
-          half_nb[p] != std::max(i, j))
-        ++bad_pairs;
-    }
-  CHECK(bad_pairs == 0);
-  // Particle-triangle list and its triangle-side view.
-  const auto pt_off = toHost(bp.particleTriangles().offsets);
-  const auto pt_nb = toHost(bp.particleTriangles().neighbors);
-  const auto pt = rowsOf(pt_off, pt_nb);
-  const auto expected_pt = bruteTriangles(s);
-  CHECK(strictlyAscending(pt));
-  CHECK(pt == expected_pt);
-  std::vector<std::vector<int>> expected_tp(nt);
-  for (int i = 0; i < n; ++i)
-    for (int t : expected_pt[i]) expected_tp[t].push_back(i);
-  const auto tp_off = toHost(bp.triangleParticles().offsets);
-  const auto tp_nb = toHost(bp.triangleParticles().neighbors);
-  const auto tp_pairs = toHost(bp.triangleParticles().pairs);
-  REQUIRE(static_cast<int>(tp_off.size()) == nt + 1);
-  CHECK(rowsOf(tp_off, tp_nb) == expected_tp);
-  int bad_wall_pairs = 0;
-  for (int t = 0; t < nt; ++t)
-    for (int k = tp_off[t]; k < tp_off[t + 1]; ++k) {
-      const int p = tp_pairs[k];
-      if (p < 0 || p >= static_cast<int>(pt_nb.size()) || pt_nb[p] != t || rowOfEntry(pt_off, p) != tp_nb[k]) ++bad_wall_pairs;
-    }
-  CHECK(bad_wall_pairs == 0);
+  CHECK(half == brutePairs(s));
+  CHECK(rowsOf(toHost(bp.particleTriangles().offsets), toHost(bp.particleTriangles().neighbors)) == bruteTriangles(s));
+  REQUIRE(bp.triangleParticles().numRows() == nt);
+  checkInvariants(bp);
 }
 
 long long totalPairs(const std::vector<std::vector<int>>& rows) {
