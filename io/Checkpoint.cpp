@@ -21,7 +21,7 @@ static_assert(sizeof(Quat) == 4 * sizeof(double), "Quat must be four packed doub
 
 using Int64 = std::int64_t;
 constexpr const char* format_name = "oredem-checkpoint";
-constexpr Int64 format_version = 1;
+constexpr Int64 format_version = 2;  // 2: contact histories carry the narrow phase's simplex
 
 using io_detail::h5_type;
 

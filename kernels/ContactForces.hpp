@@ -123,6 +123,7 @@ KOKKOS_INLINE_FUNCTION Vec3 contact_force(const ContactGeometry& g, const Vec3& 
   h.tangential_force = ft;
   h.normal = n;
   h.sliding = sliding;
+  h.simplex = g.simplex;
   return fj;
 }
 
@@ -180,7 +181,7 @@ struct ParticlePairForces {
     const ContactGeometry g =
         shapes.kind(si) == ShapeKind::sphere && shapes.kind(sj) == ShapeKind::sphere
             ? contact_spheres(shapes.radius(si), xi, shapes.radius(sj), xj)
-            : narrow_phase(shapes.view(si), xi, p.q(i), shapes.view(sj), xj, p.q(j), h.normal);
+            : narrow_phase(shapes.view(si), xi, p.q(i), shapes.view(sj), xj, p.q(j), h.normal, h.simplex, false);
     if (!g.touching) {
       no_contact(pair, h, g.normal);
       return;

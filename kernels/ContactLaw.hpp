@@ -6,6 +6,7 @@
 
 #include "core/Math.hpp"
 #include "core/Vec3.hpp"
+#include "kernels/SimplexCache.hpp"
 
 namespace oredem {
 
@@ -16,6 +17,7 @@ struct ContactHistory {
   Vec3 tangential_force;    ///< F_t of the previous step (world frame), N
   Vec3 normal;              ///< contact normal of the previous step (warm start of the narrow phase)
   int sliding = 0;          ///< 1 if the contact slid on the previous step
+  SimplexCache simplex;     ///< polyhedron pair: the narrow phase's tetrahedron (its next warm start)
 };
 
 /// \brief Stiffnesses of one contact: K_c from the two sides in series, and K_d = K_c / eps^2.

@@ -15,8 +15,12 @@
 ///   along `normal`, so the law's F ds is the work the bodies do on the contact.
 /// - `feature_a`, `feature_b` are `type << 28 | index` (see `feature`): the vertex, edge (index
 ///   into the shape's edge list) or face of each body that supports the contact along its normal.
+///   A polyhedron pair finds them only when asked (`with_features`): the force kernels do not.
+/// - `simplex` is, for a touching polyhedron pair, the GJK tetrahedron that enclosed the origin:
+///   passed back on the next step, it skips GJK while it still encloses it (warm start).
 
 #include "core/ShapeView.hpp"
+#include "kernels/SimplexCache.hpp"
 
 namespace oredem {
 
@@ -47,10 +51,24 @@ struct ContactGeometry {
   /// `overlap` minus the spring overlap, m: non-zero only for a wall face contact, where it is
   /// -tau log(sum of the vertices' soft-max weights), between -tau log(vertices) and 0.
   double overlap_relief = 0;
+  /// Touching polyhedron pair: the tetrahedron of A - B (vertex indices) that enclosed the
+  /// origin, the next step's warm start; n = 0 otherwise.
+  SimplexCache simplex;
 
   /// \brief What the contact law compresses its spring by, m.
   KOKKOS_INLINE_FUNCTION double spring_overlap() const { return overlap - overlap_relief; }
 };
+
+/// \brief The same simplex cache with A and B swapped (the points of B - A).
+KOKKOS_INLINE_FUNCTION SimplexCache swapped(const SimplexCache& c) {
+  SimplexCache r;
+  r.n = c.n;
+  for (int k = 0; k < 4; ++k) {
+    r.a[k] = c.b[k];
+    r.b[k] = c.a[k];
+  }
+  return r;
+}
 
 /// \brief Returns the same contact seen from the other body (normal and features swapped).
 KOKKOS_INLINE_FUNCTION ContactGeometry flipped(const ContactGeometry& c) {
@@ -58,6 +76,7 @@ KOKKOS_INLINE_FUNCTION ContactGeometry flipped(const ContactGeometry& c) {
   r.normal = -c.normal;
   r.feature_a = c.feature_b;
   r.feature_b = c.feature_a;
+  r.simplex = swapped(c.simplex);
   return r;
 }
 
@@ -123,31 +142,41 @@ struct PolyhedronInFrame {
   Rotation m;
   KOKKOS_INLINE_FUNCTION PolyhedronInFrame(const ConvexShapeView* s, const Quat& q_, const Vec3& x_)
       : shape(s), q(q_), x(x_), m(q_) {}
-  KOKKOS_INLINE_FUNCTION Vec3 support(const Vec3& d) const {
-    return x + m.apply(shape->vertices[support_index(*shape, m.apply_inverse(d))]);
-  }
+  KOKKOS_INLINE_FUNCTION Vec3 vertex(int i) const { return x + m.apply(shape->vertices[i]); }
+  /// \brief Index of the vertex farthest along d (A frame).
+  KOKKOS_INLINE_FUNCTION int support_vertex(const Vec3& d) const { return support_index(*shape, m.apply_inverse(d)); }
+  KOKKOS_INLINE_FUNCTION Vec3 support(const Vec3& d) const { return vertex(support_vertex(d)); }
 };
 
 /// \brief A triangle seen in the body frame of A.
 struct TriangleInFrame {
   Vec3 p[3];
-  KOKKOS_INLINE_FUNCTION Vec3 support(const Vec3& d) const {
+  KOKKOS_INLINE_FUNCTION Vec3 vertex(int i) const { return p[i]; }
+  KOKKOS_INLINE_FUNCTION int support_vertex(const Vec3& d) const {
     const double h0 = dot(p[0], d), h1 = dot(p[1], d), h2 = dot(p[2], d);
-    if (h0 >= h1 && h0 >= h2) return p[0];
-    return h1 >= h2 ? p[1] : p[2];
+    if (h0 >= h1 && h0 >= h2) return 0;
+    return h1 >= h2 ? 1 : 2;
   }
+  KOKKOS_INLINE_FUNCTION Vec3 support(const Vec3& d) const { return p[support_vertex(d)]; }
 };
 
-/// \brief A point of the Minkowski difference D = A - B with its witness on A (on B: a - w).
+/// \brief A point of the Minkowski difference D = A - B with its witness on A (on B: a - w),
+/// and the vertices of A and B it is made of.
 struct SupportPoint {
   Raw3 w, a;
+  int ia, ib;
 };
+
+/// \brief The point vertex \p ia of A minus vertex \p ib of B.
+template <class BodyB>
+KOKKOS_INLINE_FUNCTION SupportPoint difference_point(const ConvexShapeView& A, const BodyB& B, int ia, int ib) {
+  const Vec3 a = A.vertices[ia];
+  return {Raw3(a - B.vertex(ib)), Raw3(a), ia, ib};
+}
 
 template <class BodyB>
 KOKKOS_INLINE_FUNCTION SupportPoint support_difference(const ConvexShapeView& A, const BodyB& B, const Vec3& d) {
-  const Vec3 a = A.vertices[support_index(A, d)];
-  const Vec3 b = B.support(-d);
-  return {Raw3(a - b), Raw3(a)};
+  return difference_point(A, B, support_index(A, d), B.support_vertex(-d));
 }
 
 /// \brief Some unit vector perpendicular to v (v non-zero).
@@ -526,33 +555,75 @@ KOKKOS_INLINE_FUNCTION bool lex_less(const Vec3& a, const Vec3& b) {
   return a.z < b.z;
 }
 
+/// \brief The cached tetrahedron's points at the current poses, in \p s, when they still enclose
+/// the origin (closed, as GJK's test) and are not flat (volume above 1e-13 L^3): GJK's answer
+/// without a support search. Indices beyond the shapes (a stale cache) are refused.
+KOKKOS_INLINE_FUNCTION bool cached_tetrahedron(const ConvexShapeView& A, const PolyhedronInFrame& B,
+                                               const SimplexCache& c, double L, Simplex& s) {
+  if (c.n != 4) return false;
+  for (int k = 0; k < 4; ++k) {
+    if (c.a[k] >= A.num_vertices || c.b[k] >= B.shape->num_vertices) return false;
+    s.p[k] = difference_point(A, B, c.a[k], c.b[k]);
+  }
+  s.n = 4;
+  const Vec3 p0 = s.p[0].w, p1 = s.p[1].w, p2 = s.p[2].w, p3 = s.p[3].w;
+  const Vec3 e1 = p1 - p0, e2 = p2 - p0, e3 = p3 - p0;
+  const double orient = dot(cross(e1, e2), e3);
+  if (!(math::fabs(orient) > 1e-13 * L * L * L)) return false;
+  // orient times the origin's barycentric coordinates (signed volumes with the origin in place
+  // of one vertex); inside when none has the opposite sign.
+  const double v0 = dot(cross(p1, p2), p3);
+  const double v1 = -dot(cross(p0, e2), e3);
+  const double v2 = -dot(cross(e1, p0), e3);
+  const double v3 = -dot(cross(e1, e2), p0);
+  return v0 * orient >= 0 && v1 * orient >= 0 && v2 * orient >= 0 && v3 * orient >= 0;
+}
+
+/// \brief The cache of a GJK tetrahedron (none when an index does not fit in a byte).
+KOKKOS_INLINE_FUNCTION SimplexCache cache_of(const Simplex& s) {
+  SimplexCache c;
+  for (int k = 0; k < 4; ++k) {
+    if (s.p[k].ia > simplex_cache_max_vertex || s.p[k].ib > simplex_cache_max_vertex) return SimplexCache{};
+    c.a[k] = static_cast<std::uint8_t>(s.p[k].ia);
+    c.b[k] = static_cast<std::uint8_t>(s.p[k].ib);
+  }
+  c.n = 4;
+  return c;
+}
+
 /// \brief Polyhedron-polyhedron contact in the canonical order (no swap).
 KOKKOS_INLINE_FUNCTION ContactGeometry polyhedra_ordered(const ConvexShapeView& A, const Vec3& xa, const Quat& qa,
                                                          const ConvexShapeView& B, const Vec3& xb, const Quat& qb,
-                                                         const Vec3& guess) {
+                                                         const Vec3& guess, const SimplexCache& cache,
+                                                         bool with_features) {
   ContactGeometry c;
   const Vec3 dx = xb - xa;
   const double L = A.bounding_radius + B.bounding_radius;
   if (norm2(dx) >= L * L) return c;
   PolyhedronInFrame body_b{&B, conj(qa) * qb, rotate_inverse(qa, dx)};
-  Vec3 d = norm2(guess) > 0 ? rotate_inverse(qa, guess) : body_b.x;
-  if (norm2(guess) > 0) {
-    // The warm start as a trial axis: the overlap of the two bodies' projections on it bounds
-    // the penetration depth (the minimum of that overlap over all axes) from above, so an
-    // overlap at most touch_tol * L along it means not touching, as EPA would find, at the cost
-    // of two support searches. This catches pairs still separated along last step's axis and
-    // fragments whose shared faces touch exactly, which would otherwise run GJK (and EPA) each step.
-    const Vec3 n = normalized(d);
-    const double along = dot(A.vertices[support_index(A, n)], n) - dot(body_b.support(-n), n);
-    if (!(along > touch_tol * L)) {
-      c.normal = guess;
+  Simplex s;
+  // A pair that touched on the last step: its tetrahedron usually still encloses the origin
+  // (the bodies moved by far less than they overlap), and GJK (six iterations of two support
+  // searches on a settled bed of 25-vertex shapes) is skipped.
+  if (!cached_tetrahedron(A, body_b, cache, L, s)) {
+    Vec3 d = norm2(guess) > 0 ? rotate_inverse(qa, guess) : body_b.x;
+    if (norm2(guess) > 0) {
+      // The warm start as a trial axis: the overlap of the two bodies' projections on it bounds
+      // the penetration depth (the minimum of that overlap over all axes) from above, so an
+      // overlap at most touch_tol * L along it means not touching, as EPA would find, at the cost
+      // of two support searches. This catches pairs still separated along last step's axis and
+      // fragments whose shared faces touch exactly, which would otherwise run GJK (and EPA) each step.
+      const Vec3 n = normalized(d);
+      const double along = dot(A.vertices[support_index(A, n)], n) - dot(body_b.support(-n), n);
+      if (!(along > touch_tol * L)) {
+        c.normal = guess;
+        return c;
+      }
+    }
+    if (!gjk_overlap(A, body_b, d, touch_tol * L, s)) {
+      c.normal = rotate(qa, normalized(d));  // the separating direction: next step's warm start
       return c;
     }
-  }
-  Simplex s;
-  if (!gjk_overlap(A, body_b, d, touch_tol * L, s)) {
-    c.normal = rotate(qa, normalized(d));  // the separating direction: next step's warm start
-    return c;
   }
   const EpaResult e = epa(A, body_b, s, L);
   if (!(e.depth > touch_tol * L)) {
@@ -563,8 +634,11 @@ KOKKOS_INLINE_FUNCTION ContactGeometry polyhedra_ordered(const ConvexShapeView& 
   c.overlap = e.depth;
   c.normal = rotate(qa, e.normal);
   c.point = xa + rotate(qa, e.witness_a - 0.5 * e.depth * e.normal);
-  c.feature_a = supporting_feature(A, e.normal);
-  c.feature_b = supporting_feature(B, body_b.m.apply_inverse(-e.normal));
+  if (with_features) {
+    c.feature_a = supporting_feature(A, e.normal);
+    c.feature_b = supporting_feature(B, body_b.m.apply_inverse(-e.normal));
+  }
+  c.simplex = cache_of(s);
   return c;
 }
 
@@ -578,11 +652,21 @@ KOKKOS_INLINE_FUNCTION ContactGeometry polyhedra_ordered(const ConvexShapeView& 
 /// 1e-12 (R_A + R_B)); overlaps below 1e-12 (R_A + R_B) report not touching. The pair is
 /// evaluated in a canonical order (by position), so swapping A and B flips the normal and
 /// features and leaves overlap and point bit-for-bit equal.
+///
+/// \p cache is the `simplex` of this pair's previous result (A and B in this order), or none:
+/// while its tetrahedron still encloses the origin, GJK is skipped and EPA starts from it. The
+/// answer is the same minimum translational distance (EPA converges to the closest face of
+/// A - B whatever tetrahedron it starts from); where that face is not unique to round-off, as for
+/// two faces resting flat on each other, the witness point may differ with the start.
+/// \p with_features: find `feature_a` and `feature_b` (two more passes over the vertices).
 KOKKOS_INLINE_FUNCTION ContactGeometry contact_polyhedra(const ConvexShapeView& A, const Vec3& xa, const Quat& qa,
                                                          const ConvexShapeView& B, const Vec3& xb, const Quat& qb,
-                                                         const Vec3& guess = Vec3{}) {
-  if (convex_detail::lex_less(xb, xa)) return flipped(convex_detail::polyhedra_ordered(B, xb, qb, A, xa, qa, -guess));
-  return convex_detail::polyhedra_ordered(A, xa, qa, B, xb, qb, guess);
+                                                         const Vec3& guess = Vec3{},
+                                                         const SimplexCache& cache = SimplexCache{},
+                                                         bool with_features = true) {
+  if (convex_detail::lex_less(xb, xa))
+    return flipped(convex_detail::polyhedra_ordered(B, xb, qb, A, xa, qa, -guess, swapped(cache), with_features));
+  return convex_detail::polyhedra_ordered(A, xa, qa, B, xb, qb, guess, cache, with_features);
 }
 
 /// \brief Contact between a convex polyhedron (A) and a wall triangle (B, world frame).

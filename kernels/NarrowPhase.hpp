@@ -13,16 +13,20 @@
 namespace oredem {
 
 /// \brief Contact between particles A and B (shape, world position of the body origin, orientation
-/// body to world). \p guess: optional previous normal (A to B) of the pair to warm-start GJK.
+/// body to world). \p guess: optional previous normal (A to B) of the pair to warm-start GJK;
+/// \p cache: optional previous `simplex` of the pair (two polyhedra: GJK skipped while it still
+/// encloses the origin); \p with_features: whether two polyhedra report their touching features.
 KOKKOS_INLINE_FUNCTION ContactGeometry narrow_phase(const ConvexShapeView& A, const Vec3& xa, const Quat& qa,
                                                     const ConvexShapeView& B, const Vec3& xb, const Quat& qb,
-                                                    const Vec3& guess = Vec3{}) {
+                                                    const Vec3& guess = Vec3{},
+                                                    const SimplexCache& cache = SimplexCache{},
+                                                    bool with_features = true) {
   if (A.kind == ShapeKind::sphere) {
     if (B.kind == ShapeKind::sphere) return contact_spheres(A.radius, xa, B.radius, xb);
     return flipped(contact_polyhedron_sphere(B, xb, qb, A.radius, xa));
   }
   if (B.kind == ShapeKind::sphere) return contact_polyhedron_sphere(A, xa, qa, B.radius, xb);
-  return contact_polyhedra(A, xa, qa, B, xb, qb, guess);
+  return contact_polyhedra(A, xa, qa, B, xb, qb, guess, cache, with_features);
 }
 
 /// \brief Contact between particle A and a wall triangle (normal from the particle into the wall).

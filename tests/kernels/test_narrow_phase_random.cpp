@@ -5,6 +5,7 @@
 
 #include <Kokkos_Core.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <vector>
@@ -126,6 +127,87 @@ TEST_CASE("narrow phase: swapping A and B flips the normal only", "[narrow_phase
     CHECK(g.feature_b == m.feature_a);
   }
   CHECK(touching > 500);
+}
+
+TEST_CASE("narrow phase: the last step's simplex as warm start gives the cold answer", "[narrow_phase][random]") {
+  // A touching pair moved by a DEM step (1e-5 of its size and rotations of 1e-5 rad) and by
+  // larger moves (up to 3% of its size): with the previous result's simplex the overlap and
+  // normal are the cold ones and the separating-axis brute force's, whether the cached
+  // tetrahedron still encloses the origin (GJK skipped: the result hands the same cache back) or
+  // not (GJK from scratch). Any cache of valid indices is a set of points of A - B, so a stale or
+  // swapped one can cost time but not the answer: garbage caches are checked too.
+  std::mt19937_64 rng(31);
+  std::uniform_real_distribution<double> sym(-1, 1);
+  struct Pair {
+    HostShape a, b;
+  };
+  std::vector<Pair> pairs;
+  for (int k = 0; k < 3; ++k) pairs.push_back({test::make_random_hull(25, rng), test::make_random_hull(25, rng)});
+  for (int k = 0; k < 3; ++k) pairs.push_back({test::make_random_hull(8, rng), test::make_random_hull(25, rng)});
+  const auto small_turn = [&](double angle) {
+    return Quat::from_axis_angle(test::random_unit(rng), angle * sym(rng));
+  };
+  int compared = 0, kept = 0, renewed = 0, flipped_order = 0, small_moves = 0, small_kept = 0;
+  for (const Pair& pr : pairs) {
+    const ConvexShapeView va = pr.a.view(), vb = pr.b.view();
+    const double L = va.bounding_radius + vb.bounding_radius;
+    SimplexCache other_pose;
+    for (int k = 0; k < 400; ++k) {
+      Pose s = random_pose(pr.a, pr.b, rng, 0.3, 0.95);
+      if (k % 8 == 0) s.xb.x = s.xa.x + 1e-9 * L * sym(rng);  // the canonical order may flip with the move
+      const ContactGeometry before = narrow_phase(va, s.xa, s.qa, vb, s.xb, s.qb);
+      if (!before.touching) continue;
+      REQUIRE(before.simplex.n == 4);
+      const double move = k % 4 == 3 ? 0.03 : 1e-5;
+      Pose t = s;
+      t.xb = s.xb + move * L * test::random_unit(rng);
+      t.xa = s.xa + move * L * test::random_unit(rng);
+      t.qa = small_turn(move) * s.qa;
+      t.qb = small_turn(move) * s.qb;
+      if (convex_detail::lex_less(s.xb, s.xa) != convex_detail::lex_less(t.xb, t.xa)) ++flipped_order;
+      SimplexCache garbage;
+      garbage.n = 4;  // all points vertex 0 minus vertex 0: flat, refused
+      SimplexCache out_of_range = before.simplex;
+      out_of_range.a[2] = 200;  // beyond A's vertices: refused
+      const ContactGeometry cold = narrow_phase(va, t.xa, t.qa, vb, t.xb, t.qb, before.normal);
+      const double sat = test::sat_mtd(pr.a, t.xa, t.qa, pr.b, t.xb, t.qb);
+      if (std::abs(sat) < 1e-9 * L) continue;  // within round-off of touching: either answer is right
+      const SimplexCache swapped_cache = swapped(before.simplex);
+      // The cache of another pose of the pair: points of A - B, mostly not around the origin.
+      const SimplexCache* caches[] = {&before.simplex, &garbage, &out_of_range, &swapped_cache, &other_pose};
+      for (const SimplexCache* c : caches) {
+        const SimplexCache& cache = *c;
+        const ContactGeometry warm = narrow_phase(va, t.xa, t.qa, vb, t.xb, t.qb, before.normal, cache);
+        CAPTURE(k, move, sat, L);
+        REQUIRE(warm.touching == cold.touching);
+        REQUIRE(warm.touching == (sat > 0));
+        if (!warm.touching) continue;
+        ++compared;
+        CHECK(warm.overlap == Approx(cold.overlap).margin(1e-9 * L));
+        CHECK(warm.overlap == Approx(sat).margin(1e-9 * L));
+        CHECK(test::support_overlap(pr.a, t.xa, t.qa, pr.b, t.xb, t.qb, warm.normal) ==
+              Approx(warm.overlap).margin(1e-9 * L));
+        CHECK(warm.simplex.n == 4);
+        if (&cache == &before.simplex) {
+          const bool same = std::equal(warm.simplex.a, warm.simplex.a + 4, cache.a) &&
+                            std::equal(warm.simplex.b, warm.simplex.b + 4, cache.b);
+          (same ? kept : renewed)++;
+          if (move < 1e-4) {
+            ++small_moves;
+            if (same) ++small_kept;
+          }
+        }
+      }
+      other_pose = before.simplex;
+    }
+  }
+  CHECK(compared > 2000);
+  CHECK(kept > 500);     // GJK skipped
+  CHECK(renewed > 20);   // and the larger moves exercise the fall-back
+  // A DEM step's move keeps the origin inside the tetrahedron nearly always (it can lie within
+  // the move of a face).
+  CHECK(small_kept > 0.9 * small_moves);
+  CHECK(flipped_order > 10);
 }
 
 TEST_CASE("narrow phase: 1e5 random pose pairs on the default execution space", "[narrow_phase][random][device]") {
