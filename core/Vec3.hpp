@@ -76,12 +76,12 @@ KOKKOS_INLINE_FUNCTION Quat normalized(const Quat& q) {
   return {q.w / n, q.x / n, q.y / n, q.z / n};
 }
 /// \brief Rotates v by the unit quaternion q (body to world when q is an orientation).
-KOKKOS_INLINE_FUNCTION constexpr Vec3 rotate(const Quat& q, const Vec3& v) {
+KOKKOS_FORCEINLINE_FUNCTION constexpr Vec3 rotate(const Quat& q, const Vec3& v) {
   const Vec3 u = q.vec();
   const Vec3 t = 2.0 * cross(u, v);
   return v + q.w * t + cross(u, t);
 }
 /// \brief Rotates v by the inverse of q (world to body).
-KOKKOS_INLINE_FUNCTION constexpr Vec3 rotate_inverse(const Quat& q, const Vec3& v) { return rotate(conj(q), v); }
+KOKKOS_FORCEINLINE_FUNCTION constexpr Vec3 rotate_inverse(const Quat& q, const Vec3& v) { return rotate(conj(q), v); }
 
 }  // namespace oredem

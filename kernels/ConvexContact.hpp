@@ -613,7 +613,10 @@ KOKKOS_INLINE_FUNCTION ContactGeometry polyhedra_ordered(const ConvexShapeView& 
       // overlap at most touch_tol * L along it means not touching, as EPA would find, at the cost
       // of two support searches. This catches pairs still separated along last step's axis and
       // fragments whose shared faces touch exactly, which would otherwise run GJK (and EPA) each step.
-      const Vec3 n = normalized(d);
+      // The guess is a unit normal of the last step (rotations keep its length): no square root
+      // and divisions on every candidate pair unless it is not.
+      const double d2 = norm2(d);
+      const Vec3 n = math::fabs(d2 - 1) < 1e-12 ? d : normalized(d);
       const double along = dot(A.vertices[support_index(A, n)], n) - dot(body_b.support(-n), n);
       if (!(along > touch_tol * L)) {
         c.normal = guess;
