@@ -39,17 +39,22 @@ struct PairArrays {
   /// empty until the first swap.
   Kokkos::View<ContactHistory*, MemorySpace> previous_history;
 
-  /// \brief \p n pairs, force and point zero; history zero too unless \p history_written: the
-  /// caller writes every pair's (remap_contact_history).
+  /// \brief \p n pairs. Force and point are not initialised: a pair's are read only where it
+  /// touches (the sums test `touching`; the wall kernel writes every pair's). History and
+  /// touching are zero, unless \p history_written: the caller writes every pair's
+  /// (remap_contact_history). A patch after a breakage resizes every array, and zeroing them
+  /// was a tenth of its time.
   void resize(int n, bool history_written = false) {
-    // Zeroed: ParticlePairForces does not rewrite the force and point of a pair that had no
-    // contact on the previous step either.
-    force = Kokkos::View<Vec3*, MemorySpace>("oredem::pair_force", n);
-    point = Kokkos::View<Vec3*, MemorySpace>("oredem::pair_point", n);
-    touching = Kokkos::View<unsigned char*, MemorySpace>("oredem::pair_touching", n);
-    history = history_written ? Kokkos::View<ContactHistory*, MemorySpace>(
-                                    Kokkos::view_alloc(Kokkos::WithoutInitializing, std::string("oredem::pair_history")), n)
-                              : Kokkos::View<ContactHistory*, MemorySpace>("oredem::pair_history", n);
+    const auto raw = [](const char* label) { return Kokkos::view_alloc(Kokkos::WithoutInitializing, std::string(label)); };
+    force = Kokkos::View<Vec3*, MemorySpace>(raw("oredem::pair_force"), n);
+    point = Kokkos::View<Vec3*, MemorySpace>(raw("oredem::pair_point"), n);
+    if (history_written) {
+      touching = Kokkos::View<unsigned char*, MemorySpace>(raw("oredem::pair_touching"), n);
+      history = Kokkos::View<ContactHistory*, MemorySpace>(raw("oredem::pair_history"), n);
+    } else {
+      touching = Kokkos::View<unsigned char*, MemorySpace>("oredem::pair_touching", n);
+      history = Kokkos::View<ContactHistory*, MemorySpace>("oredem::pair_history", n);
+    }
   }
 
   /// \brief Sets `touching` from `history` (after the history was remapped or restored).
@@ -64,13 +69,6 @@ struct PairArrays {
     std::swap(previous_history, history);
   }
 };
-
-/// \brief Whether \p h is the history of a pair without contact on its last step (as
-/// ParticlePairForces::no_contact writes it, or zero): no force, overlap or slip to carry.
-KOKKOS_INLINE_FUNCTION bool history_apart(const ContactHistory& h) {
-  return h.overlap == 0 && h.normal_force == 0 && h.sliding == 0 && h.tangential_force.x == 0 &&
-         h.tangential_force.y == 0 && h.tangential_force.z == 0;
-}
 
 inline void PairArrays::mark_touching_from_history() const {
   const auto h = history;

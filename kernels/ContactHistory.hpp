@@ -44,12 +44,14 @@ inline void fill_contact_keys(const NeighborList& list, const Kokkos::View<const
       });
 }
 
-/// \brief New history for the pairs of \p new_list from the old list's history.
+/// \brief New history for the pairs of \p new_list from the old list's history, and each new
+/// pair's touching byte: 1 where its history is not the no-contact form (history_apart).
 inline void remap_contact_history(const NeighborList& old_list, const Kokkos::View<const ContactKey*, MemorySpace>& old_keys,
                                   const Kokkos::View<const ContactHistory*, MemorySpace>& old_history,
                                   const NeighborList& new_list, const Kokkos::View<const int*, MemorySpace>& new_row,
                                   const Kokkos::View<const ContactKey*, MemorySpace>& new_keys,
-                                  const Kokkos::View<ContactHistory*, MemorySpace>& new_history) {
+                                  const Kokkos::View<ContactHistory*, MemorySpace>& new_history,
+                                  const Kokkos::View<unsigned char*, MemorySpace>& new_touching) {
   const int old_rows = old_list.numRows();
   const auto old_offsets = old_list.offsets;
   const auto old_neighbors = old_list.neighbors;
@@ -71,6 +73,7 @@ inline void remap_contact_history(const NeighborList& old_list, const Kokkos::Vi
           if (lo < old_offsets(i + 1) && old_neighbors(lo) == j && old_keys(lo) == new_keys(p)) h = old_history(lo);
         }
         new_history(p) = h;
+        new_touching(p) = history_apart(h) ? 0 : 1;
       });
 }
 

@@ -20,6 +20,13 @@ struct ContactHistory {
   SimplexCache simplex;     ///< polyhedron pair: the narrow phase's tetrahedron (its next warm start)
 };
 
+/// \brief Whether \p h is the history of a pair without contact on its last step (as
+/// ParticlePairForces::no_contact writes it, or zero): no force, overlap or slip to carry.
+KOKKOS_INLINE_FUNCTION bool history_apart(const ContactHistory& h) {
+  return h.overlap == 0 && h.normal_force == 0 && h.sliding == 0 && h.tangential_force.x == 0 &&
+         h.tangential_force.y == 0 && h.tangential_force.z == 0;
+}
+
 /// \brief Stiffnesses of one contact: K_c from the two sides in series, and K_d = K_c / eps^2.
 struct ContactStiffness {
   double k_i = 0;  ///< K_c,i = Y_i d_i of side i, N/m
