@@ -343,7 +343,18 @@ bool piece_from_cell(const std::vector<Vec3>& vertices, const std::vector<std::v
   piece.sieve_size = vertices.size() >= 2 ? sieve_size(vertices) : 0.0;
   piece.polyhedron = ConvexPolyhedron{};
   const double s3 = piece.sieve_size * piece.sieve_size * piece.sieve_size;
-  if (!(piece.sieve_size >= min_size) || !(volume >= options.min_shape_factor * s3) || !(volume > 0)) return false;
+  if (!(piece.sieve_size >= min_size) || !(volume >= options.min_shape_factor * s3) || !(volume > 0)) {
+    // Tracked fines: no polyhedron, but the inertia of the cell's faces (outward loops).
+    try {
+      ConvexPolyhedron loops;
+      loops.vertices = vertices;
+      loops.faces = faces;
+      piece.unit_inertia = mass_properties(loops).inertia;
+    } catch (const std::exception&) {
+      piece.unit_inertia = Eigen::Matrix3d::Zero();
+    }
+    return false;
+  }
   if (polyhedron_from_cell(vertices, faces, piece.polyhedron)) return true;
   try {
     piece.polyhedron = convex_hull(vertices);

@@ -15,6 +15,7 @@
 #include "breakage/Parameters.hpp"
 #include "breakage/Progeny.hpp"
 #include "core/ConvexPolyhedron.hpp"
+#include "core/MassProperties.hpp"
 
 namespace oredem::breakage {
 
@@ -26,6 +27,10 @@ struct CutPiece {
   Vec3 centroid;                ///< m, parent's coordinates, of the cell as cut
   double sieve_size = 0;        ///< m
   int seed = -1;                ///< index of the seed (into CutResult::requested_sizes) that owns the cell
+  /// Fines cells: the cell's inertia tensor about its centroid at unit density (parent's
+  /// coordinates, m^5), for the spin energy it takes out of the DEM; zero for a cell too
+  /// degenerate to integrate, and not set for fragments (their polyhedron has it).
+  Eigen::Matrix3d unit_inertia = Eigen::Matrix3d::Zero();
 };
 
 /// \brief What cutting a parent gave.

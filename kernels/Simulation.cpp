@@ -506,6 +506,7 @@ EnergyReport Simulation::energies() const {
       "oredem::particle_mass", Policy(0, n), KOKKOS_LAMBDA(const int i, double& s) { s += alive(i) ? mass(i) : 0.0; },
       e.particle_mass);
   e.absorbed = absorbed_;
+  e.fines = fines_energy();
   for (const WallReport& r : wall_reports()) e.wall_work += r.work;
   return e;
 }

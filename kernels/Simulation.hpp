@@ -14,6 +14,7 @@
 
 #include <Kokkos_Core.hpp>
 
+#include "core/MassProperties.hpp"
 #include "core/Material.hpp"
 #include "core/ParticleStore.hpp"
 #include "core/ShapeStore.hpp"
@@ -59,7 +60,21 @@ struct FinesRecord {
   std::int64_t parent = -1;  ///< id of the particle it was cut from
   double time = 0;           ///< s
   Vec3 velocity;             ///< of its centroid when it left, m/s (the parent's velocity field there)
+  /// Kinetic energy it took out of the DEM, J: 1/2 m |velocity|^2 plus its spin (the parent's
+  /// angular velocity) about its own centroid, so that fragments plus fines carry the parent's
+  /// kinetic energy.
+  double kinetic_energy = 0;
+  double potential_energy = 0;  ///< -m g . x of its centroid when it left, J
 };
+
+/// \brief A cell of a broken parent leaving as tracked fines: its mass (rho \p volume), the
+/// parent's velocity field at its centroid, its kinetic energy (that motion plus its spin at the
+/// parent's angular velocity about its own centroid, from the cell's inertia) and its potential
+/// energy -m g . x. The parent: centre of mass \p x, velocity \p v, angular velocity \p w (world),
+/// orientation \p q; the cell: \p volume, \p centroid and \p unit_inertia (about its centroid,
+/// unit density) in the parent's body frame. Size, material and identities are left to the caller.
+FinesRecord fines_leaving(double volume, const Vec3& centroid, const Eigen::Matrix3d& unit_inertia, double rho,
+                          const Vec3& x, const Vec3& v, const Vec3& w, const Quat& q, const Vec3& gravity);
 
 /// \brief One particle queued for breakage and what became of it.
 struct BreakageRecord {
@@ -78,6 +93,9 @@ struct EnergyReport {
   double absorbed = 0;    ///< work absorbed by all contacts since the start (dissipated + stored), J
   double wall_work = 0;   ///< work done by all walls on the particles since the start, J
   double particle_mass = 0;  ///< mass of the particles in the run, kg (tracked fines not included)
+  /// Kinetic plus potential energy the tracked fines took out of the DEM when they left, J: the
+  /// balance is wall_work = (kinetic + potential + fines) - (their initial values) + absorbed.
+  double fines = 0;
 };
 
 /// \brief What one wall felt on the last step.
@@ -172,6 +190,8 @@ class Simulation {
   void remove_particles(const std::vector<int>& slots);
   /// \brief Total mass of the tracked fines so far, kg.
   double fines_mass() const;
+  /// \brief Kinetic plus potential energy the tracked fines took with them, J.
+  double fines_energy() const;
   /// \brief Wall-clock seconds the host spent replacing broken particles (queue transfer, cutting,
   /// reinsertion, list rebuild), since the start of this process.
   double breakage_host_seconds() const { return breakage_host_seconds_; }

@@ -44,6 +44,28 @@ void set_value(const V& view, int slot, T value) {
 
 }  // namespace
 
+FinesRecord fines_leaving(double volume, const Vec3& centroid, const Eigen::Matrix3d& unit_inertia, double rho,
+                          const Vec3& x, const Vec3& v, const Vec3& w, const Quat& q, const Vec3& gravity) {
+  FinesRecord f;
+  f.mass = rho * volume;
+  const Vec3 r = rotate(q, centroid);
+  f.velocity = v + cross(w, r);
+  // Its spin about its own centroid: the cell's inertia (parent's body frame) at the parent's
+  // angular velocity.
+  const Vec3 wb = rotate_inverse(q, w);
+  const Eigen::Vector3d wv(wb.x, wb.y, wb.z);
+  const double spin = 0.5 * rho * wv.dot(unit_inertia * wv);
+  f.kinetic_energy = 0.5 * f.mass * norm2(f.velocity) + spin;
+  f.potential_energy = -f.mass * dot(gravity, x + r);
+  return f;
+}
+
+double Simulation::fines_energy() const {
+  double e = 0;
+  for (const FinesRecord& f : fines_) e += f.kinetic_energy + f.potential_energy;
+  return e;
+}
+
 double Simulation::fines_mass() const {
   double m = 0;
   for (const FinesRecord& f : fines_) m += f.mass;
@@ -198,15 +220,14 @@ void Simulation::replace_broken() {
       batch.push_back(f);
     }
     for (const breakage::CutPiece& piece : cut.fines) {
-      FinesRecord fr;
-      fr.mass = rho * piece.volume;
+      FinesRecord fr = fines_leaving(piece.volume, piece.centroid, piece.unit_inertia, rho, p.x, p.v, p.w, p.q,
+                                     settings_.gravity);
       fr.size = piece.sieve_size;
       fr.material = p.material;
       fr.group = p.group;
       fr.origin = p.origin;
       fr.parent = p.id;
       fr.time = time_;
-      fr.velocity = p.v + cross(p.w, rotate(p.q, piece.centroid));
       fines_.push_back(fr);
     }
     rec.fragments = static_cast<int>(cut.fragments.size());

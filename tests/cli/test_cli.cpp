@@ -201,7 +201,7 @@ TEST_CASE("oredem run: a tiny case writes frames, series and a checkpoint", "[cl
   const std::string header = series.substr(0, series.find('\n'));
   std::string expected = "time_s,translational_kinetic_energy_J,rotational_kinetic_energy_J,kinetic_energy_J,"
                          "potential_energy_J,absorbed_energy_J,wall_work_J,particles,particle_mass_kg,fines_mass_kg,"
-                         "breakage_events,timestep_s";
+                         "fines_energy_J,breakage_events,timestep_s";
   for (const char* w : {"box", "plate"})
     for (const char* k : {"force_x_N", "force_y_N", "force_z_N", "torque_x_N_m", "torque_y_N_m", "torque_z_N_m",
                           "spin_torque_N_m", "power_W", "work_J"})
@@ -265,7 +265,10 @@ TEST_CASE("oredem run: the shipped breakage example keeps its mass in particles 
   };
   const std::size_t c_mass = column("particle_mass_kg"), c_fines = column("fines_mass_kg"),
                     c_events = column("breakage_events"), c_n = column("particles");
-  double m0 = -1, last_events = 0, last_fines = 0, last_n = 0;
+  const std::size_t c_ke = column("kinetic_energy_J"), c_pe = column("potential_energy_J"),
+                    c_fines_e = column("fines_energy_J"), c_absorbed = column("absorbed_energy_J"),
+                    c_work = column("wall_work_J");
+  double m0 = -1, last_events = 0, last_fines = 0, last_n = 0, e0 = 0, ke0 = 0, last_fines_e = 0, worst = 0;
   int rows = 0;
   while (std::getline(series, line)) {
     std::vector<double> v;
@@ -273,8 +276,17 @@ TEST_CASE("oredem run: the shipped breakage example keeps its mass in particles 
     for (std::string c; std::getline(l, c, ',');) v.push_back(std::stod(c));
     REQUIRE(v.size() == header.size());
     const double m = v[c_mass] + v[c_fines];
-    if (m0 < 0) m0 = m;
+    // The energy balance: the walls' work = the change of kinetic + potential energy, the
+    // fines' included, + the contacts' absorbed energy.
+    const double e = v[c_ke] + v[c_pe] + v[c_fines_e];
+    if (m0 < 0) {
+      m0 = m;
+      e0 = e;
+      ke0 = v[c_ke];
+    }
     CHECK(m == Approx(m0).epsilon(1e-12));
+    worst = std::max(worst, std::abs(v[c_work] - (e - e0) - v[c_absorbed]));
+    last_fines_e = v[c_fines_e];
     last_events = v[c_events];
     last_fines = v[c_fines];
     last_n = v[c_n];
@@ -284,6 +296,14 @@ TEST_CASE("oredem run: the shipped breakage example keeps its mass in particles 
   CHECK(last_events > 10);      // about half of the 64 particles break at 312 J/kg
   CHECK(last_n > 64);           // fragments replaced them
   CHECK(last_fines > 0);        // and some cells went below x_min
+  CHECK(last_fines_e > 0);      // taking energy with them
+  // It closes to about 1e-7 of the impact's kinetic energy (the contact work is summed with the
+  // step's mean velocities: an error of second order in dt); 1e-5 leaves room for other thread
+  // counts and compilers and still fails if the fines' energy (about 2e-4 of it) were left out.
+  INFO("worst energy imbalance " << worst << " J of " << ke0 << " J, fines took " << last_fines_e << " J");
+  CHECK(ke0 > 0);
+  CHECK(last_fines_e > 10 * 1e-5 * ke0);
+  CHECK(worst <= 1e-5 * ke0);
   // The size distribution ends at 100% passing and includes the fines.
   const std::string psd = read_text(d / "out" / "size_distribution.csv");
   CHECK(psd.rfind("sieve_mm,all,copper_ore,copper_ore/particles0\n", 0) == 0);

@@ -17,6 +17,7 @@
 #include "core/ShapeGenerators.hpp"
 #include "core/TriangleMesh.hpp"
 #include "core/WallMotion.hpp"
+#include "kernels/RigidBody.hpp"
 #include "kernels/Simulation.hpp"
 #include "tests/breakage/OreParameters.hpp"
 #include "tests/dem/Fixtures.hpp"
@@ -112,6 +113,8 @@ TEST_CASE("a broken particle is replaced by fragments and fines that conserve ma
   const double rho = 2930;
   const double parent_mass = am(0), parent_volume = parent_mass / rho;
   const Vec3 parent_x = ax(0), parent_v = av(0), parent_w = aw(0);
+  const double parent_kinetic = 0.5 * parent_mass * norm2(parent_v) +
+                                rotational_energy(host(a.particles().orientation)(0), host(a.particles().inertia)(0), parent_w);
   CHECK(rec.mass == parent_mass);
 
   const ParticleStore& p = b.particles();
@@ -127,6 +130,9 @@ TEST_CASE("a broken particle is replaced by fragments and fines that conserve ma
   auto size = host(p.size);
   auto shape = host(p.shape);
   auto energy = host(p.fracture_energy);
+  auto orientation = host(p.orientation);
+  auto inertia = host(p.inertia);
+  double kinetic = 0, fines_kinetic = 0;  // fragments' translational + rotational; the fines' 
   const HostShapeAccessor shapes = b.shapes().host_accessor();
   Totals t;
   std::set<std::int64_t> ids;
@@ -140,6 +146,7 @@ TEST_CASE("a broken particle is replaced by fragments and fines that conserve ma
     t.volume += mass(s) / rho;
     shape_volume += shapes.volume(shape(s));
     t.momentum += mass(s) * vel(s);
+    kinetic += 0.5 * mass(s) * norm2(vel(s)) + rotational_energy(orientation(s), inertia(s), spin(s));
     first_moment += mass(s) * (pos(s) - parent_x);
     ids.insert(id(s));
     CHECK(id(s) >= 1);  // new ids (the parent was id 0)
@@ -170,6 +177,9 @@ TEST_CASE("a broken particle is replaced by fragments and fines that conserve ma
     t.mass += f.mass;
     t.volume += f.mass / rho;
     t.momentum += f.mass * f.velocity;
+    CHECK(f.kinetic_energy >= 0.5 * f.mass * norm2(f.velocity));  // plus its spin
+    CHECK(f.potential_energy == 0.0);                            // no gravity here
+    fines_kinetic += f.kinetic_energy;
   }
   // Round-off: the cells partition the parent (volumes to ~1e-15 relative, checked at 1e-10 by
   // the fragmenter's own tests); masses are rho V of each.
@@ -186,6 +196,15 @@ TEST_CASE("a broken particle is replaced by fragments and fines that conserve ma
   const double scale = parent_mass * (norm(parent_v) + norm(parent_w) * 0.005);
   CHECK(norm(t.momentum - parent_mass * parent_v) <= 1e-10 * scale);
   CHECK(norm(first_moment) <= 1e-10 * parent_mass * 0.005);
+  // Kinetic energy: sum_k 1/2 m_k |v + w x r_k|^2 + 1/2 w . I_k w = 1/2 M v^2 + 1/2 w . I w (the
+  // cells partition the parent: parallel axes). The fragments' inertia comes from their welded
+  // polyhedra (1e-8 of the cell's), so 1e-7; without the fines' motion and spin the sum would be
+  // short by their share.
+  CHECK(parent_kinetic > 0);
+  CHECK((fines_kinetic > 0) == (rec.fines > 0));
+  CHECK(kinetic + fines_kinetic == Approx(parent_kinetic).epsilon(1e-7));
+  CHECK(b.fines_energy() == Approx(fines_kinetic).epsilon(1e-14));
+  CHECK(b.energies().fines == b.fines_energy());
   // Smaller particles: the timestep follows them (Loading N-Steps rule).
   CHECK(b.timestep() < dt0);
   CHECK(b.timestep() == Approx(b.rule_timestep()).epsilon(1e-12));
@@ -262,4 +281,28 @@ TEST_CASE("over more than 1000 breakage events the total mass (particles + track
   int refused = 0;
   for (const BreakageRecord& r : sim.breakage_log()) refused += r.cut ? 0 : 1;
   CHECK(refused < static_cast<int>(sim.breakage_log().size()) / 10);
+}
+
+TEST_CASE("a cell leaving as tracked fines carries its motion, its spin and its height", "[breakage][replacement][fines]") {
+  // A box cell (0.3 x 0.5 x 0.7 mm) of a parent turned by q, spinning and moving under gravity:
+  // kinetic energy 1/2 m |v + w x R c|^2 + 1/2 w_b . I w_b with the box's I = m/12 diag(b^2 + c^2,
+  // a^2 + c^2, a^2 + b^2) in the parent's body frame (w_b = R^T w), potential -m g . (x + R c).
+  const double a = 3e-4, b = 5e-4, c = 7e-4, rho = 2930;
+  const ConvexPolyhedron cell = make_box(a, b, c);
+  const double volume = a * b * c;
+  const Vec3 centroid{1e-3, -2e-3, 0.5e-3}, x{0.01, 0.02, 0.03}, v{0.4, -0.3, 1.2}, w{3000, -4500, 1200};
+  const Vec3 g{0, 0, -9.81};
+  const Quat q = normalized(Quat{0.8, -0.3, 0.4, 0.2});
+  const FinesRecord f = fines_leaving(volume, centroid, mass_properties(cell).inertia, rho, x, v, w, q, g);
+  const double m = rho * volume;
+  CHECK(f.mass == Approx(m).epsilon(1e-15));
+  const Vec3 r = rotate(q, centroid);
+  const Vec3 u = v + cross(w, r);
+  CHECK(norm(f.velocity - u) <= 1e-15 * norm(u));
+  const Vec3 wb = rotate_inverse(q, w);
+  const double spin = 0.5 * m / 12 *
+                      ((b * b + c * c) * wb.x * wb.x + (a * a + c * c) * wb.y * wb.y + (a * a + b * b) * wb.z * wb.z);
+  CHECK(spin > 1e-3 * 0.5 * m * norm2(u));  // a part the test can see
+  CHECK(f.kinetic_energy == Approx(0.5 * m * norm2(u) + spin).epsilon(1e-12));
+  CHECK(f.potential_energy == Approx(-m * dot(g, x + r)).epsilon(1e-12));
 }

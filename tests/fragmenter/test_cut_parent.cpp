@@ -137,7 +137,17 @@ TEST_CASE("cut_parent partitions the parent into convex fragments and fines", "[
         CHECK(size <= d);
       }
       for (const CutPiece& c : r.fragments) CHECK(c.sieve_size >= x_min);
-      for (const CutPiece& c : r.fines) CHECK(c.sieve_size < x_min);
+      for (const CutPiece& c : r.fines) {
+        CHECK(c.sieve_size < x_min);
+        // Its inertia about its centroid (unit density, the spin energy it takes away): positive
+        // definite; per axis at most V D^2, D < 2 d the parent's diameter (no point of the cell
+        // is farther from its centroid); its trace, 2 integral |x - c|^2 dV, at least a ball's of
+        // its volume, 6/5 V (3 V / (4 pi))^(2/3).
+        const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> e(c.unit_inertia);
+        CHECK(e.eigenvalues().minCoeff() > 0);
+        CHECK(e.eigenvalues().maxCoeff() <= 4 * c.volume * d * d);
+        CHECK(c.unit_inertia.trace() >= 1.2 * c.volume * std::pow(3 * c.volume / (4 * M_PI), 2.0 / 3.0) * (1 - 1e-9));
+      }
       // Every fragment goes into a ShapeStore as the simulation will add it.
       ShapeStore store;
       for (const CutPiece& c : r.fragments) {
