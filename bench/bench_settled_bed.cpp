@@ -38,12 +38,14 @@ constexpr double kSettledFraction = 0.05;  ///< settled: kinetic energy below th
 constexpr double kSieveSize = 0.005;     ///< m
 
 /// Step cap of the untimed settle (dt is 4 to 7 us, so 40000 steps are about 0.2 s of physical
-/// time): 40000 steps for 1e3 particles (they settle in 13000 to 25000), 20000 for 1e4, 2000
-/// for 1e5 (the fall is not over: the 1e5 figures are those of a bed still compacting).
+/// time): 40000 steps for 1e3 particles (they settle in 13000 to 25000), 80000 for 1e4 (spheres
+/// settle in 14000, shape1 in 23000, box8 in 32000; a cap of 20000 left the two polyhedron beds
+/// still falling, with a quarter of a settled bed's contacts), 2000 for 1e5 (the fall is not
+/// over: the 1e5 figures are those of a bed still compacting).
 /// OREDEM_BENCH_SETTLE_CAP overrides it for every size.
 int settle_cap(int n) {
   if (const char* env = std::getenv("OREDEM_BENCH_SETTLE_CAP")) return std::atoi(env);
-  return n >= 100000 ? 2000 : n >= 10000 ? 20000 : 40000;
+  return n >= 100000 ? 2000 : n >= 10000 ? 80000 : 40000;
 }
 
 /// Timed steps per benchmark iteration: about 1e5 to 2e5 particle-steps.
