@@ -5,6 +5,7 @@
 /// pair, deterministic per-particle sums, integration. Device data stays on the device; the
 /// host sees scalars (energies, the rebuild decision) and whatever is copied for output.
 
+#include <array>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -14,7 +15,6 @@
 
 #include <Kokkos_Core.hpp>
 
-#include "core/MassProperties.hpp"
 #include "core/Material.hpp"
 #include "core/ParticleStore.hpp"
 #include "core/ShapeStore.hpp"
@@ -72,8 +72,9 @@ struct FinesRecord {
 /// parent's angular velocity about its own centroid, from the cell's inertia) and its potential
 /// energy -m g . x. The parent: centre of mass \p x, velocity \p v, angular velocity \p w (world),
 /// orientation \p q; the cell: \p volume, \p centroid and \p unit_inertia (about its centroid,
-/// unit density) in the parent's body frame. Size, material and identities are left to the caller.
-FinesRecord fines_leaving(double volume, const Vec3& centroid, const Eigen::Matrix3d& unit_inertia, double rho,
+/// unit density, row-major) in the parent's body frame. Size, material and identities are left to
+/// the caller. (A plain array: this header is compiled for the device, Eigen is kept out of it.)
+FinesRecord fines_leaving(double volume, const Vec3& centroid, const std::array<double, 9>& unit_inertia, double rho,
                           const Vec3& x, const Vec3& v, const Vec3& w, const Quat& q, const Vec3& gravity);
 
 /// \brief One particle queued for breakage and what became of it.

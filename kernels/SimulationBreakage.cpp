@@ -44,7 +44,7 @@ void set_value(const V& view, int slot, T value) {
 
 }  // namespace
 
-FinesRecord fines_leaving(double volume, const Vec3& centroid, const Eigen::Matrix3d& unit_inertia, double rho,
+FinesRecord fines_leaving(double volume, const Vec3& centroid, const std::array<double, 9>& unit_inertia, double rho,
                           const Vec3& x, const Vec3& v, const Vec3& w, const Quat& q, const Vec3& gravity) {
   FinesRecord f;
   f.mass = rho * volume;
@@ -53,8 +53,11 @@ FinesRecord fines_leaving(double volume, const Vec3& centroid, const Eigen::Matr
   // Its spin about its own centroid: the cell's inertia (parent's body frame) at the parent's
   // angular velocity.
   const Vec3 wb = rotate_inverse(q, w);
-  const Eigen::Vector3d wv(wb.x, wb.y, wb.z);
-  const double spin = 0.5 * rho * wv.dot(unit_inertia * wv);
+  const double wv[3] = {wb.x, wb.y, wb.z};
+  double quadratic = 0;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) quadratic += wv[r] * unit_inertia[3 * r + c] * wv[c];
+  const double spin = 0.5 * rho * quadratic;
   f.kinetic_energy = 0.5 * f.mass * norm2(f.velocity) + spin;
   f.potential_energy = -f.mass * dot(gravity, x + r);
   return f;
@@ -220,8 +223,10 @@ void Simulation::replace_broken() {
       batch.push_back(f);
     }
     for (const breakage::CutPiece& piece : cut.fines) {
-      FinesRecord fr = fines_leaving(piece.volume, piece.centroid, piece.unit_inertia, rho, p.x, p.v, p.w, p.q,
-                                     settings_.gravity);
+      std::array<double, 9> inertia;
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) inertia[3 * r + c] = piece.unit_inertia(r, c);
+      FinesRecord fr = fines_leaving(piece.volume, piece.centroid, inertia, rho, p.x, p.v, p.w, p.q, settings_.gravity);
       fr.size = piece.sieve_size;
       fr.material = p.material;
       fr.group = p.group;

@@ -14,6 +14,7 @@
 #include <set>
 #include <vector>
 
+#include "core/MassProperties.hpp"
 #include "core/ShapeGenerators.hpp"
 #include "core/TriangleMesh.hpp"
 #include "core/WallMotion.hpp"
@@ -293,7 +294,9 @@ TEST_CASE("a cell leaving as tracked fines carries its motion, its spin and its 
   const Vec3 centroid{1e-3, -2e-3, 0.5e-3}, x{0.01, 0.02, 0.03}, v{0.4, -0.3, 1.2}, w{3000, -4500, 1200};
   const Vec3 g{0, 0, -9.81};
   const Quat q = normalized(Quat{0.8, -0.3, 0.4, 0.2});
-  const FinesRecord f = fines_leaving(volume, centroid, mass_properties(cell).inertia, rho, x, v, w, q, g);
+  const Eigen::Matrix3d I = mass_properties(cell).inertia;
+  const std::array<double, 9> unit_inertia{I(0, 0), I(0, 1), I(0, 2), I(1, 0), I(1, 1), I(1, 2), I(2, 0), I(2, 1), I(2, 2)};
+  const FinesRecord f = fines_leaving(volume, centroid, unit_inertia, rho, x, v, w, q, g);
   const double m = rho * volume;
   CHECK(f.mass == Approx(m).epsilon(1e-15));
   const Vec3 r = rotate(q, centroid);
