@@ -448,9 +448,21 @@ inline Kokkos::View<double*, MemorySpace> searchRadii(const BroadPhase::RadiusVi
   return s;
 }
 
+/// \brief What a patch knows of the lists it replaces: the old full and half lists, and per
+/// row whether its full entries are exactly the old row's (`same`, 0 or 1). A lower entry (i, j)
+/// of two such rows takes its pair index from the old list (the position of i in row j's upper
+/// part is unchanged) instead of a binary search in row j.
+struct PreviousLists {
+  PairIncidenceList full;
+  NeighborList half;
+  IntView same;
+};
+
 /// \brief From the full list \p merged (both sides of every pair, rows sorted ascending): the
-/// half list as the upper part of each row, then each full entry's half-list pair index.
-inline void halfListOfFull(int n, const CrsRows& merged, NeighborList& half, PairIncidenceList& full) {
+/// half list as the upper part of each row, then each full entry's half-list pair index
+/// (\p previous: optional, see PreviousLists).
+inline void halfListOfFull(int n, const CrsRows& merged, NeighborList& half, PairIncidenceList& full,
+                           const PreviousLists& previous = PreviousLists{}) {
   auto fo = merged.offsets;
   auto fn = merged.items;
   IntView lower(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::lower"), n);
@@ -470,6 +482,11 @@ inline void halfListOfFull(int n, const CrsRows& merged, NeighborList& half, Pai
   auto ho = half.offsets;
   auto hn = half.neighbors;
   auto fp = full.pairs;
+  const bool has_previous = previous.same.extent(0) > 0;
+  const auto same = previous.same;
+  const auto old_fo = previous.full.offsets;
+  const auto old_fp = previous.full.pairs;
+  const auto old_ho = previous.half.offsets;
   Kokkos::parallel_for(
       "oredem::broadphase::fill_half", Policy(0, n), KOKKOS_LAMBDA(const int i) {
         const int begin = fo(i);
@@ -479,8 +496,13 @@ inline void halfListOfFull(int n, const CrsRows& merged, NeighborList& half, Pai
           hn(p) = fn(k);
           fp(k) = p;
         }
+        const bool same_i = has_previous && same(i);
         for (int k = begin; k < begin + m; ++k) {
           const int j = fn(k);  // j < i: the pair sits in row j's upper part
+          if (same_i && same(j)) {
+            fp(k) = ho(j) + (old_fp(old_fo(i) + (k - begin)) - old_ho(j));
+            continue;
+          }
           const int pos = lowerBound(fn.data(), fo(j), fo(j + 1), i);
           fp(k) = ho(j) + (pos - fo(j) - lower(j));
         }
@@ -850,9 +872,14 @@ inline bool BroadPhase::patch(const PositionView& x, const RadiusView& radius, c
     // Sorted rows. An untouched row's kept entries are in order already (what is left of a
     // sorted row): only the few entries the new particles added are inserted, and most rows have
     // none (sorting every row was a third of a patch of a dense fragment bed).
+    // Rows whose entries are exactly the old ones: kept all of them, gained none.
+    IntView same(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::patch_same_rows"), n);
+    const int old_rows = full_.numRows();
     Kokkos::parallel_for(
         "oredem::broadphase::patch_sort_full", Policy(0, n), KOKKOS_LAMBDA(const int i) {
           const int begin = mo(i), end = mo(i + 1);
+          same(i) = !changed(i) && i < n_ref && i < old_rows && kept_end(i) == end &&
+                    end - begin == fo(i + 1) - fo(i);
           if (changed(i)) {
             sortAscending(mi.data() + begin, end - begin);
             return;
@@ -867,7 +894,8 @@ inline bool BroadPhase::patch(const PositionView& x, const RadiusView& radius, c
             mi(q + 1) = v;
           }
         });
-    halfListOfFull(n, merged, half_, full_);
+    const PreviousLists previous{full_, half_, same};
+    halfListOfFull(n, merged, half_, full_, previous);
   }
 
   // Particle-triangle list: untouched rows as they were (the triangles are the same), new rows
