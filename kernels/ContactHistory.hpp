@@ -46,22 +46,30 @@ inline void fill_contact_keys(const NeighborList& list, const Kokkos::View<const
 
 /// \brief New history for the pairs of \p new_list from the old list's history, and each new
 /// pair's touching byte: 1 where its history is not the no-contact form (history_apart).
+/// \p kept_rows (optional, BroadPhase::rowsKeptPairs after a patch): rows whose pairs are the old
+/// row's, in order, between slots the patch did not change (the same particles): their history
+/// is copied by position, without a key search.
 inline void remap_contact_history(const NeighborList& old_list, const Kokkos::View<const ContactKey*, MemorySpace>& old_keys,
                                   const Kokkos::View<const ContactHistory*, MemorySpace>& old_history,
                                   const NeighborList& new_list, const Kokkos::View<const int*, MemorySpace>& new_row,
                                   const Kokkos::View<const ContactKey*, MemorySpace>& new_keys,
                                   const Kokkos::View<ContactHistory*, MemorySpace>& new_history,
-                                  const Kokkos::View<unsigned char*, MemorySpace>& new_touching) {
+                                  const Kokkos::View<unsigned char*, MemorySpace>& new_touching,
+                                  const Kokkos::View<const int*, MemorySpace>& kept_rows = {}) {
   const int old_rows = old_list.numRows();
   const auto old_offsets = old_list.offsets;
   const auto old_neighbors = old_list.neighbors;
   const auto new_neighbors = new_list.neighbors;
+  const auto new_offsets = new_list.offsets;
+  const int num_kept = static_cast<int>(kept_rows.extent(0));
   Kokkos::parallel_for(
       "oredem::remap_contact_history", Kokkos::RangePolicy<ExecutionSpace>(0, new_list.numPairs()),
       KOKKOS_LAMBDA(const int p) {
         const int i = new_row(p), j = new_neighbors(p);
         ContactHistory h{};
-        if (i < old_rows) {
+        if (i < num_kept && i < old_rows && kept_rows(i)) {
+          h = old_history(old_offsets(i) + (p - new_offsets(i)));
+        } else if (i < old_rows) {
           int lo = old_offsets(i), hi = old_offsets(i + 1);
           while (lo < hi) {
             const int mid = (lo + hi) / 2;

@@ -409,6 +409,11 @@ class BroadPhase {
   int patchesSinceBuild() const { return patches_since_build_; }
   /// \brief Live slots patched in since the last build (they are not in the stored grid).
   int insertedSinceBuild() const { return static_cast<int>(inserted_.size()); }
+  /// \brief After a patch, per row of the particle-pair lists: 1 where the row's entries are
+  /// exactly those before the patch (so its pairs are the old ones, in the old order); empty
+  /// after a build. rowsKeptTriangles(): the same for the particle-triangle list.
+  const Kokkos::View<int*, MemorySpace>& rowsKeptPairs() const { return kept_pairs_; }
+  const Kokkos::View<int*, MemorySpace>& rowsKeptTriangles() const { return kept_triangles_; }
 
  private:
   double skin_;
@@ -419,6 +424,7 @@ class BroadPhase {
   PairIncidenceList full_;
   NeighborList particle_triangles_;
   PairIncidenceList triangle_particles_;
+  Kokkos::View<int*, MemorySpace> kept_pairs_, kept_triangles_;  ///< see rowsKeptPairs()
   // Reference state of the last build.
   bool built_ = false;
   Kokkos::View<Vec3*, MemorySpace> x_ref_;
@@ -639,6 +645,8 @@ inline void BroadPhase::build(const PositionView& x, const RadiusView& radius, c
       "oredem::broadphase::reference_radii", Policy(0, n), KOKKOS_LAMBDA(const int i) { r_ref(i) = s(i) > 0 ? radius(i) : -1.0; });
   triangles_ref_ = Kokkos::View<Triangle*, MemorySpace>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::triangles_ref"), nt);
   Kokkos::deep_copy(triangles_ref_, triangles);
+  kept_pairs_ = Kokkos::View<int*, MemorySpace>();
+  kept_triangles_ = Kokkos::View<int*, MemorySpace>();
   built_ = true;
   Kokkos::Profiling::popRegion();
 }
@@ -896,6 +904,7 @@ inline bool BroadPhase::patch(const PositionView& x, const RadiusView& radius, c
         });
     const PreviousLists previous{full_, half_, same};
     halfListOfFull(n, merged, half_, full_, previous);
+    kept_pairs_ = same;
   }
 
   // Particle-triangle list: untouched rows as they were (the triangles are the same), new rows
@@ -906,8 +915,11 @@ inline bool BroadPhase::patch(const PositionView& x, const RadiusView& radius, c
     const auto qo = new_triangles.offsets;
     const auto qi = new_triangles.items;
     IntView counts(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::patch_triangle_count"), n);
+    IntView kept(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::patch_kept_triangle_rows"), n);
+    const int old_rows = particle_triangles_.numRows();
     Kokkos::parallel_for(
         "oredem::broadphase::patch_triangle_count", Policy(0, n), KOKKOS_LAMBDA(const int i) {
+          kept(i) = !changed(i) && i < n_ref && i < old_rows;  // untouched rows are copied as they were
           int c = 0;
           if (changed(i)) {
             const int k = row_of_slot(i);
@@ -938,6 +950,7 @@ inline bool BroadPhase::patch(const PositionView& x, const RadiusView& radius, c
         });
     particle_triangles_.offsets = merged.offsets;
     particle_triangles_.neighbors = merged.items;
+    kept_triangles_ = kept;
     triangle_particles_ = transposeWithPairs("oredem::broadphase::triangle_side", particle_triangles_, nt);
   }
   ++patches_since_build_;

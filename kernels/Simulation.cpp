@@ -303,8 +303,11 @@ void Simulation::build_lists(const std::vector<int>& changed) {
   pp_.resize(pp.numPairs(), lists_built_);  // remapped below: every pair's history written
   pw_.resize(pw.numPairs(), lists_built_);
   if (lists_built_) {
-    remap_contact_history(old_pp, old_pp_keys, old_pp_arrays.history, pp, pp_row_, pp_keys_, pp_.history, pp_.touching);
-    remap_contact_history(old_pw, old_pw_keys, old_pw_arrays.history, pw, pw_row_, pw_keys_, pw_.history, pw_.touching);
+    // After a patch, the rows it kept take their history by position (no key search).
+    remap_contact_history(old_pp, old_pp_keys, old_pp_arrays.history, pp, pp_row_, pp_keys_, pp_.history, pp_.touching,
+                          broad_.rowsKeptPairs());
+    remap_contact_history(old_pw, old_pw_keys, old_pw_arrays.history, pw, pw_row_, pw_keys_, pw_.history, pw_.touching,
+                          broad_.rowsKeptTriangles());
   }
   lists_built_ = true;
   Kokkos::Profiling::popRegion();
