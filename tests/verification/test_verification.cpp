@@ -226,7 +226,8 @@ TEST_CASE("repeated impacts: limestone #1 with gamma 2.5 and 10 within the binom
 // 1399 s on 2 threads (10616 breakages; breakage host time 16.1% of the wall time); since 4512e7a
 // (the skin follows the fragments down) 861 s and 7.0%. Since the narrow phase's GJK warm start
 // (6f16d96: contact points of faces resting flat change, and the runs are chaotic, so the
-// t-values moved too) 535 s, 9828 breakages, 9.8% (2026-12-13, main at 642f619). May-fail: it
+// t-values moved too) 535 s, 9828 breakages, 9.8% (2026-12-13, main at 642f619), and 7.0% since
+// 0e53a0e (cheaper patches, same t-values). May-fail: it
 // misses the criteria (t-values in %, simulated vs UFRJ):
 //   E J/kg  broken  t10 (model)   t4 (model)    t2 (model)
 //    150    2/24    0.83 (2.49)   4.37 (5.84)   13.8 (18.1)
