@@ -167,7 +167,7 @@ struct ParticlePairForces {
     if (norm2(xj - xi) >= reach * reach) {
       // Bounding spheres apart: most candidate pairs of a settled bed. Without a contact on the
       // last step the history is the no-contact form with this axis already: nothing to read
-      // (72 bytes a pair) or to write.
+      // (80 bytes a pair) or to write.
       if (out.touching(pair)) {
         const ContactHistory h = out.history(pair);
         no_contact(pair, h, h.normal);

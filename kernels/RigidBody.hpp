@@ -38,17 +38,17 @@ KOKKOS_INLINE_FUNCTION constexpr Vec3 rotate_scaled(const Quat& p, const Vec3& v
   return (p.w * p.w - dot(u, u)) * v + (2.0 * dot(u, v)) * u + (2.0 * p.w) * cross(u, v);
 }
 
-/// \brief World-frame angular velocity of a body with principal inertia \p inertia (body frame),
-/// orientation \p q and world-frame angular momentum \p L.
-KOKKOS_INLINE_FUNCTION Vec3 angular_velocity_from_momentum(const Quat& q, const Vec3& inertia, const Vec3& L) {
-  const Vec3 lb = rotate_inverse(q, L);
-  return rotate(q, Vec3{lb.x / inertia.x, lb.y / inertia.y, lb.z / inertia.z});
-}
-
 /// \brief World-frame angular momentum R I R^T w.
 KOKKOS_INLINE_FUNCTION Vec3 angular_momentum(const Quat& q, const Vec3& inertia, const Vec3& w) {
   const Vec3 wb = rotate_inverse(q, w);
   return rotate(q, Vec3{wb.x * inertia.x, wb.y * inertia.y, wb.z * inertia.z});
+}
+
+/// \brief World-frame angular velocity R I^-1 R^T L of a body with orientation \p q, world-frame
+/// angular momentum \p L and the reciprocals \p inverse_inertia of its principal moments (body
+/// frame): the map of angular_momentum with I^-1 for I.
+KOKKOS_INLINE_FUNCTION Vec3 angular_velocity_from_momentum(const Quat& q, const Vec3& inverse_inertia, const Vec3& L) {
+  return angular_momentum(q, inverse_inertia, L);
 }
 
 /// \brief Rotational kinetic energy 1/2 w . (R I R^T w).
@@ -76,11 +76,7 @@ KOKKOS_INLINE_FUNCTION void advance_rotation(Quat& q, Vec3& w, const Vec3& torqu
   const Vec3 L = angular_momentum(q, inertia, w) + dt * torque;
   const Vec3 inv_inertia{1.0 / inertia.x, 1.0 / inertia.y, 1.0 / inertia.z};
   const Quat q0 = q;
-  const auto omega = [&](const Quat& p) {  // angular velocity at the unit orientation p
-    const Vec3 lb = rotate_inverse(p, L);
-    return rotate(p, Vec3{lb.x * inv_inertia.x, lb.y * inv_inertia.y, lb.z * inv_inertia.z});
-  };
-  Quat q1 = quat_from_rotation_vector(dt * omega(q0)) * q0;
+  Quat q1 = quat_from_rotation_vector(dt * angular_velocity_from_momentum(q0, inv_inertia, L)) * q0;
   // A bound of the pass's contraction: turning the orientation by d changes w by at most
   // 2 |d| |L| / I_min, and the midpoint turns by half of q1's change, so the next pass changes q
   // by at most dt |L| / I_min times this pass's change. Once that is below round-off (1e-16),
@@ -106,7 +102,7 @@ KOKKOS_INLINE_FUNCTION void advance_rotation(Quat& q, Vec3& w, const Vec3& torqu
     if (change < 1e-15 || change * contraction < 1e-16) break;
   }
   q = normalized(q1);
-  w = omega(q);
+  w = angular_velocity_from_momentum(q, inv_inertia, L);
 }
 
 }  // namespace oredem
