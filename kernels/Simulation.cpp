@@ -322,7 +322,13 @@ void Simulation::compute_forces() {
   const DeviceShapeAccessor shapes = shapes_.device_accessor();
 
   ParticlePairForces<> pair_forces{state, shapes, materials_, pair_table_, broad_.particlePairs(), pp_row_, pp_, dt_};
-  Kokkos::parallel_for("oredem::particle_pair_forces", Policy(0, broad_.particlePairs().numPairs()), pair_forces);
+  // Dynamic chunks: the cost of a pair ranges from a distance test (bounding spheres apart) to
+  // GJK/EPA on two many-vertex fragments, and the fragments of a breakage sit in a few rows, so
+  // equal static shares leave one thread waiting for the other (a tenth of a fragmentation run).
+  // Each pair writes only its own entries: the result does not depend on the schedule.
+  Kokkos::parallel_for("oredem::particle_pair_forces",
+                       Kokkos::RangePolicy<ExecutionSpace, Kokkos::Schedule<Kokkos::Dynamic>>(0, broad_.particlePairs().numPairs()),
+                       pair_forces);
 
   WallContactInput<DeviceWallAccessor> walls{walls_.triangles(), walls_.triangle_wall(), sharp_edges_, wall_material_,
                                              walls_.accessor()};
