@@ -284,6 +284,22 @@ KOKKOS_INLINE_FUNCTION bool gjk_overlap(const ConvexShapeView& A, const BodyB& B
   return false;
 }
 
+/// \brief Whether the tetrahedron \p s (four points of A - B) encloses the origin (closed, as
+/// GJK's test) and is not flat (volume above 1e-13 L^3).
+KOKKOS_INLINE_FUNCTION bool encloses_origin(const Simplex& s, double L) {
+  const Vec3 p0 = s.p[0].w, p1 = s.p[1].w, p2 = s.p[2].w, p3 = s.p[3].w;
+  const Vec3 e1 = p1 - p0, e2 = p2 - p0, e3 = p3 - p0;
+  const double orient = dot(cross(e1, e2), e3);
+  if (!(math::fabs(orient) > 1e-13 * L * L * L)) return false;
+  // orient times the origin's barycentric coordinates (signed volumes with the origin in place
+  // of one vertex); inside when none has the opposite sign.
+  const double v0 = dot(cross(p1, p2), p3);
+  const double v1 = -dot(cross(p0, e2), e3);
+  const double v2 = -dot(cross(e1, p0), e3);
+  const double v3 = -dot(cross(e1, e2), p0);
+  return v0 * orient >= 0 && v1 * orient >= 0 && v2 * orient >= 0 && v3 * orient >= 0;
+}
+
 /// \brief One face of the EPA polytope: vertex indices (counter-clockwise from outside),
 /// outward unit normal and distance of its plane from the origin.
 struct EpaFace {
@@ -298,6 +314,14 @@ struct EpaResult {
   double depth;
   Vec3 normal;
   Vec3 witness_a;
+  /// The closest face's three points and the polytope's point farthest behind it, when they
+  /// enclose the origin (else the tetrahedron EPA started from): the next step's start. From it,
+  /// EPA's first support search along that face's normal usually finds nothing beyond it, and
+  /// EPA ends there (from GJK's tetrahedron it took three more searches on a bed of fragments).
+  Simplex next;
+  /// Whether the origin projects into the chosen face (to round-off): the witness needed no
+  /// clamping.
+  bool inside;
 };
 
 KOKKOS_INLINE_FUNCTION bool make_face(const SupportPoint* P, int i, int j, int k, EpaFace& f) {
@@ -391,6 +415,8 @@ KOKKOS_INLINE_FUNCTION EpaResult epa(const ConvexShapeView& A, const BodyB& B, c
     r.depth = 0;
     r.normal = Vec3{0, 0, 1};
     r.witness_a = Vec3{};
+    r.next = s;
+    r.inside = true;
     return r;
   }
   // Faces tied with the closest one (a face of D split into coplanar triangles): take the one
@@ -419,6 +445,23 @@ KOKKOS_INLINE_FUNCTION EpaResult epa(const ConvexShapeView& A, const BodyB& B, c
   const EpaFace& f = F[chosen];
   r.depth = F[best].dist;
   r.normal = F[best].n;
+  r.inside = best_inside >= -1e-9;
+  // The next step's start: the chosen face and the point farthest behind it.
+  int apex = 0;
+  double lowest = dot(f.n, P[0].w);
+  for (int k = 1; k < nv; ++k) {
+    const double h = dot(f.n, P[k].w);
+    if (h < lowest) {
+      lowest = h;
+      apex = k;
+    }
+  }
+  r.next.p[0] = P[f.v[0]];
+  r.next.p[1] = P[f.v[1]];
+  r.next.p[2] = P[f.v[2]];
+  r.next.p[3] = P[apex];
+  r.next.n = 4;
+  if (!encloses_origin(r.next, L)) r.next = s;
   l0 = math::max(l0, 0.0);
   l1 = math::max(l1, 0.0);
   l2 = math::max(l2, 0.0);
@@ -566,17 +609,7 @@ KOKKOS_INLINE_FUNCTION bool cached_tetrahedron(const ConvexShapeView& A, const P
     s.p[k] = difference_point(A, B, c.a[k], c.b[k]);
   }
   s.n = 4;
-  const Vec3 p0 = s.p[0].w, p1 = s.p[1].w, p2 = s.p[2].w, p3 = s.p[3].w;
-  const Vec3 e1 = p1 - p0, e2 = p2 - p0, e3 = p3 - p0;
-  const double orient = dot(cross(e1, e2), e3);
-  if (!(math::fabs(orient) > 1e-13 * L * L * L)) return false;
-  // orient times the origin's barycentric coordinates (signed volumes with the origin in place
-  // of one vertex); inside when none has the opposite sign.
-  const double v0 = dot(cross(p1, p2), p3);
-  const double v1 = -dot(cross(p0, e2), e3);
-  const double v2 = -dot(cross(e1, p0), e3);
-  const double v3 = -dot(cross(e1, e2), p0);
-  return v0 * orient >= 0 && v1 * orient >= 0 && v2 * orient >= 0 && v3 * orient >= 0;
+  return encloses_origin(s, L);
 }
 
 /// \brief The cache of a GJK tetrahedron (none when an index does not fit in a byte).
@@ -602,10 +635,12 @@ KOKKOS_INLINE_FUNCTION ContactGeometry polyhedra_ordered(const ConvexShapeView& 
   if (norm2(dx) >= L * L) return c;
   PolyhedronInFrame body_b{&B, conj(qa) * qb, rotate_inverse(qa, dx)};
   Simplex s;
-  // A pair that touched on the last step: its tetrahedron usually still encloses the origin
-  // (the bodies moved by far less than they overlap), and GJK (six iterations of two support
-  // searches on a settled bed of 25-vertex shapes) is skipped.
-  if (!cached_tetrahedron(A, body_b, cache, L, s)) {
+  // A pair that touched on the last step: its tetrahedron (the last closest face of A - B and a
+  // point behind it) usually still encloses the origin (the bodies moved by far less than they
+  // overlap), and GJK (six iterations of two support searches on a settled bed of 25-vertex
+  // shapes) is skipped.
+  const bool warm = cached_tetrahedron(A, body_b, cache, L, s);
+  if (!warm) {
     Vec3 d = norm2(guess) > 0 ? rotate_inverse(qa, guess) : body_b.x;
     if (norm2(guess) > 0) {
       // The warm start as a trial axis: the overlap of the two bodies' projections on it bounds
@@ -628,7 +663,14 @@ KOKKOS_INLINE_FUNCTION ContactGeometry polyhedra_ordered(const ConvexShapeView& 
       return c;
     }
   }
-  const EpaResult e = epa(A, body_b, s, L);
+  EpaResult e = epa(A, body_b, s, L);
+  if (warm && !e.inside) {
+    // The warm polytope's closest face is a piece of a flat face of A - B (edge on edge, face on
+    // face) into which the origin no longer projects, and nothing lies beyond its plane to
+    // expand by: start from GJK, as without a cache, so that the witness needs no clamping.
+    Vec3 d = body_b.x;
+    if (gjk_overlap(A, body_b, d, touch_tol * L, s)) e = epa(A, body_b, s, L);
+  }
   if (!(e.depth > touch_tol * L)) {
     c.normal = rotate(qa, e.normal);  // touching within the tolerance: next step's trial axis
     return c;
@@ -641,7 +683,7 @@ KOKKOS_INLINE_FUNCTION ContactGeometry polyhedra_ordered(const ConvexShapeView& 
     c.feature_a = supporting_feature(A, e.normal);
     c.feature_b = supporting_feature(B, body_b.m.apply_inverse(-e.normal));
   }
-  c.simplex = cache_of(s);
+  c.simplex = cache_of(e.next);
   return c;
 }
 

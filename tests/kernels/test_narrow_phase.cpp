@@ -153,6 +153,61 @@ TEST_CASE("narrow phase: warm start gives the same answer", "[narrow_phase]") {
   }
 }
 
+TEST_CASE("narrow phase: a pair warm-started step to step while sliding keeps the exact contact", "[narrow_phase]") {
+  // As in a DEM run, each evaluation gets the previous one's normal and simplex. The warm start
+  // is the last closest face of A - B and a point behind it: here a triangle of a flat face of
+  // A - B (face on face: the difference of two squares; edge on edge: a parallelogram), which
+  // the origin's projection leaves as the pair slides. The cache is then refused (the origin
+  // leaves the tetrahedron too) or EPA's start is replaced by GJK's; either way the point must
+  // be the exact one (inside the overlap patch; at the crossing of the edges), never one
+  // clamped to the cached triangle, and the depth and normal exact.
+  const HostShape cube = test::make_box(0.5, 0.5, 0.5);
+  const ConvexShapeView c = cube.view();
+  const double delta = 1e-3;
+  SECTION("face on face") {
+    const Vec3 xa{0.1, -0.2, 0.3};
+    ContactGeometry last = narrow_phase(c, xa, Quat{}, c, xa + Vec3{-0.9, -0.6, 1 - delta}, Quat{});
+    int steps = 0;
+    for (double u = -0.9; u <= 0.9; u += 0.0137, ++steps) {
+      const Vec3 offset{u, 0.6 * u + 0.05 * std::sin(20 * u), 1 - delta};
+      const Vec3 xb = xa + offset;
+      const ContactGeometry g = narrow_phase(c, xa, Quat{}, c, xb, Quat{}, last.normal, last.simplex, false);
+      CAPTURE(u);
+      REQUIRE(g.touching);
+      CHECK(g.overlap == Approx(delta).margin(tight));
+      CHECK(near(g.normal, {0, 0, 1}, tight));
+      CHECK(g.point.z - xa.z == Approx(0.5 - 0.5 * delta).margin(tight));
+      CHECK(g.point.x - xa.x >= std::max(-0.5, offset.x - 0.5) - tight);
+      CHECK(g.point.x - xa.x <= std::min(0.5, offset.x + 0.5) + tight);
+      CHECK(g.point.y - xa.y >= std::max(-0.5, offset.y - 0.5) - tight);
+      CHECK(g.point.y - xa.y <= std::min(0.5, offset.y + 0.5) + tight);
+      CHECK(g.simplex.n == 4);
+      last = g;
+    }
+    CHECK(steps > 100);
+  }
+  SECTION("edge on edge") {
+    // As in "cubes edge to edge": A's top edge along y, B's bottom edge along x; they cross at
+    // (x_a, y_b), whatever the offset along the edges.
+    const Quat qa = Quat::from_axis_angle({0, 1, 0}, math::pi / 4);
+    const Quat qb = Quat::from_axis_angle({1, 0, 0}, math::pi / 4);
+    const Vec3 xa{1, 2, 3};
+    ContactGeometry last = narrow_phase(c, xa, qa, c, xa + Vec3{-0.4, -0.45, s2 - delta}, qb);
+    int steps = 0;
+    for (double u = -0.4; u <= 0.4; u += 0.0071, ++steps) {
+      const Vec3 xb = xa + Vec3{u, -1.1 * u, s2 - delta};
+      const ContactGeometry g = narrow_phase(c, xa, qa, c, xb, qb, last.normal, last.simplex, false);
+      CAPTURE(u);
+      REQUIRE(g.touching);
+      CHECK(g.overlap == Approx(delta).margin(tight));
+      CHECK(near(g.normal, {0, 0, 1}, tight));
+      CHECK(near(g.point, xa + Vec3{0, -1.1 * u, s2 / 2 - delta / 2}, 1e-12));
+      last = g;
+    }
+    CHECK(steps > 100);
+  }
+}
+
 TEST_CASE("narrow phase: a separated pair returns a separating direction to warm-start with", "[narrow_phase]") {
   std::mt19937_64 rng(17);
   const HostShape a = test::make_random_hull(25, rng), b = test::make_random_hull(12, rng);
