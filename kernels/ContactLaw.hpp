@@ -17,7 +17,7 @@ struct ContactHistory {
   Vec3 tangential_force;    ///< F_t of the previous step (world frame), N
   Vec3 normal;              ///< contact normal of the previous step (warm start of the narrow phase)
   int sliding = 0;          ///< 1 if the contact slid on the previous step
-  SimplexCache simplex;     ///< polyhedron pair: the narrow phase's tetrahedron (its next warm start)
+  SimplexCache simplex;     ///< polyhedron pair: a tetrahedron of A - B around the origin (the next warm start)
 };
 
 /// \brief Whether \p h is the history of a pair without contact on its last step (as

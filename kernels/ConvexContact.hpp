@@ -16,8 +16,9 @@
 /// - `feature_a`, `feature_b` are `type << 28 | index` (see `feature`): the vertex, edge (index
 ///   into the shape's edge list) or face of each body that supports the contact along its normal.
 ///   A polyhedron pair finds them only when asked (`with_features`): the force kernels do not.
-/// - `simplex` is, for a touching polyhedron pair, the GJK tetrahedron that enclosed the origin:
-///   passed back on the next step, it skips GJK while it still encloses it (warm start).
+/// - `simplex` is, for a touching polyhedron pair, a tetrahedron of A - B around the origin (EPA's
+///   closest face and a point behind it): passed back on the next step, it skips GJK while it
+///   still encloses the origin, and EPA, started from it, usually ends after one support search.
 
 #include "core/ShapeView.hpp"
 #include "kernels/SimplexCache.hpp"
@@ -51,8 +52,8 @@ struct ContactGeometry {
   /// `overlap` minus the spring overlap, m: non-zero only for a wall face contact, where it is
   /// -tau log(sum of the vertices' soft-max weights), between -tau log(vertices) and 0.
   double overlap_relief = 0;
-  /// Touching polyhedron pair: the tetrahedron of A - B (vertex indices) that enclosed the
-  /// origin, the next step's warm start; n = 0 otherwise.
+  /// Touching polyhedron pair: a tetrahedron of A - B (vertex indices) that encloses the origin
+  /// (EPA's closest face and a point behind it), the next step's warm start; n = 0 otherwise.
   SimplexCache simplex;
 
   /// \brief What the contact law compresses its spring by, m.
@@ -338,7 +339,8 @@ KOKKOS_INLINE_FUNCTION bool make_face(const SupportPoint* P, int i, int j, int k
   return true;
 }
 
-/// \brief Expanding polytope algorithm from a GJK tetrahedron enclosing the origin.
+/// \brief Expanding polytope algorithm from a tetrahedron of A - B enclosing the origin (GJK's,
+/// or a cached one).
 template <class BodyB>
 KOKKOS_INLINE_FUNCTION EpaResult epa(const ConvexShapeView& A, const BodyB& B, const Simplex& s, double L) {
   SupportPoint P[epa_max_vertices];
@@ -612,7 +614,7 @@ KOKKOS_INLINE_FUNCTION bool cached_tetrahedron(const ConvexShapeView& A, const P
   return encloses_origin(s, L);
 }
 
-/// \brief The cache of a GJK tetrahedron (none when an index does not fit in a byte).
+/// \brief The cache of a tetrahedron of A - B (none when an index does not fit in a byte).
 KOKKOS_INLINE_FUNCTION SimplexCache cache_of(const Simplex& s) {
   SimplexCache c;
   for (int k = 0; k < 4; ++k) {

@@ -1,7 +1,9 @@
 #pragma once
 /// \file
-/// \brief The GJK tetrahedron of a touching polyhedron pair, kept in the pair's contact history
-/// as the next step's warm start (kernels/ConvexContact.hpp, polyhedra_ordered).
+/// \brief A tetrahedron of A - B around the origin for a touching polyhedron pair (the closest
+/// face EPA found and the polytope's point farthest behind it, or else the tetrahedron EPA started
+/// from), kept in the pair's contact history as the next step's start for EPA
+/// (kernels/ConvexContact.hpp, polyhedra_ordered).
 
 #include <cstdint>
 
