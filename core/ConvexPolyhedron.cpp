@@ -24,6 +24,28 @@ void ConvexPolyhedron::scale(double s) {
   for (double& d : face_offsets) d *= s;
 }
 
+void vertex_adjacency(int num_vertices, int num_faces, const int* face_offsets, const int* face_vertices,
+                      std::vector<int>& offsets, std::vector<int>& neighbors) {
+  std::vector<std::vector<int>> adjacent(static_cast<std::size_t>(num_vertices));
+  for (int f = 0; f < num_faces; ++f) {
+    const int begin = face_offsets[f], end = face_offsets[f + 1];
+    for (int k = begin; k < end; ++k) {
+      const int a = face_vertices[k], b = face_vertices[k + 1 < end ? k + 1 : begin];
+      if (a == b || a < 0 || b < 0 || a >= num_vertices || b >= num_vertices) continue;
+      adjacent[a].push_back(b);
+      adjacent[b].push_back(a);
+    }
+  }
+  offsets.assign(1, 0);
+  neighbors.clear();
+  for (auto& list : adjacent) {
+    std::sort(list.begin(), list.end());
+    list.erase(std::unique(list.begin(), list.end()), list.end());
+    neighbors.insert(neighbors.end(), list.begin(), list.end());
+    offsets.push_back(static_cast<int>(neighbors.size()));
+  }
+}
+
 double ConvexPolyhedron::bounding_radius() const {
   double r2 = 0;
   for (const Vec3& v : vertices) r2 = std::max(r2, norm2(v));

@@ -48,6 +48,15 @@ struct ConvexPolyhedron {
   std::string check(double tol = -1, bool all_pairs = true) const;
 };
 
+/// \brief The vertex adjacency of a polyhedron given by its face loops (face f has vertices
+/// face_vertices[face_offsets[f] .. face_offsets[f+1]-1]), in compressed rows: the neighbours of
+/// vertex v (the vertices it shares an edge with, ascending, each once) are
+/// neighbors[offsets[v] .. offsets[v+1]-1]. Taken from the faces rather than from an edge list, so
+/// that it is the whole edge graph of the polyhedron: on it, a vertex that no neighbour beats along
+/// a direction is a farthest vertex along it (kernels/ConvexContact.hpp, support searches).
+void vertex_adjacency(int num_vertices, int num_faces, const int* face_offsets, const int* face_vertices,
+                      std::vector<int>& offsets, std::vector<int>& neighbors);
+
 /// \brief How a shape was moved into its principal (body) frame by to_principal_frame
 /// (MassProperties.hpp): a point x_b of the body frame is at x = centroid + rotate(rotation, x_b)
 /// in the input frame. A particle of the shape placed as given in the input therefore has

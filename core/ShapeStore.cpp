@@ -12,6 +12,7 @@ ShapeStore::ShapeStore() {
   face_begin_.push_back(0);
   face_vertex_begin_.push_back(0);
   edge_begin_.push_back(0);
+  neighbor_begin_.push_back(0);
 }
 
 void ShapeStore::reserve(int shapes, int vertices_per_shape) {
@@ -24,7 +25,9 @@ void ShapeStore::reserve(int shapes, int vertices_per_shape) {
   face_vertex_offsets_.reserve(f + s);
   face_vertices_.reserve(face_vertices_.size() + 2 * e);
   edges_.reserve(2 * e);
-  for (auto* c : {&vertex_begin_, &face_begin_, &face_vertex_begin_, &edge_begin_}) c->reserve(s + 1);
+  vertex_neighbor_offsets_.reserve(v + s);
+  vertex_neighbors_.reserve(vertex_neighbors_.size() + 2 * e);
+  for (auto* c : {&vertex_begin_, &face_begin_, &face_vertex_begin_, &edge_begin_, &neighbor_begin_}) c->reserve(s + 1);
   kind_.reserve(s);
   for (auto* c : {&bounding_radius_, &radius_, &volume_, &sieve_size_}) c->reserve(s);
   principal_inertia_.reserve(s);
@@ -42,6 +45,7 @@ void ShapeStore::push_shape_scalars(ShapeKind kind, double bounding_radius, doub
   face_begin_.push_back(static_cast<int>(face_offsets_.size()));
   face_vertex_begin_.push_back(static_cast<int>(face_vertices_.size()));
   edge_begin_.push_back(static_cast<int>(edges_.size() / 2));
+  neighbor_begin_.push_back(static_cast<int>(vertex_neighbors_.size()));
 }
 
 void ShapeStore::push_polyhedron_arrays(const ConvexPolyhedron& body) {
@@ -59,6 +63,15 @@ void ShapeStore::push_polyhedron_arrays(const ConvexPolyhedron& body) {
     edges_.push_back(e[0]);
     edges_.push_back(e[1]);
   }
+  std::vector<int> loop_offsets{0}, loops;
+  for (const auto& f : body.faces) {
+    loops.insert(loops.end(), f.begin(), f.end());
+    loop_offsets.push_back(static_cast<int>(loops.size()));
+  }
+  std::vector<int> offsets, neighbors;
+  vertex_adjacency(body.num_vertices(), body.num_faces(), loop_offsets.data(), loops.data(), offsets, neighbors);
+  for (int o : offsets) vertex_neighbor_offsets_.push_back(o);
+  for (int n : neighbors) vertex_neighbors_.push_back(n);
 }
 
 int ShapeStore::add(const ConvexPolyhedron& shape, PrincipalFrameChange* frame) {
@@ -87,6 +100,7 @@ int ShapeStore::add_sphere(double radius) {
   if (!(radius > 0)) throw std::invalid_argument("ShapeStore::add_sphere: radius must be positive");
   const MassProperties m = sphere_mass_properties(radius);
   face_vertex_offsets_.push_back(0);
+  vertex_neighbor_offsets_.push_back(0);
   push_shape_scalars(ShapeKind::sphere, radius, radius, m.volume, Vec3{m.inertia(0, 0), m.inertia(1, 1), m.inertia(2, 2)},
                      sphere_sieve_size(radius));
   PrincipalFrameChange change;
@@ -102,7 +116,7 @@ void ShapeStore::upload() {
   principal_inertia_.upload();
   for (auto* c : {&face_offsets_, &bounding_radius_, &radius_, &volume_, &sieve_size_}) c->upload();
   for (auto* c : {&face_vertex_offsets_, &face_vertices_, &edges_, &vertex_begin_, &face_begin_, &face_vertex_begin_,
-                  &edge_begin_, &kind_})
+                  &edge_begin_, &kind_, &vertex_neighbor_offsets_, &vertex_neighbors_, &neighbor_begin_})
     c->upload();
 }
 
@@ -127,6 +141,9 @@ DeviceShapeAccessor ShapeStore::device_accessor() const {
   a.face_vertex_begin = face_vertex_begin_.device();
   a.edge_begin = edge_begin_.device();
   a.kind_ = kind_.device();
+  a.vertex_neighbor_offsets = vertex_neighbor_offsets_.device();
+  a.vertex_neighbors = vertex_neighbors_.device();
+  a.neighbor_begin = neighbor_begin_.device();
   return a;
 }
 
@@ -149,6 +166,9 @@ HostShapeAccessor ShapeStore::host_accessor() const {
   a.face_vertex_begin = face_vertex_begin_.host();
   a.edge_begin = edge_begin_.host();
   a.kind_ = kind_.host();
+  a.vertex_neighbor_offsets = vertex_neighbor_offsets_.host();
+  a.vertex_neighbors = vertex_neighbors_.host();
+  a.neighbor_begin = neighbor_begin_.host();
   return a;
 }
 

@@ -16,7 +16,9 @@ namespace oredem {
 /// value). Shape s owns vertices [vertex_begin(s), vertex_begin(s+1)), faces [face_begin(s),
 /// face_begin(s+1)), face_vertex_offsets [face_begin(s) + s, face_begin(s+1) + s] (local, from 0),
 /// face_vertices from face_vertex_begin(s) (local vertex indices), edges [edge_begin(s),
-/// edge_begin(s+1)) as pairs of local vertex indices. Valid until the next upload().
+/// edge_begin(s+1)) as pairs of local vertex indices, vertex_neighbor_offsets [vertex_begin(s) + s,
+/// vertex_begin(s+1) + s] (local, from 0) into vertex_neighbors from neighbor_begin(s) (local
+/// vertex indices). Valid until the next upload().
 template <class Space>
 struct ShapeAccessor {
   template <class T>
@@ -25,6 +27,7 @@ struct ShapeAccessor {
   View<Vec3> vertices, face_normals, principal_inertia_;
   View<double> face_offsets, bounding_radius_, radius_, volume_, sieve_size_;
   View<int> face_vertex_offsets, face_vertices, edges, vertex_begin, face_begin, face_vertex_begin, edge_begin, kind_;
+  View<int> vertex_neighbor_offsets, vertex_neighbors, neighbor_begin;
 
   /// \brief The shape as the narrow phase sees it (body frame).
   KOKKOS_INLINE_FUNCTION ConvexShapeView view(int s) const {
@@ -40,6 +43,8 @@ struct ShapeAccessor {
     v.face_vertices = face_vertices.data() + face_vertex_begin(s);
     v.num_edges = edge_begin(s + 1) - eb;
     v.edges = edges.data() + 2 * eb;
+    v.vertex_neighbor_offsets = vertex_neighbor_offsets.data() + vb + s;
+    v.vertex_neighbors = vertex_neighbors.data() + neighbor_begin(s);
     v.bounding_radius = bounding_radius_(s);
     v.radius = radius_(s);
     return v;
@@ -166,7 +171,8 @@ class ShapeStore {
       volume_{"volume"}, sieve_size_{"sieve_size"};
   ShapeColumn<int> face_vertex_offsets_{"face_vertex_offsets"}, face_vertices_{"face_vertices"}, edges_{"edges"},
       vertex_begin_{"vertex_begin"}, face_begin_{"face_begin"}, face_vertex_begin_{"face_vertex_begin"},
-      edge_begin_{"edge_begin"}, kind_{"kind"};
+      edge_begin_{"edge_begin"}, kind_{"kind"}, vertex_neighbor_offsets_{"vertex_neighbor_offsets"},
+      vertex_neighbors_{"vertex_neighbors"}, neighbor_begin_{"neighbor_begin"};
   std::vector<PrincipalFrameChange> frames_;
 };
 

@@ -138,12 +138,17 @@ struct ParticlePairForces {
   double dt = 0;
 
   /// A pair without contact: zero force and point, no history but the narrow phase's last axis
-  /// (the next step's trial axis; zero for none). When it had none on the previous step either
-  /// (\p h, as read), its force and point are zero already: only a changed axis is written. Most
-  /// candidate pairs are such, and these writes were a good part of a sphere bed's step.
-  KOKKOS_INLINE_FUNCTION void no_contact(const int pair, const ContactHistory& h, const Vec3& axis) const {
+  /// (the next step's trial axis; zero for none) and the vertices its test found along it (\p
+  /// hint, the next step's starts of the support searches). When it had no contact on the
+  /// previous step either (\p h, as read), its force and point are zero already: only a changed
+  /// axis or hint is written. Most candidate pairs are such, and these writes were a good part of
+  /// a sphere bed's step.
+  KOKKOS_INLINE_FUNCTION void no_contact(const int pair, const ContactHistory& h, const Vec3& axis,
+                                         const SimplexCache& hint) const {
     if (history_apart(h)) {
       if (!(axis.x == h.normal.x && axis.y == h.normal.y && axis.z == h.normal.z)) out.history(pair).normal = axis;
+      if (hint.n != h.simplex.n || hint.a[0] != h.simplex.a[0] || hint.b[0] != h.simplex.b[0])
+        out.history(pair).simplex = hint;
       return;
     }
     out.force(pair) = Vec3{};
@@ -151,13 +156,14 @@ struct ParticlePairForces {
     out.touching(pair) = 0;
     ContactHistory none;
     none.normal = axis;
+    none.simplex = hint;
     out.history(pair) = none;
   }
 
   KOKKOS_INLINE_FUNCTION void operator()(const int pair) const {
     const int i = pair_row(pair), j = list.neighbors(pair);
     if (!p.alive(i) || !p.alive(j)) {
-      no_contact(pair, out.history(pair), Vec3{});
+      no_contact(pair, out.history(pair), Vec3{}, SimplexCache{});
       return;
     }
     const Vec3& xi = p.x(i);  // references: a copy to the stack was reloaded across its stores (store-forwarding stalls)
@@ -170,7 +176,7 @@ struct ParticlePairForces {
       // (80 bytes a pair) or to write.
       if (out.touching(pair)) {
         const ContactHistory h = out.history(pair);
-        no_contact(pair, h, h.normal);
+        no_contact(pair, h, h.normal, h.simplex);
       }
       return;
     }
@@ -181,7 +187,7 @@ struct ParticlePairForces {
             ? contact_spheres(shapes.radius(si), xi, shapes.radius(sj), xj)
             : narrow_phase(shapes.view(si), xi, p.q(i), shapes.view(sj), xj, p.q(j), h.normal, h.simplex, false);
     if (!g.touching) {
-      no_contact(pair, h, g.normal);
+      no_contact(pair, h, g.normal, g.simplex);
       return;
     }
     const int mi = p.material(i), mj = p.material(j);

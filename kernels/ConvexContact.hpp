@@ -94,6 +94,9 @@ inline constexpr double feature_tol = 1e-9;   ///< vertices within feature_tol *
 inline constexpr double soft_depth_tol = 1e-7;
 inline constexpr double soft_depth_reach = 40;
 inline constexpr int gjk_max_iterations = 64;
+/// Support searches climb the edge graph (support_index_from) on shapes of this many vertices or
+/// more, and scan every vertex on smaller ones.
+inline constexpr int climb_min_vertices = 16;
 inline constexpr int epa_max_vertices = 64;
 inline constexpr int epa_max_faces = 2 * epa_max_vertices;
 inline constexpr int epa_max_horizon = 3 * epa_max_vertices;
@@ -121,6 +124,42 @@ KOKKOS_INLINE_FUNCTION int support_index(const ConvexShapeView& s, const Vec3& d
   return best;
 }
 
+/// \brief Index of a vertex of a polyhedron (body frame) farthest along d, found by climbing the
+/// edge graph from vertex \p start (steepest ascent: move to the neighbour highest along d while
+/// one is higher). On a convex polyhedron a vertex that no neighbour beats is a farthest one, so
+/// this is support_index's maximum (a tie may pick another vertex of equal height); from a start
+/// at or near the answer, as the last step's, it looks at a vertex and its few neighbours instead
+/// of every vertex. Needs the adjacency and 0 <= start < num_vertices.
+KOKKOS_INLINE_FUNCTION int support_index_climb(const ConvexShapeView& s, const Vec3& d, int start) {
+  int best = start;
+  double best_h = dot(s.vertices[start], d);
+  for (int hops = 0; hops < s.num_vertices; ++hops) {
+    int next = best;
+    for (int k = s.vertex_neighbor_offsets[best]; k < s.vertex_neighbor_offsets[best + 1]; ++k) {
+      const int v = s.vertex_neighbors[k];
+      const double h = dot(s.vertices[v], d);
+      if (h > best_h) {
+        best_h = h;
+        next = v;
+      }
+    }
+    if (next == best) break;
+    best = next;
+  }
+  return best;
+}
+
+/// \brief A vertex farthest along d: support_index_climb from \p start on shapes of
+/// `climb_min_vertices` vertices or more, support_index (the scan) on smaller ones (a box: the scan
+/// of 8 vertices costs less than a climb's indirect loads and branches; the climb made a box bed's
+/// pair kernel 6% slower), without the adjacency, or with a start out of range.
+KOKKOS_INLINE_FUNCTION int support_index_from(const ConvexShapeView& s, const Vec3& d, int start) {
+  if (s.vertex_neighbor_offsets == nullptr || s.num_vertices < climb_min_vertices || start < 0 ||
+      start >= s.num_vertices)
+    return support_index(s, d);
+  return support_index_climb(s, d, start);
+}
+
 /// \brief Rotation matrix of a unit quaternion (rows r0, r1, r2): cheaper than the quaternion
 /// for the many rotations of one support search.
 struct Rotation {
@@ -146,6 +185,10 @@ struct PolyhedronInFrame {
   KOKKOS_INLINE_FUNCTION Vec3 vertex(int i) const { return x + m.apply(shape->vertices[i]); }
   /// \brief Index of the vertex farthest along d (A frame).
   KOKKOS_INLINE_FUNCTION int support_vertex(const Vec3& d) const { return support_index(*shape, m.apply_inverse(d)); }
+  /// \brief The same, climbing from vertex \p start (support_index_from).
+  KOKKOS_INLINE_FUNCTION int support_vertex_from(const Vec3& d, int start) const {
+    return support_index_from(*shape, m.apply_inverse(d), start);
+  }
   KOKKOS_INLINE_FUNCTION Vec3 support(const Vec3& d) const { return vertex(support_vertex(d)); }
 };
 
@@ -158,6 +201,7 @@ struct TriangleInFrame {
     if (h0 >= h1 && h0 >= h2) return 0;
     return h1 >= h2 ? 1 : 2;
   }
+  KOKKOS_INLINE_FUNCTION int support_vertex_from(const Vec3& d, int) const { return support_vertex(d); }
   KOKKOS_INLINE_FUNCTION Vec3 support(const Vec3& d) const { return p[support_vertex(d)]; }
 };
 
@@ -178,6 +222,14 @@ KOKKOS_INLINE_FUNCTION SupportPoint difference_point(const ConvexShapeView& A, c
 template <class BodyB>
 KOKKOS_INLINE_FUNCTION SupportPoint support_difference(const ConvexShapeView& A, const BodyB& B, const Vec3& d) {
   return difference_point(A, B, support_index(A, d), B.support_vertex(-d));
+}
+
+/// \brief The same, each body's search climbing from a vertex near the answer (the vertices of
+/// a point of A - B close to the support along d).
+template <class BodyB>
+KOKKOS_INLINE_FUNCTION SupportPoint support_difference_from(const ConvexShapeView& A, const BodyB& B, const Vec3& d,
+                                                            const SupportPoint& near) {
+  return difference_point(A, B, support_index_from(A, d, near.ia), B.support_vertex_from(-d, near.ib));
 }
 
 /// \brief Some unit vector perpendicular to v (v non-zero).
@@ -369,7 +421,8 @@ KOKKOS_INLINE_FUNCTION EpaResult epa(const ConvexShapeView& A, const BodyB& B, c
     for (int f = 1; f < nf; ++f)
       if (F[f].dist < F[best].dist) best = f;
     const Vec3 n = F[best].n;
-    const SupportPoint p = support_difference(A, B, n);
+    // The support along the closest face's normal lies at or near that face's own vertices.
+    const SupportPoint p = support_difference_from(A, B, n, P[F[best].v[0]]);
     const double gap = dot(p.w, n) - F[best].dist;
     if (gap <= tol || nv == epa_max_vertices) break;
     // Remove every face that sees p; the boundary of the removed set is the horizon.
@@ -614,6 +667,16 @@ KOKKOS_INLINE_FUNCTION bool cached_tetrahedron(const ConvexShapeView& A, const P
   return encloses_origin(s, L);
 }
 
+/// \brief For a pair that does not touch: the vertices of A and B that its trial-axis test found
+/// farthest along the axis (`n` = 0, so no tetrahedron; a[0], b[0] the vertices, 0 when one does
+/// not fit in a byte), the next step's starts.
+KOKKOS_INLINE_FUNCTION SimplexCache support_hint(int ia, int ib) {
+  SimplexCache c;
+  c.a[0] = static_cast<std::uint8_t>(ia <= simplex_cache_max_vertex ? ia : 0);
+  c.b[0] = static_cast<std::uint8_t>(ib <= simplex_cache_max_vertex ? ib : 0);
+  return c;
+}
+
 /// \brief The cache of a tetrahedron of A - B (none when an index does not fit in a byte).
 KOKKOS_INLINE_FUNCTION SimplexCache cache_of(const Simplex& s) {
   SimplexCache c;
@@ -652,11 +715,16 @@ KOKKOS_INLINE_FUNCTION ContactGeometry polyhedra_ordered(const ConvexShapeView& 
       // fragments whose shared faces touch exactly, which would otherwise run GJK (and EPA) each step.
       // The guess is a unit normal of the last step (rotations keep its length): no square root
       // and divisions on every candidate pair unless it is not.
+      // Both searches climb from the vertices the last step's found (kept in the cache while
+      // the pair does not touch; a touching pair's tetrahedron holds vertices near them).
       const double d2 = norm2(d);
       const Vec3 n = math::fabs(d2 - 1) < 1e-12 ? d : normalized(d);
-      const double along = dot(A.vertices[support_index(A, n)], n) - dot(body_b.support(-n), n);
+      const int ia = support_index_from(A, n, cache.a[0]);
+      const int ib = body_b.support_vertex_from(-n, cache.b[0]);
+      const double along = dot(A.vertices[ia], n) - dot(body_b.vertex(ib), n);
       if (!(along > touch_tol * L)) {
         c.normal = guess;
+        c.simplex = support_hint(ia, ib);
         return c;
       }
     }

@@ -1,7 +1,9 @@
 // Shape store: host add -> upload -> device view gives back the same values, also after growth.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <type_traits>
+#include <vector>
 
 #include "core/MassProperties.hpp"
 #include "core/ShapeGenerators.hpp"
@@ -25,10 +27,14 @@ KOKKOS_INLINE_FUNCTION void fingerprint(const ConvexShapeView& v, double* out) {
     for (int k = v.face_vertex_offsets[f]; k < v.face_vertex_offsets[f + 1]; ++k) fvs += (k + 1.0) * (v.face_vertices[k] + 1.0);
   }
   for (int e = 0; e < 2 * v.num_edges; ++e) es += (e + 1.0) * (v.edges[e] + 1.0);
+  double as = 0;  // the vertex adjacency
+  for (int i = 0; i < v.num_vertices; ++i)
+    for (int k = v.vertex_neighbor_offsets[i]; k < v.vertex_neighbor_offsets[i + 1]; ++k)
+      as += (i + 1.0) * (k + 1.0) * (v.vertex_neighbors[k] + 1.0);
   const double vals[num_fields] = {static_cast<double>(v.kind), static_cast<double>(v.num_vertices),
                                    static_cast<double>(v.num_faces) + 1000.0 * v.face_vertex_offsets[v.num_faces],
                                    static_cast<double>(v.num_edges), vs.x + 2 * vs.y + 3 * vs.z,
-                                   ns.x + 2 * ns.y + 3 * ns.z, ds, fvs, es, v.bounding_radius, v.radius, 0};
+                                   ns.x + 2 * ns.y + 3 * ns.z, ds, fvs, es, v.bounding_radius, v.radius, as};
   for (int i = 0; i < num_fields; ++i) out[i] = vals[i];
 }
 
@@ -104,6 +110,21 @@ void check_store(const ShapeStore& store, const std::vector<Expected>& expected)
       CHECK(p.face_offsets[k] == e.body.face_offsets[k]);
     }
     CHECK(p.edges == e.body.edges);
+    // The adjacency is the edge graph: each edge in both directions, nothing else, ascending.
+    const ConvexShapeView hv = host.view(s);
+    std::vector<std::vector<int>> graph(p.num_vertices());
+    for (const auto& edge : p.edges) {
+      graph[edge[0]].push_back(edge[1]);
+      graph[edge[1]].push_back(edge[0]);
+    }
+    REQUIRE(hv.vertex_neighbor_offsets != nullptr);
+    CHECK(hv.vertex_neighbor_offsets[0] == 0);
+    for (int v = 0; v < p.num_vertices(); ++v) {
+      std::sort(graph[v].begin(), graph[v].end());
+      const std::vector<int> stored(hv.vertex_neighbors + hv.vertex_neighbor_offsets[v],
+                                    hv.vertex_neighbors + hv.vertex_neighbor_offsets[v + 1]);
+      CHECK(stored == graph[v]);
+    }
     CHECK(host.volume(s) == e.change.volume);
     CHECK(host.sieve_size(s) == sieve_size(e.body));
     CHECK(host.bounding_radius(s) == e.body.bounding_radius());

@@ -129,6 +129,45 @@ TEST_CASE("narrow phase: swapping A and B flips the normal only", "[narrow_phase
   CHECK(touching > 500);
 }
 
+TEST_CASE("narrow phase: a support search climbing the edge graph finds the farthest vertex from any start",
+          "[narrow_phase][random]") {
+  // The climb (support_index_climb) against the scan of every vertex (support_index): the same
+  // height along random directions, from every start vertex, on a box (quad faces: degree 3) and
+  // random hulls of 8 to 60 vertices; and support_index_from, which climbs on shapes of
+  // climb_min_vertices or more and scans where the shape is small, the adjacency missing or the
+  // start out of range.
+  std::mt19937_64 rng(41);
+  std::vector<HostShape> shapes{test::make_box(0.5, 0.3, 0.2)};
+  for (int n : {8, 25, 60}) shapes.push_back(test::make_random_hull(n, rng));
+  int compared = 0, climbed = 0;
+  for (const HostShape& shape : shapes) {
+    const ConvexShapeView v = shape.view();
+    REQUIRE(v.vertex_neighbor_offsets != nullptr);
+    for (int k = 0; k < 300; ++k) {
+      const Vec3 d = test::random_unit(rng);
+      const int best = convex_detail::support_index(v, d);
+      for (int start = 0; start < v.num_vertices; ++start) {
+        const int found = convex_detail::support_index_climb(v, d, start);
+        CAPTURE(v.num_vertices, k, start);
+        CHECK(dot(v.vertices[found], d) == dot(v.vertices[best], d));
+        ++compared;
+        if (found != start) ++climbed;
+        const int from = convex_detail::support_index_from(v, d, start);
+        CHECK(dot(v.vertices[from], d) == dot(v.vertices[best], d));
+        if (v.num_vertices < convex_detail::climb_min_vertices) CHECK(from == best);
+      }
+    }
+    ConvexShapeView bare = v;
+    bare.vertex_neighbor_offsets = nullptr;
+    const Vec3 d = test::random_unit(rng);
+    CHECK(convex_detail::support_index_from(bare, d, 1) == convex_detail::support_index(v, d));
+    CHECK(convex_detail::support_index_from(v, d, v.num_vertices) == convex_detail::support_index(v, d));
+    CHECK(convex_detail::support_index_from(v, d, -1) == convex_detail::support_index(v, d));
+  }
+  CHECK(compared > 20000);
+  CHECK(climbed > compared / 2);  // most starts are not the answer: the climb is exercised
+}
+
 TEST_CASE("narrow phase: the last step's simplex as warm start gives the cold answer", "[narrow_phase][random]") {
   // A touching pair moved by a DEM step (1e-5 of its size and rotations of 1e-5 rad) and by
   // larger moves (up to 3% of its size): with the previous result's simplex the overlap and

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "core/ConvexPolyhedron.hpp"
 #include "core/ShapeView.hpp"
 
 namespace oredem::test {
@@ -18,6 +19,8 @@ struct HostShape {
   std::vector<Vec3> vertices, normals;
   std::vector<double> offsets;
   std::vector<int> face_offsets{0}, face_vertices, edges;
+  /// Vertex adjacency (core's vertex_adjacency), filled by view() from the faces.
+  mutable std::vector<int> neighbor_offsets, neighbors;
 
   void add_face(std::initializer_list<int> loop) { add_face(std::vector<int>(loop)); }
   void add_face(const std::vector<int>& loop) {
@@ -52,6 +55,9 @@ struct HostShape {
     s.face_vertices = face_vertices.data();
     s.num_edges = static_cast<int>(edges.size() / 2);
     s.edges = edges.data();
+    vertex_adjacency(s.num_vertices, s.num_faces, face_offsets.data(), face_vertices.data(), neighbor_offsets, neighbors);
+    s.vertex_neighbor_offsets = neighbor_offsets.data();
+    s.vertex_neighbors = neighbors.data();
     s.bounding_radius = bounding_radius();
     return s;
   }
@@ -180,7 +186,7 @@ template <class MemorySpace>
 struct DeviceShape {
   Kokkos::View<Vec3*, MemorySpace> vertices, normals;
   Kokkos::View<double*, MemorySpace> offsets;
-  Kokkos::View<int*, MemorySpace> face_offsets, face_vertices, edges;
+  Kokkos::View<int*, MemorySpace> face_offsets, face_vertices, edges, neighbor_offsets, neighbors;
   ConvexShapeView shape;
 
   template <class T>
@@ -199,6 +205,10 @@ struct DeviceShape {
         face_vertices(upload(s.face_vertices, "test::face_vertices")),
         edges(upload(s.edges, "test::edges")) {
     shape = s.view();
+    neighbor_offsets = upload(s.neighbor_offsets, "test::neighbor_offsets");
+    neighbors = upload(s.neighbors, "test::neighbors");
+    shape.vertex_neighbor_offsets = neighbor_offsets.data();
+    shape.vertex_neighbors = neighbors.data();
     shape.vertices = vertices.data();
     shape.face_normals = normals.data();
     shape.face_offsets = offsets.data();
