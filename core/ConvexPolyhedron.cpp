@@ -26,24 +26,41 @@ void ConvexPolyhedron::scale(double s) {
 
 void vertex_adjacency(int num_vertices, int num_faces, const int* face_offsets, const int* face_vertices,
                       std::vector<int>& offsets, std::vector<int>& neighbors) {
-  std::vector<std::vector<int>> adjacent(static_cast<std::size_t>(num_vertices));
+  // Count, fill, then sort and deduplicate each row in place (every edge comes once from each of
+  // its two faces): no allocation per vertex (a breakage adds some 26 fragment shapes at once).
+  const auto valid = [num_vertices](int a, int b) { return a != b && a >= 0 && b >= 0 && a < num_vertices && b < num_vertices; };
+  offsets.assign(static_cast<std::size_t>(num_vertices) + 1, 0);
   for (int f = 0; f < num_faces; ++f) {
     const int begin = face_offsets[f], end = face_offsets[f + 1];
     for (int k = begin; k < end; ++k) {
       const int a = face_vertices[k], b = face_vertices[k + 1 < end ? k + 1 : begin];
-      if (a == b || a < 0 || b < 0 || a >= num_vertices || b >= num_vertices) continue;
-      adjacent[a].push_back(b);
-      adjacent[b].push_back(a);
+      if (!valid(a, b)) continue;
+      ++offsets[a + 1];
+      ++offsets[b + 1];
     }
   }
-  offsets.assign(1, 0);
-  neighbors.clear();
-  for (auto& list : adjacent) {
-    std::sort(list.begin(), list.end());
-    list.erase(std::unique(list.begin(), list.end()), list.end());
-    neighbors.insert(neighbors.end(), list.begin(), list.end());
-    offsets.push_back(static_cast<int>(neighbors.size()));
+  for (int v = 0; v < num_vertices; ++v) offsets[v + 1] += offsets[v];
+  neighbors.resize(static_cast<std::size_t>(offsets[num_vertices]));
+  std::vector<int> cursor(offsets.begin(), offsets.end() - 1);
+  for (int f = 0; f < num_faces; ++f) {
+    const int begin = face_offsets[f], end = face_offsets[f + 1];
+    for (int k = begin; k < end; ++k) {
+      const int a = face_vertices[k], b = face_vertices[k + 1 < end ? k + 1 : begin];
+      if (!valid(a, b)) continue;
+      neighbors[cursor[a]++] = b;
+      neighbors[cursor[b]++] = a;
+    }
   }
+  int out = 0;
+  for (int v = 0; v < num_vertices; ++v) {
+    const auto first = neighbors.begin() + offsets[v], last = neighbors.begin() + offsets[v + 1];
+    std::sort(first, last);
+    const auto unique_end = std::unique(first, last);
+    offsets[v] = out;
+    for (auto it = first; it != unique_end; ++it) neighbors[out++] = *it;
+  }
+  offsets[num_vertices] = out;
+  neighbors.resize(static_cast<std::size_t>(out));
 }
 
 double ConvexPolyhedron::bounding_radius() const {
