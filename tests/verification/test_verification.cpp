@@ -224,25 +224,28 @@ TEST_CASE("repeated impacts: limestone #1 with gamma 2.5 and 10 within the binom
 // run with 24 particles per energy (216 stations, particles resting on a stable face, main of
 // 2026-12-13 with the energy-consistent wall contact e67e9e1 and the list patches df74fb8) took
 // 1399 s on 2 threads (10616 breakages; breakage host time 16.1% of the wall time); since 4512e7a
-// (the skin follows the fragments down) 861 s and 7.0%. Since the narrow phase's GJK warm start
-// (6f16d96: contact points of faces resting flat change, and the runs are chaotic, so the
-// t-values moved too) 535 s, 9828 breakages, 9.8% (2026-12-13, main at 642f619), and 7.0% since
-// 0e53a0e (cheaper patches, same t-values). May-fail: it
+// (the skin follows the fragments down) 861 s and 7.0%; since the GJK warm start (6f16d96) 535 s,
+// 9828 breakages, 9.8%, and 7.0% after 0e53a0e (cheaper patches). Since the EPA warm start
+// (cbe412d) and the support searches' climb (fe3840e): 377.8 s, 50780 steps, 10004 breakages,
+// 9.8% (2026-12-13, main at fe3840e; contact points of faces resting flat change with the narrow
+// phase's start, and the runs are chaotic, so the t-values moved too). This case itself (96 per
+// energy, 864 stations) was stopped after 712 s at 1.66e-4 s of simulated time (47276 particles,
+// 13814 breakages, 7 steps/s): more than 2 hours on 2 threads. May-fail: at 24 per energy it
 // misses the criteria (t-values in %, simulated vs UFRJ):
 //   E J/kg  broken  t10 (model)   t4 (model)    t2 (model)
 //    150    2/24    0.83 (2.49)   4.37 (5.84)   13.8 (18.1)
-//    250    3/24    0.31 (2.68)   5.89 (6.31)   15.2 (19.3)
-//    400    2/24    2.03 (2.99)   9.23 (7.08)   19.8 (21.4)
-//    550    8/24    2.42 (3.28)  12.41 (7.80)   33.4 (23.2)
-//    750   11/24    1.13 (3.71)  10.02 (8.87)   25.9 (25.9)
-//   1000   16/24    2.22 (4.43)  12.62 (10.7)   30.1 (30.2)
-//   1500   21/24    3.71 (5.78)  16.81 (14.0)   35.6 (37.7)
-//   2000   21/24    4.36 (7.20)  20.62 (17.5)   44.8 (44.9)
-//   3000   24/24    6.78 (10.2)  30.17 (24.7)   62.9 (57.7)
-// t2 is within 25% at 8 of the 9 energies (550 J/kg 44% high), t4 at 6 (150 J/kg 25.2% low; 400
-// and 550 J/kg 30% and 59% high); neither is monotonic (both dip from 550 to 750 J/kg), and t10
+//    250    3/24    0.28 (2.68)   5.89 (6.31)   15.2 (19.3)
+//    400    2/24    1.63 (2.99)   9.59 (7.08)   19.8 (21.4)
+//    550    8/24    1.73 (3.28)   9.44 (7.80)   22.8 (23.2)
+//    750   11/24    0.62 (3.71)   6.73 (8.87)   20.5 (25.9)
+//   1000   16/24    2.53 (4.43)  13.90 (10.7)   34.9 (30.2)
+//   1500   21/24    2.86 (5.77)  16.73 (14.0)   37.7 (37.7)
+//   2000   21/24    4.93 (7.20)  24.28 (17.5)   51.0 (44.9)
+//   3000   24/24    6.08 (10.2)  28.85 (24.7)   59.9 (57.7)
+// t2 is within 25% at all 9 energies, t4 at 5 (150 J/kg 25.2% low; 400, 1000 and 2000 J/kg 36%,
+// 30% and 39% high); neither is monotonic (t4 dips at 550 and 750 J/kg, t2 at 750), and t10
 // (limited by x_min) is low everywhere. With 24 broken-or-not particles per energy, of which 2-24
-// broke, these are noisy. (Before the warm start: t2 within 25% at 8 energies, t4 at 5.)
+// broke, these are noisy. (At cbe412d, before the climb: t2 within 25% at 9 energies, t4 at 5.)
 // Run it by hand: oredem_test_verification "[fragmentation]".
 TEST_CASE("drop weight fragmentation: t4 and t2 rise with energy and follow the UFRJ model within 25%",
           "[.][verification][fragmentation][!mayfail]") {
