@@ -1,6 +1,7 @@
 #include "core/ShapeStore.hpp"
 
 #include <stdexcept>
+#include <string>
 
 #include "core/MassProperties.hpp"
 #include "core/SieveSize.hpp"
@@ -49,6 +50,21 @@ void ShapeStore::push_shape_scalars(ShapeKind kind, double bounding_radius, doub
 }
 
 void ShapeStore::push_polyhedron_arrays(const ConvexPolyhedron& body) {
+  // The vertex adjacency first: the support searches climb it (kernels/ConvexContact.hpp), which
+  // needs every vertex to be a corner (one inside an edge, with two neighbours, could stop a climb
+  // short of the top). Checked before anything is stored, so that a refused shape leaves no trace.
+  std::vector<int> loop_offsets{0}, loops;
+  for (const auto& f : body.faces) {
+    loops.insert(loops.end(), f.begin(), f.end());
+    loop_offsets.push_back(static_cast<int>(loops.size()));
+  }
+  std::vector<int> offsets, neighbors;
+  vertex_adjacency(body.num_vertices(), body.num_faces(), loop_offsets.data(), loops.data(), offsets, neighbors);
+  for (int v = 0; v < body.num_vertices(); ++v)
+    if (offsets[v + 1] - offsets[v] < 3)
+      throw std::invalid_argument("ShapeStore: vertex " + std::to_string(v) + " of the polyhedron has " +
+                                  std::to_string(offsets[v + 1] - offsets[v]) +
+                                  " neighbours: not a corner (inside an edge or a face, or in no face)");
   for (const Vec3& v : body.vertices) vertices_.push_back(v);
   int local = 0;
   for (int f = 0; f < body.num_faces(); ++f) {
@@ -63,13 +79,6 @@ void ShapeStore::push_polyhedron_arrays(const ConvexPolyhedron& body) {
     edges_.push_back(e[0]);
     edges_.push_back(e[1]);
   }
-  std::vector<int> loop_offsets{0}, loops;
-  for (const auto& f : body.faces) {
-    loops.insert(loops.end(), f.begin(), f.end());
-    loop_offsets.push_back(static_cast<int>(loops.size()));
-  }
-  std::vector<int> offsets, neighbors;
-  vertex_adjacency(body.num_vertices(), body.num_faces(), loop_offsets.data(), loops.data(), offsets, neighbors);
   for (int o : offsets) vertex_neighbor_offsets_.push_back(o);
   for (int n : neighbors) vertex_neighbors_.push_back(n);
 }

@@ -134,6 +134,8 @@ class ShapeStore {
 
   /// \brief Appends a polyhedron (moved into its principal frame) and returns its shape id.
   /// If \p frame is given, it receives how the input was moved (see PrincipalFrameChange).
+  /// Throws std::invalid_argument, storing nothing, for a vertex in fewer than three faces (this
+  /// and add_in_body_frame: the support searches climb the vertex adjacency).
   int add(const ConvexPolyhedron& shape, PrincipalFrameChange* frame = nullptr);
   /// \brief Appends a polyhedron exactly as given, already in its body (principal) frame, with its
   /// stored mass properties (a shape read back from a checkpoint: nothing is recomputed, so a

@@ -129,7 +129,10 @@ KOKKOS_INLINE_FUNCTION int support_index(const ConvexShapeView& s, const Vec3& d
 /// one is higher). On a convex polyhedron a vertex that no neighbour beats is a farthest one, so
 /// this is support_index's maximum (a tie may pick another vertex of equal height); from a start
 /// at or near the answer, as the last step's, it looks at a vertex and its few neighbours instead
-/// of every vertex. Needs the adjacency and 0 <= start < num_vertices.
+/// of every vertex. Needs the adjacency and 0 <= start < num_vertices, and a polyhedron with no
+/// vertex inside an edge (every vertex in three faces or more, as ConvexPolyhedron promises and
+/// convex_hull and the fragment cells make sure): such a vertex, on an edge square to d, would stop
+/// the climb short of the top.
 KOKKOS_INLINE_FUNCTION int support_index_climb(const ConvexShapeView& s, const Vec3& d, int start) {
   int best = start;
   double best_h = dot(s.vertices[start], d);

@@ -185,3 +185,33 @@ TEST_CASE("shape store round trip host -> device, with growth past capacity", "[
     check_store(store, expected);
   }
 }
+
+TEST_CASE("shape store refuses a polyhedron with a vertex inside an edge, and keeps nothing of it", "[core][store]") {
+  // The support searches climb the vertex adjacency, which needs every vertex to be a corner.
+  ShapeStore store;
+  store.add(make_box(0.001, 0.001, 0.001));
+  ConvexPolyhedron bad = make_box(0.002, 0.002, 0.002);
+  // A vertex at the middle of edge (a, b), put into the loops of both faces along that edge.
+  const int a = bad.edges[0][0], b = bad.edges[0][1];
+  const int m = bad.num_vertices();
+  bad.vertices.push_back(0.5 * (bad.vertices[a] + bad.vertices[b]));
+  int inserted = 0;
+  for (auto& loop : bad.faces)
+    for (std::size_t k = 0; k < loop.size(); ++k) {
+      const int u = loop[k], w = loop[(k + 1) % loop.size()];
+      if ((u == a && w == b) || (u == b && w == a)) {
+        loop.insert(loop.begin() + static_cast<long>(k) + 1, m);
+        ++inserted;
+        break;
+      }
+    }
+  REQUIRE(inserted == 2);
+  CHECK_THROWS_AS(store.add(bad), std::invalid_argument);
+  CHECK(store.num_shapes() == 1);
+  // The store is as it was: the next shape lands where the refused one would have.
+  std::vector<Expected> expected{expect_polyhedron(make_box(0.001, 0.001, 0.001))};
+  store.add(make_box(0.003, 0.001, 0.002));
+  expected.push_back(expect_polyhedron(make_box(0.003, 0.001, 0.002)));
+  store.upload();
+  check_store(store, expected);
+}
