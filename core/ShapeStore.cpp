@@ -13,7 +13,6 @@ ShapeStore::ShapeStore() {
   face_begin_.push_back(0);
   face_vertex_begin_.push_back(0);
   edge_begin_.push_back(0);
-  neighbor_begin_.push_back(0);
 }
 
 void ShapeStore::reserve(int shapes, int vertices_per_shape) {
@@ -28,7 +27,7 @@ void ShapeStore::reserve(int shapes, int vertices_per_shape) {
   edges_.reserve(2 * e);
   vertex_neighbor_offsets_.reserve(v + s);
   vertex_neighbors_.reserve(vertex_neighbors_.size() + 2 * e);
-  for (auto* c : {&vertex_begin_, &face_begin_, &face_vertex_begin_, &edge_begin_, &neighbor_begin_}) c->reserve(s + 1);
+  for (auto* c : {&vertex_begin_, &face_begin_, &face_vertex_begin_, &edge_begin_}) c->reserve(s + 1);
   kind_.reserve(s);
   for (auto* c : {&bounding_radius_, &radius_, &volume_, &sieve_size_}) c->reserve(s);
   principal_inertia_.reserve(s);
@@ -46,7 +45,6 @@ void ShapeStore::push_shape_scalars(ShapeKind kind, double bounding_radius, doub
   face_begin_.push_back(static_cast<int>(face_offsets_.size()));
   face_vertex_begin_.push_back(static_cast<int>(face_vertices_.size()));
   edge_begin_.push_back(static_cast<int>(edges_.size() / 2));
-  neighbor_begin_.push_back(static_cast<int>(vertex_neighbors_.size()));
 }
 
 void ShapeStore::push_polyhedron_arrays(const ConvexPolyhedron& body) {
@@ -65,6 +63,10 @@ void ShapeStore::push_polyhedron_arrays(const ConvexPolyhedron& body) {
       throw std::invalid_argument("ShapeStore: vertex " + std::to_string(v) + " of the polyhedron has " +
                                   std::to_string(offsets[v + 1] - offsets[v]) +
                                   " neighbours: not a corner (inside an edge or a face, or in no face)");
+  // Each edge once from either end: the adjacency then starts at twice the shape's first edge.
+  if (neighbors.size() != 2 * body.edges.size())
+    throw std::invalid_argument("ShapeStore: the polyhedron's faces have " + std::to_string(neighbors.size() / 2) +
+                                " edges, its edge list " + std::to_string(body.edges.size()));
   for (const Vec3& v : body.vertices) vertices_.push_back(v);
   int local = 0;
   for (int f = 0; f < body.num_faces(); ++f) {
@@ -125,7 +127,7 @@ void ShapeStore::upload() {
   principal_inertia_.upload();
   for (auto* c : {&face_offsets_, &bounding_radius_, &radius_, &volume_, &sieve_size_}) c->upload();
   for (auto* c : {&face_vertex_offsets_, &face_vertices_, &edges_, &vertex_begin_, &face_begin_, &face_vertex_begin_,
-                  &edge_begin_, &kind_, &vertex_neighbor_offsets_, &vertex_neighbors_, &neighbor_begin_})
+                  &edge_begin_, &kind_, &vertex_neighbor_offsets_, &vertex_neighbors_})
     c->upload();
 }
 
@@ -152,7 +154,6 @@ DeviceShapeAccessor ShapeStore::device_accessor() const {
   a.kind_ = kind_.device();
   a.vertex_neighbor_offsets = vertex_neighbor_offsets_.device();
   a.vertex_neighbors = vertex_neighbors_.device();
-  a.neighbor_begin = neighbor_begin_.device();
   return a;
 }
 
@@ -177,7 +178,6 @@ HostShapeAccessor ShapeStore::host_accessor() const {
   a.kind_ = kind_.host();
   a.vertex_neighbor_offsets = vertex_neighbor_offsets_.host();
   a.vertex_neighbors = vertex_neighbors_.host();
-  a.neighbor_begin = neighbor_begin_.host();
   return a;
 }
 

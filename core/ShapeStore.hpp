@@ -17,8 +17,8 @@ namespace oredem {
 /// face_begin(s+1)), face_vertex_offsets [face_begin(s) + s, face_begin(s+1) + s] (local, from 0),
 /// face_vertices from face_vertex_begin(s) (local vertex indices), edges [edge_begin(s),
 /// edge_begin(s+1)) as pairs of local vertex indices, vertex_neighbor_offsets [vertex_begin(s) + s,
-/// vertex_begin(s+1) + s] (local, from 0) into vertex_neighbors from neighbor_begin(s) (local
-/// vertex indices). Valid until the next upload().
+/// vertex_begin(s+1) + s] (local, from 0) into vertex_neighbors from 2 edge_begin(s) (local vertex
+/// indices: each edge once from either end). Valid until the next upload().
 template <class Space>
 struct ShapeAccessor {
   template <class T>
@@ -27,7 +27,7 @@ struct ShapeAccessor {
   View<Vec3> vertices, face_normals, principal_inertia_;
   View<double> face_offsets, bounding_radius_, radius_, volume_, sieve_size_;
   View<int> face_vertex_offsets, face_vertices, edges, vertex_begin, face_begin, face_vertex_begin, edge_begin, kind_;
-  View<int> vertex_neighbor_offsets, vertex_neighbors, neighbor_begin;
+  View<int> vertex_neighbor_offsets, vertex_neighbors;
 
   /// \brief The shape as the narrow phase sees it (body frame).
   KOKKOS_INLINE_FUNCTION ConvexShapeView view(int s) const {
@@ -44,7 +44,7 @@ struct ShapeAccessor {
     v.num_edges = edge_begin(s + 1) - eb;
     v.edges = edges.data() + 2 * eb;
     v.vertex_neighbor_offsets = vertex_neighbor_offsets.data() + vb + s;
-    v.vertex_neighbors = vertex_neighbors.data() + neighbor_begin(s);
+    v.vertex_neighbors = vertex_neighbors.data() + 2 * eb;
     v.bounding_radius = bounding_radius_(s);
     v.radius = radius_(s);
     return v;
@@ -134,8 +134,9 @@ class ShapeStore {
 
   /// \brief Appends a polyhedron (moved into its principal frame) and returns its shape id.
   /// If \p frame is given, it receives how the input was moved (see PrincipalFrameChange).
-  /// Throws std::invalid_argument, storing nothing, for a vertex in fewer than three faces (this
-  /// and add_in_body_frame: the support searches climb the vertex adjacency).
+  /// Throws std::invalid_argument, storing nothing, for a vertex in fewer than three faces or an
+  /// edge list that is not the faces' edges (this and add_in_body_frame: the support searches
+  /// climb the vertex adjacency).
   int add(const ConvexPolyhedron& shape, PrincipalFrameChange* frame = nullptr);
   /// \brief Appends a polyhedron exactly as given, already in its body (principal) frame, with its
   /// stored mass properties (a shape read back from a checkpoint: nothing is recomputed, so a
@@ -174,7 +175,7 @@ class ShapeStore {
   ShapeColumn<int> face_vertex_offsets_{"face_vertex_offsets"}, face_vertices_{"face_vertices"}, edges_{"edges"},
       vertex_begin_{"vertex_begin"}, face_begin_{"face_begin"}, face_vertex_begin_{"face_vertex_begin"},
       edge_begin_{"edge_begin"}, kind_{"kind"}, vertex_neighbor_offsets_{"vertex_neighbor_offsets"},
-      vertex_neighbors_{"vertex_neighbors"}, neighbor_begin_{"neighbor_begin"};
+      vertex_neighbors_{"vertex_neighbors"};
   std::vector<PrincipalFrameChange> frames_;
 };
 

@@ -717,9 +717,9 @@ KOKKOS_INLINE_FUNCTION ContactGeometry polyhedra_ordered(const ConvexShapeView& 
       // of two support searches. This catches pairs still separated along last step's axis and
       // fragments whose shared faces touch exactly, which would otherwise run GJK (and EPA) each step.
       // The guess is a unit normal of the last step (rotations keep its length): no square root
-      // and divisions on every candidate pair unless it is not.
-      // Both searches climb from the vertices the last step's found (kept in the cache while
-      // the pair does not touch; a touching pair's tetrahedron holds vertices near them).
+      // and divisions on every candidate pair unless it is not. Both support searches climb from
+      // the vertices this test found on the last step (the cache of a pair that did not touch
+      // holds them; a touching pair's tetrahedron holds vertices near them).
       const double d2 = norm2(d);
       const Vec3 n = math::fabs(d2 - 1) < 1e-12 ? d : normalized(d);
       const int ia = support_index_from(A, n, cache.a[0]);
@@ -740,7 +740,8 @@ KOKKOS_INLINE_FUNCTION ContactGeometry polyhedra_ordered(const ConvexShapeView& 
   if (warm && !e.inside) {
     // The warm polytope's closest face is a piece of a flat face of A - B (edge on edge, face on
     // face) into which the origin no longer projects, and nothing lies beyond its plane to
-    // expand by: start from GJK, as without a cache, so that the witness needs no clamping.
+    // expand by, so its witness would be clamped to that piece: start from GJK, as without a
+    // cache, whose polytope finds the other pieces of the flat face.
     Vec3 d = body_b.x;
     if (gjk_overlap(A, body_b, d, touch_tol * L, s)) e = epa(A, body_b, s, L);
   }

@@ -55,8 +55,8 @@ FinesRecord fines_leaving(double volume, const Vec3& centroid, const std::array<
   const Vec3 wb = rotate_inverse(q, w);
   const double wv[3] = {wb.x, wb.y, wb.z};
   double quadratic = 0;
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) quadratic += wv[r] * unit_inertia[3 * r + c] * wv[c];
+  for (int row = 0; row < 3; ++row)
+    for (int col = 0; col < 3; ++col) quadratic += wv[row] * unit_inertia[3 * row + col] * wv[col];
   const double spin = 0.5 * rho * quadratic;
   f.kinetic_energy = 0.5 * f.mass * norm2(f.velocity) + spin;
   f.potential_energy = -f.mass * dot(gravity, x + r);

@@ -186,7 +186,8 @@ TEST_CASE("shape store round trip host -> device, with growth past capacity", "[
   }
 }
 
-TEST_CASE("shape store refuses a polyhedron with a vertex inside an edge, and keeps nothing of it", "[core][store]") {
+TEST_CASE("shape store refuses a polyhedron with a vertex inside an edge or a wrong edge list, and keeps nothing of it",
+          "[core][store]") {
   // The support searches climb the vertex adjacency, which needs every vertex to be a corner.
   ShapeStore store;
   store.add(make_box(0.001, 0.001, 0.001));
@@ -207,6 +208,11 @@ TEST_CASE("shape store refuses a polyhedron with a vertex inside an edge, and ke
     }
   REQUIRE(inserted == 2);
   CHECK_THROWS_AS(store.add(bad), std::invalid_argument);
+  CHECK(store.num_shapes() == 1);
+  // An edge list that is not the faces' edges (the adjacency is stored at twice the first edge).
+  ConvexPolyhedron short_of_an_edge = make_box(0.002, 0.002, 0.002);
+  short_of_an_edge.edges.pop_back();
+  CHECK_THROWS_AS(store.add(short_of_an_edge), std::invalid_argument);
   CHECK(store.num_shapes() == 1);
   // The store is as it was: the next shape lands where the refused one would have.
   std::vector<Expected> expected{expect_polyhedron(make_box(0.001, 0.001, 0.001))};

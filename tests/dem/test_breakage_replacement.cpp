@@ -133,7 +133,7 @@ TEST_CASE("a broken particle is replaced by fragments and fines that conserve ma
   auto energy = host(p.fracture_energy);
   auto orientation = host(p.orientation);
   auto inertia = host(p.inertia);
-  double kinetic = 0, fines_kinetic = 0;  // fragments' translational + rotational; the fines' 
+  double kinetic = 0, fines_kinetic = 0;  // the fragments' translational + rotational; the fines' kinetic_energy
   const HostShapeAccessor shapes = b.shapes().host_accessor();
   Totals t;
   std::set<std::int64_t> ids;
