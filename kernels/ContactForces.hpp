@@ -9,6 +9,7 @@
 /// the contact point; i receives -f_j. A wall contact treats the wall as j.
 
 #include <string>
+#include <type_traits>
 #include <utility>
 
 #include <Kokkos_Core.hpp>
@@ -136,6 +137,8 @@ struct ParticlePairForces {
   Kokkos::View<const int*, MemorySpace> pair_row;  ///< row i of each pair
   PairArrays out;
   double dt = 0;
+  /// Bounding radius of each slot's shape, -1 for a dead slot (Simulation::radius_).
+  Kokkos::View<const double*, MemorySpace> bounding_radius;
 
   /// A pair without contact: zero force and point, no history but the narrow phase's last axis
   /// (the next step's trial axis; zero for none) and the vertices its test found along it (\p
@@ -158,6 +161,18 @@ struct ParticlePairForces {
     none.normal = axis;
     none.simplex = hint;
     out.history(pair) = none;
+  }
+
+  /// \brief Whether \p pair has nothing to do this step: both particles live, their bounding
+  /// spheres apart, and no contact on the last step (operator() would return at once). Most
+  /// candidate pairs of a settled bed are such. Evaluates everything it reads, with no branch.
+  KOKKOS_INLINE_FUNCTION bool idle(const int pair) const {
+    const int i = pair_row(pair), j = list.neighbors(pair);
+    const Vec3& xi = p.x(i);
+    const Vec3& xj = p.x(j);
+    const double ri = bounding_radius(i), rj = bounding_radius(j);  // -1 for a dead slot
+    const double reach = ri + rj;
+    return (norm2(xj - xi) >= reach * reach) & (ri >= 0) & (rj >= 0) & (out.touching(pair) == 0);
   }
 
   KOKKOS_INLINE_FUNCTION void operator()(const int pair) const {
@@ -201,6 +216,35 @@ struct ParticlePairForces {
     out.point(pair) = g.point;
     out.touching(pair) = 1;
     out.history(pair) = h;
+  }
+};
+
+/// \brief Pairs handed out a chunk at a time: each chunk first gathers, without a branch, the
+/// pairs that are not idle (ParticlePairForces::idle), then evaluates those in order. The test of
+/// a pair's bounding spheres is taken about as often as not, in no predictable order; as a branch
+/// per pair it was mispredicted on a good part of the candidates. The result is that of one pair
+/// per thread, bit for bit (an idle pair writes nothing). On a GPU a chunk is one pair.
+template <class PairFunctor>
+struct PairChunks {
+  static constexpr int chunk = std::is_same<ExecutionSpace, Kokkos::DefaultHostExecutionSpace>::value ? 64 : 1;
+  PairFunctor f;
+  int num_pairs = 0;
+
+  static int num_chunks(int num_pairs) { return (num_pairs + chunk - 1) / chunk; }
+
+  KOKKOS_INLINE_FUNCTION void operator()(const int c) const {
+    if constexpr (chunk == 1) {
+      if (!f.idle(c)) f(c);
+    } else {
+      const int begin = c * chunk, end = begin + chunk < num_pairs ? begin + chunk : num_pairs;
+      int work[chunk];
+      int m = 0;
+      for (int pair = begin; pair < end; ++pair) {
+        work[m] = pair;
+        m += f.idle(pair) ? 0 : 1;
+      }
+      for (int k = 0; k < m; ++k) f(work[k]);
+    }
   }
 };
 
@@ -296,6 +340,7 @@ struct ParticleWallForces {
 /// \brief Each particle sums its particle-particle pairs (full row, ascending neighbours) and
 /// its wall pairs (its particle-triangle row) into force and torque, in a fixed order.
 struct AccumulateContactForces {
+  static constexpr int accumulate_chunk = 32;
   Kokkos::View<const Vec3*, MemorySpace> x;
   Kokkos::View<const int*, MemorySpace> alive;
   PairIncidenceList full;
@@ -310,15 +355,29 @@ struct AccumulateContactForces {
     Vec3 f{}, t{};
     if (alive(i)) {
       const Vec3 xi = x(i);
-      for (int n = 0; n < full.numNeighbor(i); ++n) {
-        const int j = full.getNeighbor(i, n);
-        const int pair = full.getPair(i, n);
-        if (!pp_touching(pair)) continue;  // no contact: its force is zero (adds exactly nothing)
-        // pp_force is the force on the pair's higher particle; the lower one gets its opposite.
-        const Vec3 fp = pp_force(pair);
-        const Vec3 fi = j > i ? -fp : fp;
-        f += fi;
-        t += cross(pp_point(pair) - xi, fi);
+      // The entries that touch, gathered a chunk at a time without a branch (a settled bed has
+      // about three candidates per contact, in no predictable order: the branch of a test per
+      // entry was mispredicted about as often as it was taken), then summed in row order. A pair
+      // without contact has zero force and adds exactly nothing, so leaving it out changes no bit.
+      const int begin = full.offsets(i), end = full.offsets(i + 1);
+      for (int c = begin; c < end; c += accumulate_chunk) {
+        const int stop = c + accumulate_chunk < end ? c + accumulate_chunk : end;
+        int touching[accumulate_chunk];
+        int m = 0;
+        for (int e = c; e < stop; ++e) {
+          touching[m] = e;
+          m += pp_touching(full.pairs(e));
+        }
+        for (int k = 0; k < m; ++k) {
+          const int e = touching[k];
+          const int j = full.neighbors(e);
+          const int pair = full.pairs(e);
+          // pp_force is the force on the pair's higher particle; the lower one gets its opposite.
+          const Vec3 fp = pp_force(pair);
+          const Vec3 fi = j > i ? -fp : fp;
+          f += fi;
+          t += cross(pp_point(pair) - xi, fi);
+        }
       }
       for (int n = 0; n < walls.numNeighbor(i); ++n) {
         const int pair = walls.getPair(i, n);

@@ -321,14 +321,17 @@ void Simulation::compute_forces() {
                             particles_.alive, fresh_pending_ ? fresh_ : Kokkos::View<int*, MemorySpace>()};
   const DeviceShapeAccessor shapes = shapes_.device_accessor();
 
-  ParticlePairForces<> pair_forces{state, shapes, materials_, pair_table_, broad_.particlePairs(), pp_row_, pp_, dt_};
+  const int num_pairs = broad_.particlePairs().numPairs();
+  using PairForces = ParticlePairForces<>;
+  const PairForces pair_forces{state, shapes, materials_, pair_table_, broad_.particlePairs(), pp_row_, pp_, dt_, radius_};
   // Dynamic chunks: the cost of a pair ranges from a distance test (bounding spheres apart) to
   // GJK/EPA on two many-vertex fragments, and the fragments of a breakage sit in a few rows, so
   // equal static shares leave one thread waiting for the other (a tenth of a fragmentation run).
   // Each pair writes only its own entries: the result does not depend on the schedule.
   Kokkos::parallel_for("oredem::particle_pair_forces",
-                       Kokkos::RangePolicy<ExecutionSpace, Kokkos::Schedule<Kokkos::Dynamic>>(0, broad_.particlePairs().numPairs()),
-                       pair_forces);
+                       Kokkos::RangePolicy<ExecutionSpace, Kokkos::Schedule<Kokkos::Dynamic>>(
+                           0, PairChunks<PairForces>::num_chunks(num_pairs)),
+                       PairChunks<PairForces>{pair_forces, num_pairs});
 
   WallContactInput<DeviceWallAccessor> walls{walls_.triangles(), walls_.triangle_wall(), sharp_edges_, wall_material_,
                                              walls_.accessor()};
