@@ -89,7 +89,11 @@ KOKKOS_INLINE_FUNCTION void advance_rotation(Quat& q, Vec3& w, const Vec3& torqu
   // p v p* / |p|^2 (rotate_scaled), the scale taken out at the end, so that the square root and
   // divisions of a normalisation are off the pass's dependency chain (the pass is latency-bound:
   // it was a quarter of a box bed's step).
-  for (int it = 0; it < 4; ++it) {
+  // q1 is the first pass from q0 itself (the midpoint of q0 and q0 is q0), so the bound holds for
+  // it too: when the next pass provably changes q1 by under 1e-16, no pass is needed.
+  const double first = math::fabs(q1.w - q0.w) + math::fabs(q1.x - q0.x) + math::fabs(q1.y - q0.y) +
+                       math::fabs(q1.z - q0.z);
+  for (int it = first * contraction < 1e-16 ? 4 : 0; it < 4; ++it) {
     const Quat qm{q0.w + q1.w, q0.x + q1.x, q0.y + q1.y, q0.z + q1.z};
     const double m2 = qm.w * qm.w + qm.x * qm.x + qm.y * qm.y + qm.z * qm.z;
     const double unscale = 1.0 / (m2 * m2);
