@@ -405,28 +405,20 @@ void Simulation::integrate() {
   auto alive = particles_.alive;
   const Vec3 g = settings_.gravity;
   const double dt = dt_;
-  if (static_cast<int>(x_prev_.extent(0)) < n) {
-    x_prev_ = Kokkos::View<Vec3*, MemorySpace>("oredem::position_previous", n);
-    v_prev_ = Kokkos::View<Vec3*, MemorySpace>("oredem::velocity_previous", n);
-    w_prev_ = Kokkos::View<Vec3*, MemorySpace>("oredem::angular_velocity_previous", n);
-  }
-  auto x0 = x_prev_, v0 = v_prev_, w0 = w_prev_;
   // Also sums the work the contacts did on the particles over the step, F . v_mean + T . w_mean
   // (see account_energy).
   double work = 0;
   Kokkos::parallel_reduce(
       "oredem::integrate", Policy(0, n),
       KOKKOS_LAMBDA(const int i, double& contact_work) {
-        Vec3 xi = x(i), vi = v(i), wi = w(i);
-        x0(i) = xi;
-        v0(i) = vi;
-        w0(i) = wi;
         if (!alive(i)) return;
+        Vec3 xi = x(i), vi = v(i), wi = w(i);
+        const Vec3 v0 = vi, w0 = wi;  // the step's start
         Quat qi = q(i);
         const Vec3 fi = f(i), ti = t(i);
         advance_translation(xi, vi, fi, mass(i), g, dt);
         advance_rotation(qi, wi, ti, inertia(i), dt);
-        contact_work += (dot(fi, 0.5 * (v0(i) + vi)) + dot(ti, 0.5 * (w0(i) + wi))) * dt;
+        contact_work += (dot(fi, 0.5 * (v0 + vi)) + dot(ti, 0.5 * (w0 + wi))) * dt;
         x(i) = xi;
         v(i) = vi;
         w(i) = wi;

@@ -244,7 +244,6 @@ class Simulation {
   Kokkos::View<int*, MemorySpace> sharp_edges_, wall_material_, wall_triangle_begin_;
   Kokkos::View<WallReport*, MemorySpace> wall_reports_;
   Kokkos::View<double*, MemorySpace> spin_torque_;
-  Kokkos::View<Vec3*, MemorySpace> x_prev_, v_prev_, w_prev_;  ///< state at the start of the step
 
   Kokkos::View<double*, MemorySpace> radius_;  ///< bounding radius per slot (-1: dead)
   BroadPhase broad_{0.0};
