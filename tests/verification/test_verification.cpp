@@ -228,24 +228,26 @@ TEST_CASE("repeated impacts: limestone #1 with gamma 2.5 and 10 within the binom
 // 9828 breakages, 9.8%, and 7.0% after 0e53a0e (cheaper patches). Since the EPA warm start
 // (cbe412d) and the support searches' climb (fe3840e): 377.8 s, 50780 steps, 10004 breakages,
 // 9.8% (2026-12-13, main at fe3840e; contact points of faces resting flat change with the narrow
-// phase's start, and the runs are chaotic, so the t-values moved too). This case itself (96 per
+// phase's start, and the runs are chaotic, so the t-values moved too). At 832ac1d (the branchless
+// pair loop, 2026-12-14): 396.9 s, 101130 steps (1.24e-3 s simulated: a longer crush than before),
+// 10143 breakages, 9.6%. This case itself (96 per
 // energy, 864 stations) was stopped after 712 s at 1.66e-4 s of simulated time (47276 particles,
 // 13814 breakages, 7 steps/s): more than 2 hours on 2 threads. May-fail: at 24 per energy it
-// misses the criteria (t-values in %, simulated vs UFRJ):
+// misses the criteria (t-values in %, simulated vs UFRJ, main at 832ac1d):
 //   E J/kg  broken  t10 (model)   t4 (model)    t2 (model)
 //    150    2/24    0.83 (2.49)   4.37 (5.84)   13.8 (18.1)
-//    250    3/24    0.28 (2.68)   5.89 (6.31)   15.2 (19.3)
-//    400    2/24    1.63 (2.99)   9.59 (7.08)   19.8 (21.4)
-//    550    8/24    1.73 (3.28)   9.44 (7.80)   22.8 (23.2)
-//    750   11/24    0.62 (3.71)   6.73 (8.87)   20.5 (25.9)
-//   1000   16/24    2.53 (4.43)  13.90 (10.7)   34.9 (30.2)
-//   1500   21/24    2.86 (5.77)  16.73 (14.0)   37.7 (37.7)
-//   2000   21/24    4.93 (7.20)  24.28 (17.5)   51.0 (44.9)
-//   3000   24/24    6.08 (10.2)  28.85 (24.7)   59.9 (57.7)
-// t2 is within 25% at all 9 energies, t4 at 5 (150 J/kg 25.2% low; 400, 1000 and 2000 J/kg 36%,
-// 30% and 39% high); neither is monotonic (t4 dips at 550 and 750 J/kg, t2 at 750), and t10
-// (limited by x_min) is low everywhere. With 24 broken-or-not particles per energy, of which 2-24
-// broke, these are noisy. (At cbe412d, before the climb: t2 within 25% at 9 energies, t4 at 5.)
+//    250    3/24    0.29 (2.68)   5.89 (6.31)   15.2 (19.3)
+//    400    2/24    2.25 (2.99)   9.58 (7.08)   19.8 (21.4)
+//    550    8/24    1.70 (3.28)   8.34 (7.80)   24.1 (23.2)
+//    750   11/24    0.82 (3.71)  10.06 (8.87)   24.8 (25.9)
+//   1000   16/24    2.17 (4.43)  14.32 (10.7)   35.1 (30.2)
+//   1500   21/24    3.05 (5.78)  16.86 (14.0)   42.0 (37.7)
+//   2000   21/24    4.00 (7.20)  19.05 (17.5)   42.4 (44.9)
+//   3000   24/24    6.63 (10.2)  29.18 (24.7)   63.0 (57.7)
+// t2 is within 25% at all 9 energies and rises with energy; t4 is within 25% at 6 (150 J/kg 25.2%
+// low; 400 and 1000 J/kg 35% and 34% high) and dips at 550 J/kg; t10 (limited by x_min) is low
+// everywhere. With 24 broken-or-not particles per energy, of which 2-24 broke, these are noisy.
+// (At fe3840e: t2 within 25% at 9 energies but not monotonic, t4 at 5.)
 // Run it by hand: oredem_test_verification "[fragmentation]".
 TEST_CASE("drop weight fragmentation: t4 and t2 rise with energy and follow the UFRJ model within 25%",
           "[.][verification][fragmentation][!mayfail]") {
