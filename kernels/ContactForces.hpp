@@ -137,7 +137,10 @@ struct ParticlePairForces {
   Kokkos::View<const int*, MemorySpace> pair_row;  ///< row i of each pair
   PairArrays out;
   double dt = 0;
-  /// Bounding radius of each slot's shape, -1 for a dead slot (Simulation::radius_).
+  /// Bounding radius of each slot's shape, -1 for a slot dead at the last list build
+  /// (Simulation::radius_; every removal in Simulation builds or patches the lists). For a slot
+  /// killed since by other means the radius is stale: idle() may then skip a far pair of it, whose
+  /// operator() would only have cleared the history's axis, and the pair is gone at the next build.
   Kokkos::View<const double*, MemorySpace> bounding_radius;
 
   /// A pair without contact: zero force and point, no history but the narrow phase's last axis
