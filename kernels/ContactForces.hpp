@@ -166,16 +166,20 @@ struct ParticlePairForces {
     out.history(pair) = none;
   }
 
+  /// \brief Whether the bounding spheres of slots \p i and \p j are apart (by the radii of the
+  /// last list build: a dead slot's -1 brings them closer).
+  KOKKOS_INLINE_FUNCTION bool bounding_spheres_apart(const int i, const int j) const {
+    const double reach = bounding_radius(i) + bounding_radius(j);
+    return norm2(p.x(j) - p.x(i)) >= reach * reach;
+  }
+
   /// \brief Whether \p pair has nothing to do this step: both particles live, their bounding
   /// spheres apart, and no contact on the last step (operator() would return at once). Most
   /// candidate pairs of a settled bed are such. Evaluates everything it reads, with no branch.
   KOKKOS_INLINE_FUNCTION bool idle(const int pair) const {
     const int i = pair_row(pair), j = list.neighbors(pair);
-    const Vec3& xi = p.x(i);
-    const Vec3& xj = p.x(j);
-    const double ri = bounding_radius(i), rj = bounding_radius(j);  // -1 for a dead slot
-    const double reach = ri + rj;
-    return (norm2(xj - xi) >= reach * reach) & (ri >= 0) & (rj >= 0) & (out.touching(pair) == 0);
+    return bounding_spheres_apart(i, j) & (bounding_radius(i) >= 0) & (bounding_radius(j) >= 0) &
+           (out.touching(pair) == 0);
   }
 
   KOKKOS_INLINE_FUNCTION void operator()(const int pair) const {
@@ -184,20 +188,19 @@ struct ParticlePairForces {
       no_contact(pair, out.history(pair), Vec3{}, SimplexCache{});
       return;
     }
-    const Vec3& xi = p.x(i);  // references: a copy to the stack was reloaded across its stores (store-forwarding stalls)
-    const Vec3& xj = p.x(j);
-    const int si = p.shape(i), sj = p.shape(j);
-    const double reach = shapes.bounding_radius(si) + shapes.bounding_radius(sj);
-    if (norm2(xj - xi) >= reach * reach) {
+    if (bounding_spheres_apart(i, j)) {
       // Bounding spheres apart: most candidate pairs of a settled bed. Without a contact on the
       // last step the history is the no-contact form with this axis already: nothing to read
-      // (80 bytes a pair) or to write.
+      // (80 bytes a pair) or to write (PairChunks does not even call this for those: idle()).
       if (out.touching(pair)) {
         const ContactHistory h = out.history(pair);
         no_contact(pair, h, h.normal, h.simplex);
       }
       return;
     }
+    const Vec3& xi = p.x(i);  // references: a copy to the stack was reloaded across its stores (store-forwarding stalls)
+    const Vec3& xj = p.x(j);
+    const int si = p.shape(i), sj = p.shape(j);
     ContactHistory h = out.history(pair);
     // Two spheres (a ball bed, grinding media) need neither orientation nor the shape views.
     const ContactGeometry g =

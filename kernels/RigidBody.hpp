@@ -63,6 +63,12 @@ KOKKOS_INLINE_FUNCTION void advance_translation(Vec3& x, Vec3& v, const Vec3& fo
   x += dt * v;
 }
 
+/// \brief |a - b| summed over the four components: how much a pass of advance_rotation's fixed
+/// point changed the orientation.
+KOKKOS_INLINE_FUNCTION double quat_change(const Quat& a, const Quat& b) {
+  return math::fabs(a.w - b.w) + math::fabs(a.x - b.x) + math::fabs(a.y - b.y) + math::fabs(a.z - b.z);
+}
+
 /// \brief Advances a body's rotation under torque \p torque (world frame) over \p dt.
 /// \p w is the world-frame angular velocity (in and out), \p q the orientation (in and out).
 KOKKOS_INLINE_FUNCTION void advance_rotation(Quat& q, Vec3& w, const Vec3& torque, const Vec3& inertia, double dt) {
@@ -91,17 +97,14 @@ KOKKOS_INLINE_FUNCTION void advance_rotation(Quat& q, Vec3& w, const Vec3& torqu
   // it was a quarter of a box bed's step).
   // q1 is the first pass from q0 itself (the midpoint of q0 and q0 is q0), so the bound holds for
   // it too: when the next pass provably changes q1 by under 1e-16, no pass is needed.
-  const double first = math::fabs(q1.w - q0.w) + math::fabs(q1.x - q0.x) + math::fabs(q1.y - q0.y) +
-                       math::fabs(q1.z - q0.z);
-  for (int it = first * contraction < 1e-16 ? 4 : 0; it < 4; ++it) {
+  for (int it = quat_change(q1, q0) * contraction < 1e-16 ? 4 : 0; it < 4; ++it) {
     const Quat qm{q0.w + q1.w, q0.x + q1.x, q0.y + q1.y, q0.z + q1.z};
     const double m2 = qm.w * qm.w + qm.x * qm.x + qm.y * qm.y + qm.z * qm.z;
     const double unscale = 1.0 / (m2 * m2);
     const Vec3 lb = rotate_scaled(conj(qm), L);
     const Vec3 wm = unscale * rotate_scaled(qm, Vec3{lb.x * inv_inertia.x, lb.y * inv_inertia.y, lb.z * inv_inertia.z});
     const Quat next = quat_from_rotation_vector(dt * wm) * q0;
-    const double change = math::fabs(next.w - q1.w) + math::fabs(next.x - q1.x) + math::fabs(next.y - q1.y) +
-                          math::fabs(next.z - q1.z);
+    const double change = quat_change(next, q1);
     q1 = next;
     if (change < 1e-15 || change * contraction < 1e-16) break;
   }
