@@ -11,6 +11,7 @@
 #include <fstream>
 #include <map>
 #include <random>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -129,7 +130,7 @@ class Driver {
   void harvest_stations(Simulation& sim, const HostParticles& h, const std::vector<int>& stations);
   void update_states(Simulation& sim, HostParticles& h);
   void probability_rows(VerificationResult& r) const;
-  void fragmentation_rows(const Simulation& sim, VerificationResult& r) const;
+  void fragmentation_rows(VerificationResult& r) const;
   void repeated_impacts(Simulation& sim, VerificationResult& r);
   void place_for_drop(Simulation& sim);
   double impact_speed(const Original& p) const;
@@ -140,11 +141,18 @@ class Driver {
   const VerificationOptions& o_;
   std::mt19937_64 rng_;
   std::vector<Original> originals_;
+  /// The originals of the simulation being run (indices into originals_, ascending): all of them,
+  /// except for fragmentation, which runs one simulation per energy (see run()).
+  std::vector<int> members_;
+  std::string run_label_;  ///< which of several runs this is, for the progress lines
+  std::set<std::int64_t> cut_;  ///< originals cut at least once (fragmentation), over all runs
   std::vector<ConvexPolyhedron> body_;  ///< per shape id (empty for the weight)
+  std::vector<Quat> orientation_;       ///< per original, as drawn (drop weight: resting)
   double weight_mass_ = 0;
   double contact_time_ = 0;  ///< an upper estimate of one contact's duration, s
   double max_approach_time_ = 0;
   Clock::time_point start_ = Clock::now(), last_report_ = Clock::now();
+  Clock::time_point run_start_ = Clock::now();  ///< of the simulation being run
 };
 
 SimulationSettings Driver::settings() const {
@@ -172,7 +180,8 @@ void Driver::build_scene(Simulation& sim) {
   const MaterialProperties& ore = c_.materials.materials[c_.material].props;
   const MaterialProperties& steel = c_.materials.materials[c_.plate_material].props;
 
-  // Size classes: one stored shape per class.
+  // Size classes: one stored shape per class (the same shape ids in every run's simulation).
+  const bool first_run = originals_.empty();
   const ConvexPolyhedron prototype = generate_particle_shape(c_.shape, c_.shape_seed);
   const int classes = c_.size_max > c_.size_min ? std::min(kMaxSizeClasses, n) : 1;
   std::vector<int> class_shape(classes);
@@ -182,51 +191,57 @@ void Driver::build_scene(Simulation& sim) {
     ConvexPolyhedron p = prototype;
     scale_to_sieve_size(p, size);
     class_shape[k] = sim.shapes().add(p);
-    body_.push_back(sim.shapes().polyhedron(class_shape[k]));
-    r_max = std::max(r_max, body_.back().bounding_radius());
+    if (first_run) body_.push_back(sim.shapes().polyhedron(class_shape[k]));
+    r_max = std::max(r_max, body_[class_shape[k]].bounding_radius());
   }
 
-  // Originals: size class, then orientation, drawn in order.
-  originals_.resize(n);
-  std::vector<Quat> orientation(n);
-  double mass_sum = 0;
-  for (int i = 0; i < n; ++i) {
-    Original& p = originals_[i];
-    p.energy = i / c_.particles_per_energy;
-    const int k = std::min(classes - 1, static_cast<int>(uniform01(rng_) * classes));
-    orientation[i] = random_rotation(rng_);
-    p.shape = class_shape[k];
-    // On the anvil: the stable face it tips onto from the drawn orientation (body frame: the
-    // centre of mass is the origin).
-    if (drop_weight && c_.resting) orientation[i] = resting_pose(body_[p.shape], Vec3{}, orientation[i]).orientation;
-    const double volume = sim.shapes().frame_change(p.shape).volume;
-    p.mass = ore.density * volume;
-    mass_sum += p.mass;
+  // Originals (all of them, on the first run): size class, then orientation, drawn in order.
+  if (first_run) {
+    originals_.resize(n);
+    orientation_.resize(n);
+    double mass_sum = 0;
+    for (int i = 0; i < n; ++i) {
+      Original& p = originals_[i];
+      p.energy = i / c_.particles_per_energy;
+      const int k = std::min(classes - 1, static_cast<int>(uniform01(rng_) * classes));
+      orientation_[i] = random_rotation(rng_);
+      p.shape = class_shape[k];
+      // On the anvil: the stable face it tips onto from the drawn orientation (body frame: the
+      // centre of mass is the origin).
+      if (drop_weight && c_.resting) orientation_[i] = resting_pose(body_[p.shape], Vec3{}, orientation_[i]).orientation;
+      const double volume = sim.shapes().frame_change(p.shape).volume;
+      p.mass = ore.density * volume;
+      mass_sum += p.mass;
+    }
+    weight_mass_ = c_.weight_mass_ratio * mass_sum / n;
   }
+  const std::vector<Quat>& orientation = orientation_;
 
   // The weight of a drop weight test.
   int weight_shape = -1;
   double weight_radius = 0, weight_height = 0;
   if (drop_weight) {
-    weight_mass_ = c_.weight_mass_ratio * mass_sum / n;
     // Squat (height about its diameter) so that neighbouring weights stay far apart, and wide
     // enough to cover the particle.
     const double area_factor = 0.5 * kPrismSides * std::sin(2 * M_PI / kPrismSides);  // area / r^2
     weight_radius = std::max(1.2 * r_max, std::cbrt(weight_mass_ / (2 * steel.density * area_factor)));
     weight_height = weight_mass_ / (steel.density * area_factor * weight_radius * weight_radius);
     weight_shape = sim.shapes().add(make_prism(weight_radius, weight_height, kPrismSides));
-    body_.push_back(ConvexPolyhedron{});
+    if (first_run) body_.push_back(ConvexPolyhedron{});
   }
 
-  // Lattice: far enough apart that neighbours never meet during their first contact.
+  // Lattice of this run's originals: far enough apart that neighbours never meet during their
+  // first contact.
+  const int m = static_cast<int>(members_.size());
   const double weight_bounding = std::hypot(weight_radius, 0.5 * weight_height);
   const double pitch = 2.2 * std::max(r_max, drop_weight ? weight_bounding : 0.0) + 2 * r_max;
-  const int columns = static_cast<int>(std::ceil(std::sqrt(double(n)) - 1e-9));
+  const int columns = static_cast<int>(std::ceil(std::sqrt(double(m)) - 1e-9));
   std::vector<ParticleSpec> specs;
   std::vector<ParticleSpec> weights;
-  for (int i = 0; i < n; ++i) {
+  for (int site = 0; site < m; ++site) {
+    const int i = members_[site];
     Original& p = originals_[i];
-    p.site = Vec3{pitch * (i % columns), pitch * (i / columns), 0};
+    p.site = Vec3{pitch * (site % columns), pitch * (site / columns), 0};
     double lo, hi;
     z_extent(body_[p.shape], orientation[i], lo, hi);
     p.size = sim.shapes().host_accessor().sieve_size(p.shape);
@@ -259,22 +274,23 @@ void Driver::build_scene(Simulation& sim) {
     specs.push_back(s);
   }
   const std::vector<int> slots = sim.add_particles(specs);
-  for (int i = 0; i < n; ++i) originals_[i].slot = slots[i];
+  for (int site = 0; site < m; ++site) originals_[members_[site]].slot = slots[site];
   if (drop_weight) {
     const std::vector<int> ws = sim.add_particles(weights);
-    for (int i = 0; i < n; ++i) originals_[i].weight_slot = ws[i];
+    for (int site = 0; site < m; ++site) originals_[members_[site]].weight_slot = ws[site];
   }
   {
     auto id = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.particles().id);
     auto mass = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.particles().mass);
-    for (Original& p : originals_) {
+    for (int i : members_) {
+      Original& p = originals_[i];
       p.id = id(p.slot);
       p.mass = mass(p.slot);
     }
   }
 
   // The plate (anvil), covering the lattice with a margin.
-  const int rows = (n + columns - 1) / columns;
+  const int rows = (m + columns - 1) / columns;
   Wall plate;
   plate.name = drop_weight ? "anvil" : "plate";
   const Vec3 centre{0.5 * pitch * (columns - 1), 0.5 * pitch * (rows - 1), 0};
@@ -302,6 +318,7 @@ void Driver::progress(const Simulation& sim, const std::string& what, bool force
   const auto now = Clock::now();
   if (!force && std::chrono::duration<double>(now - last_report_).count() < 2.0) return;
   last_report_ = now;
+  const double run_seconds = std::chrono::duration<double>(now - run_start_).count();
   double v_max = 0;
   {
     auto v = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.particles().velocity);
@@ -309,10 +326,11 @@ void Driver::progress(const Simulation& sim, const std::string& what, bool force
     for (int i = 0; i < sim.particles().num_slots(); ++i)
       if (alive(i)) v_max = std::max(v_max, norm(v(i)));
   }
-  std::fprintf(stderr, "oredem: verification %s: %s, t = %.4g s, step %lld, dt %.3g s, %d particles (fastest %.3g m/s), "
-               "%lld breakages, %d list builds, skin %.3g m, %.1f s\n", c_.name.c_str(), what.c_str(), sim.time(),
-               static_cast<long long>(sim.steps()), sim.timestep(), sim.particles().num_alive(), v_max,
-               static_cast<long long>(sim.breakage_events()), sim.rebuilds(), sim.skin(),
+  std::fprintf(stderr, "oredem: verification %s%s: %s, t = %.4g s, step %lld, dt %.3g s, %d particles (fastest %.3g m/s), "
+               "%lld breakages (host time %.3g s, %.1f%% of this run), %d list builds, skin %.3g m, %.1f s\n", c_.name.c_str(),
+               run_label_.c_str(), what.c_str(), sim.time(), static_cast<long long>(sim.steps()), sim.timestep(),
+               sim.particles().num_alive(), v_max, static_cast<long long>(sim.breakage_events()), sim.breakage_host_seconds(),
+               run_seconds > 0 ? 100.0 * sim.breakage_host_seconds() / run_seconds : 0.0, sim.rebuilds(), sim.skin(),
                std::chrono::duration<double>(now - start_).count());
 }
 
@@ -360,7 +378,7 @@ void Driver::run_until_weights_stop(Simulation& sim, int poll_steps, bool harves
     h.fetch(sim.particles(), harvest);
     pending = 0;
     std::vector<int> finished;
-    for (std::size_t i = 0; i < originals_.size(); ++i) {
+    for (const int i : members_) {
       Original& p = originals_[i];
       if (!stopped[i]) {
         const bool present = h.alive(p.slot) && h.id(p.slot) == p.id;
@@ -378,10 +396,10 @@ void Driver::run_until_weights_stop(Simulation& sim, int poll_steps, bool harves
         const bool spent = harvest && norm2(h.velocity(p.weight_slot)) < kSpentEnergyFraction * v_impact * v_impact;
         if (h.velocity(p.weight_slot).z >= 0 || spent || last) {
           stopped[i] = 1;
-          if (harvest) finished.push_back(static_cast<int>(i));
+          if (harvest) finished.push_back(i);
           if (h.velocity(p.weight_slot).z < 0 && !spent) {
             ++late;
-            std::fprintf(stderr, "oredem: verification %s: warning: the weight of station %zu (%.4g J/kg, %s) was "
+            std::fprintf(stderr, "oredem: verification %s: warning: the weight of station %d (%.4g J/kg, %s) was "
                                  "still moving down at %.3g m/s after %.3g s\n", c_.name.c_str(), i,
                          c_.energies[p.energy], p.broken ? "broken" : "unbroken", h.velocity(p.weight_slot).z,
                          time_limit());
@@ -457,11 +475,8 @@ void Driver::probability_rows(VerificationResult& r) const {
   }
 }
 
-void Driver::fragmentation_rows(const Simulation& sim, VerificationResult& r) const {
+void Driver::fragmentation_rows(VerificationResult& r) const {
   const breakage::TavaresParameters& tp = c_.materials.materials[c_.material].props.tavares;
-  std::map<std::int64_t, int> cut;  // originals cut at least once
-  for (const BreakageRecord& b : sim.breakage_log())
-    if (b.parent == b.origin && b.cut) cut[b.origin] = 1;
   for (int e = 0; e < static_cast<int>(c_.energies.size()); ++e) {
     VerificationRow row;
     row.energy = c_.energies[e];
@@ -481,7 +496,7 @@ void Driver::fragmentation_rows(const Simulation& sim, VerificationResult& r) co
       model[2] += w * breakage::tn_from_t10(tp, 2, t10);  // t2
       if (!p.broken) continue;
       ++row.broken;
-      if (!cut.count(p.id)) ++row.uncut;
+      if (!cut_.count(p.id)) ++row.uncut;
       mass += p.progeny_mass;
       for (int k = 0; k < 3; ++k) passing[k] += p.progeny_passing[k];
     }
@@ -681,41 +696,80 @@ void print_table(const VerificationCase& c, const VerificationResult& r) {
 VerificationResult Driver::run() {
   VerificationResult r;
   start_ = Clock::now();
-  Simulation sim(c_.materials, settings());
-  build_scene(sim);
-  sim.prepare();
-  {
-    auto e = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.particles().fracture_energy);
-    for (Original& p : originals_) p.fracture_energy = e(p.slot);
+  // The runs: one simulation of every original, except for fragmentation, which runs one per
+  // energy. Its stations never interact, and in one simulation every station would step at the
+  // timestep the smallest fragment of any energy needs, until the slowest station of any energy
+  // is done, and every list update after a breakage would cost in proportion to all the stations'
+  // lists. Each energy's run has its own timestep and ends when its own weights stop. The
+  // originals are drawn once, in the same order either way, and ids run on from one run to the
+  // next, so fracture energies and cuts (keyed by id) stay distinct draws.
+  const int n_energies = static_cast<int>(c_.energies.size());
+  const int n = c_.particles_per_energy * n_energies;
+  const bool fragmentation = c_.type == VerificationType::drop_weight_fragmentation;
+  std::vector<std::vector<int>> runs(fragmentation ? n_energies : 1);
+  for (int i = 0; i < n; ++i) runs[fragmentation ? i / c_.particles_per_energy : 0].push_back(i);
+  std::int64_t next_id = 0;
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    members_ = runs[k];
+    if (runs.size() > 1) {
+      char label[96];
+      std::snprintf(label, sizeof label, " (run %zu of %zu: %.4g J/kg)", k + 1, runs.size(), c_.energies[k]);
+      run_label_ = label;
+    }
+    run_start_ = Clock::now();
+    Simulation sim(c_.materials, settings());
+    sim.particles().start_ids_at(next_id);
+    build_scene(sim);
+    sim.prepare();
+    {
+      auto e = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.particles().fracture_energy);
+      for (int i : members_) originals_[i].fracture_energy = e(originals_[i].slot);
+    }
+    if (k == 0) r.timestep_first = sim.timestep();
+    if (!o_.quiet)
+      std::fprintf(stderr, "oredem: verification %s%s (%s): %zu originals at %zu energies, %d particles, timestep %.3g s, "
+                   "skin %.3g m\n", c_.name.c_str(), run_label_.c_str(), type_name(c_.type), members_.size(),
+                   runs.size() > 1 ? std::size_t(1) : c_.energies.size(), sim.particles().num_alive(), sim.timestep(),
+                   sim.skin());
+    switch (c_.type) {
+      case VerificationType::single_impact:
+        run_first_contacts(sim, "first contacts");
+        break;
+      case VerificationType::drop_weight:
+        run_until_weights_stop(sim, 1, false);
+        break;
+      case VerificationType::drop_weight_fragmentation:
+        run_until_weights_stop(sim, 10, true);
+        for (const BreakageRecord& b : sim.breakage_log())
+          if (b.parent == b.origin && b.cut) cut_.insert(b.origin);
+        break;
+      case VerificationType::repeated_impacts:
+        repeated_impacts(sim, r);
+        break;
+    }
+    if (!o_.quiet && runs.size() > 1) {
+      const double seconds = std::chrono::duration<double>(Clock::now() - run_start_).count();
+      std::fprintf(stderr, "oredem: verification %s%s: done: %lld steps, %.4g s simulated, %lld breakages, breakage host "
+                   "time %.3g s (%.1f%% of the run's %.1f s)\n", c_.name.c_str(), run_label_.c_str(),
+                   static_cast<long long>(sim.steps()), sim.time(), static_cast<long long>(sim.breakage_events()),
+                   sim.breakage_host_seconds(), seconds > 0 ? 100.0 * sim.breakage_host_seconds() / seconds : 0.0, seconds);
+    }
+    // Steps, simulated time, breakage events and host time add up over the runs.
+    r.steps += sim.steps();
+    r.simulated_time += sim.time();
+    r.timestep_last = k == 0 ? sim.timestep() : std::min(r.timestep_last, sim.timestep());
+    r.breakage_host_seconds += sim.breakage_host_seconds();
+    r.breakage_events += sim.breakage_events();
+    next_id = sim.particles().next_id();
   }
-  r.timestep_first = sim.timestep();
-  if (!o_.quiet)
-    std::fprintf(stderr, "oredem: verification %s (%s): %zu originals at %zu energies, %d particles, timestep %.3g s, "
-                 "skin %.3g m\n", c_.name.c_str(), type_name(c_.type), originals_.size(), c_.energies.size(),
-                 sim.particles().num_alive(), sim.timestep(), sim.skin());
+  run_label_.clear();
   switch (c_.type) {
     case VerificationType::single_impact:
-      run_first_contacts(sim, "first contacts");
-      probability_rows(r);
-      break;
-    case VerificationType::drop_weight:
-      run_until_weights_stop(sim, 1, false);
-      probability_rows(r);
-      break;
-    case VerificationType::drop_weight_fragmentation:
-      run_until_weights_stop(sim, 10, true);
-      fragmentation_rows(sim, r);
-      break;
-    case VerificationType::repeated_impacts:
-      repeated_impacts(sim, r);
-      break;
+    case VerificationType::drop_weight: probability_rows(r); break;
+    case VerificationType::drop_weight_fragmentation: fragmentation_rows(r); break;
+    case VerificationType::repeated_impacts: break;  // its rows came with its run
   }
-  r.steps = sim.steps();
-  r.simulated_time = sim.time();
-  r.timestep_last = sim.timestep();
   r.wall_seconds = std::chrono::duration<double>(Clock::now() - start_).count();
-  r.breakage_host_seconds = sim.breakage_host_seconds();
-  r.breakage_events = sim.breakage_events();
   for (const Original& p : originals_)
     r.particles.push_back({p.id, p.energy, c_.energies[p.energy], p.size, p.mass, p.fracture_energy, p.peak, p.broken});
   return r;

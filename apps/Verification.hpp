@@ -35,7 +35,12 @@
 /// cutting it and is far cheaper (fragments shorten the timestep 20-fold).
 ///
 /// Geometry: every particle of every energy is in one simulation (its `group` is the energy
-/// index), on a square lattice far enough apart that neighbours never meet, orientations
+/// index), except for fragmentation, which runs one simulation per energy, one after the other:
+/// its fragments shorten the timestep some 20-fold and each breakage updates the lists, so
+/// energies that share one simulation would all step at the timestep of the smallest fragment
+/// of any of them until the slowest station of any of them is done. The originals are drawn
+/// once either way, and ids run on from one run to the next. Stations sit on a square lattice
+/// far enough apart that neighbours never meet, orientations
 /// uniformly random from the seed, each started `gap` x size from the plate (its lowest vertex),
 /// moving at v = sqrt(2 E) with no gravity (single and repeated impacts). Drop weight: the
 /// particle rests on the anvil on a stable face (`orientation: resting`: the face it tips onto
@@ -133,8 +138,8 @@ struct VerificationResult {
   std::vector<VerificationRow> rows;
   std::vector<ParticleOutcome> particles;  ///< written to particles.csv
   std::string csv;  ///< path of verification.csv
-  long long steps = 0;
-  double simulated_time = 0, wall_seconds = 0;
+  long long steps = 0;                          ///< summed over the runs (fragmentation: one per energy)
+  double simulated_time = 0, wall_seconds = 0;  ///< simulated_time: summed over the runs
   double timestep_first = 0, timestep_last = 0;
   double breakage_host_seconds = 0;  ///< host time spent replacing broken particles (Simulation::breakage_host_seconds)
   long long breakage_events = 0;

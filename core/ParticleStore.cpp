@@ -137,6 +137,13 @@ void ParticleStore::remove(const std::vector<int>& slots) {
       });
 }
 
+void ParticleStore::start_ids_at(std::int64_t first) {
+  if (num_slots_ != 0 || next_id_ != 0)
+    throw std::logic_error("ParticleStore::start_ids_at: particles were added already");
+  if (first < 0) throw std::invalid_argument("ParticleStore::start_ids_at: negative first id");
+  next_id_ = first;
+}
+
 void ParticleStore::restore_bookkeeping(int num_slots, std::int64_t next_id) {
   reserve(num_slots);
   num_slots_ = num_slots;

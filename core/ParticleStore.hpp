@@ -75,6 +75,11 @@ class ParticleStore {
   /// \brief Removes the particles in \p slots (marks them dead, zeroes their mass-like fields).
   void remove(const std::vector<int>& slots);
 
+  /// \brief Ids of an empty store start at \p first (default 0): runs that together make one
+  /// population (a verification case run as one simulation per energy) keep their ids distinct,
+  /// and with them the fracture energies and cuts keyed by id. Throws once particles were added.
+  void start_ids_at(std::int64_t first);
+
   /// \brief Restores the bookkeeping after a checkpoint load of the device arrays.
   void restore_bookkeeping(int num_slots, std::int64_t next_id);
 

@@ -1,6 +1,8 @@
 // The particle store: insertion, removal, slot reuse, growth, stable ids.
 #include <catch2/catch.hpp>
 
+#include <stdexcept>
+
 #include "core/ParticleStore.hpp"
 
 using namespace oredem;
@@ -61,4 +63,23 @@ TEST_CASE("particle store: bookkeeping restored from the device arrays", "[parti
   CHECK(copy.num_alive() == 2);
   CHECK(copy.insert({particle(9)}) == std::vector<int>{0});
   CHECK(copy.next_id() == 5);
+}
+
+TEST_CASE("particle store: ids of an empty store start where asked, and only there", "[particles]") {
+  ParticleStore store;
+  store.start_ids_at(1000);
+  CHECK(store.next_id() == 1000);
+  CHECK(store.insert({particle(0), particle(1)}) == std::vector<int>{0, 1});
+  auto id = Kokkos::create_mirror_view_and_copy(HostSpace(), store.id);
+  auto origin = Kokkos::create_mirror_view_and_copy(HostSpace(), store.origin);
+  CHECK(id(0) == 1000);
+  CHECK(id(1) == 1001);
+  CHECK(origin(1) == 1001);
+  CHECK(store.next_id() == 1002);
+  // Once particles were added (even if all removed again), the ids cannot restart.
+  store.remove({0, 1});
+  CHECK_THROWS_AS(store.start_ids_at(0), std::logic_error);
+  ParticleStore fresh;
+  CHECK_THROWS_AS(fresh.start_ids_at(-1), std::invalid_argument);
+  CHECK(fresh.next_id() == 0);
 }

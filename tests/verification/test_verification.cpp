@@ -35,6 +35,11 @@ VerificationResult run_case(const std::string& name) {
   return r;
 }
 
+std::string replace_all(std::string s, const std::string& from, const std::string& to) {
+  for (std::size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size())) s.replace(at, from.size(), to);
+  return s;
+}
+
 std::string table(const VerificationResult& r) {
   std::ostringstream s;
   for (const VerificationRow& row : r.rows)
@@ -216,6 +221,68 @@ TEST_CASE("repeated impacts: limestone #1 with gamma 2.5 and 10 within the binom
           "[verification][repeated_impacts][!mayfail]") {
   SECTION("gamma 2.5") { check_in_band(run_case("repeated_impacts_limestone_gamma2.5_ci.yaml")); }
   SECTION("gamma 10") { check_in_band(run_case("repeated_impacts_limestone_gamma10_ci.yaml")); }
+}
+
+// Fragmentation runs one simulation per energy (apps/Verification.hpp). The runs must still make
+// one population: the originals drawn as in a single simulation (compared with the drop weight
+// probability case of the same seed, which draws them in one), ids that run on from one run to the
+// next (so no two originals share an id, and with it a fracture-energy draw or a cut), and the
+// same result on a second run. Small (2 per energy) so that it runs in CI.
+TEST_CASE("drop weight fragmentation: one run per energy, one population", "[verification][fragmentation_runs]") {
+  const std::string base = std::string(OREDEM_SOURCE_DIR) + "/cases/verification";
+  const std::string text =
+      "materials_file: ../materials.yaml\n"
+      "verification:\n"
+      "  type: drop_weight_fragmentation\n"
+      "  material: copper_ore\n"
+      "  size_range: [4.75 mm, 6.30 mm]\n"
+      "  energies: [250, 1500 J/kg]\n"
+      "  particles_per_energy: 2\n"
+      "  seed: 13\n"
+      "  min_size: 0.25 mm\n"
+      "  plate_material: steel\n"
+      "  weight_mass_ratio: 50\n";
+  VerificationOptions o;
+  o.quiet = true;
+  o.plot = false;
+  o.out_dir = "verification_out/fragmentation_runs";
+  const VerificationCase c = read_verification_string(text, "fragmentation_runs.yaml", base);
+  const VerificationResult a = run_verification(c, o);
+  const VerificationResult b = run_verification(c, o);
+  REQUIRE(a.rows.size() == 2);
+  REQUIRE(a.particles.size() == 4);
+  REQUIRE(a.breakage_events > 0);  // fragments were made, and took ids, in the first run
+  // Ids: distinct, and the second energy's after every id the first run gave out (its two
+  // originals, their weights and the fragments).
+  CHECK(a.particles[0].id == 0);
+  CHECK(a.particles[1].id == 1);
+  CHECK(a.particles[2].id > 3);
+  CHECK(a.particles[3].id == a.particles[2].id + 1);
+  CHECK(a.particles[0].fracture_energy != a.particles[2].fracture_energy);
+  CHECK(a.particles[1].fracture_energy != a.particles[3].fracture_energy);
+  // The same originals as the single-simulation draw.
+  const VerificationCase probability =
+      read_verification_string(replace_all(text, "drop_weight_fragmentation", "drop_weight"), "p.yaml", base);
+  VerificationOptions po = o;
+  po.out_dir = "verification_out/fragmentation_runs_probability";
+  const VerificationResult p = run_verification(probability, po);
+  REQUIRE(p.particles.size() == 4);
+  for (int k = 0; k < 4; ++k) {
+    INFO("original " << k);
+    CHECK(a.particles[k].size == p.particles[k].size);
+    CHECK(a.particles[k].mass == p.particles[k].mass);
+    CHECK(a.particles[k].energy == p.particles[k].energy);
+  }
+  // Reproducible: the second run gives the same, bit for bit.
+  CHECK(b.steps == a.steps);
+  CHECK(b.breakage_events == a.breakage_events);
+  for (int k = 0; k < 2; ++k) {
+    INFO("E " << a.rows[k].energy);
+    CHECK(b.rows[k].broken == a.rows[k].broken);
+    CHECK((b.rows[k].t2 == a.rows[k].t2 || (std::isnan(a.rows[k].t2) && std::isnan(b.rows[k].t2))));
+    CHECK((b.rows[k].t4 == a.rows[k].t4 || (std::isnan(a.rows[k].t4) && std::isnan(b.rows[k].t4))));
+  }
+  for (int k = 0; k < 4; ++k) CHECK(b.particles[k].peak == a.particles[k].peak);
 }
 
 // Hidden ([.]) and may-fail. Hidden: far beyond the module's time budget with the kernels of
