@@ -31,6 +31,10 @@ struct BreakageTrigger {
   Kokkos::View<const MaterialProperties*, MemorySpace> materials;
   PairIncidenceList full;  ///< particle-particle pairs of each particle
   Kokkos::View<const ContactHistory*, MemorySpace> pp_history;
+  /// PairArrays::touching of the particle pairs: 0 exactly where the history is the no-contact
+  /// form (normal force 0), so only the others' histories are read. A bed of fragments has about
+  /// three candidates per contact, and those scattered 80-byte loads were 4% of its step.
+  Kokkos::View<const unsigned char*, MemorySpace> pp_touching;
   NeighborList walls;  ///< particle-triangle pairs of each particle
   Kokkos::View<const Vec3*, MemorySpace> pw_force;
   Kokkos::View<const ContactHistory*, MemorySpace> pw_history;
@@ -50,7 +54,9 @@ struct BreakageTrigger {
     const double k_own = mat.young_modulus * size(i);  // K_c,i = Y_i d_i
     double e = 0;
     for (int n = 0; n < full.numNeighbor(i); ++n) {
-      const double fn = pp_history(full.getPair(i, n)).normal_force;
+      const int pair = full.getPair(i, n);
+      if (!pp_touching(pair)) continue;  // normal force 0: adds nothing
+      const double fn = pp_history(pair).normal_force;
       e += fn * fn;
     }
     for (int n = 0; n < walls.numNeighbor(i); ++n) {

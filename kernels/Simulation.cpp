@@ -459,7 +459,8 @@ void Simulation::trigger_breakage() {
     queue_ = Kokkos::View<int*, MemorySpace>("oredem::breakage_queue", n);
   }
   BreakageTrigger trigger{particles_.alive, particles_.material, particles_.mass, particles_.size, materials_,
-                          broad_.particleFull(), pp_.history, broad_.particleTriangles(), pw_.force, pw_.history,
+                          broad_.particleFull(), pp_.history, pp_.touching, broad_.particleTriangles(), pw_.force,
+                          pw_.history,
                           particles_.fracture_energy, particles_.event_peak, particles_.strain_energy,
                           particles_.in_event, particles_.broken, particles_.unbreakable_at_size, queued_,
                           settings_.breakage_min_size};
