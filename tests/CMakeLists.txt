@@ -19,13 +19,27 @@ foreach(module ${test_modules})
   if(module STREQUAL "verification")
     set(thread_counts 2)  # DEM runs of the verification cases: long, so on 2 threads only
   endif()
+  set(test_spec "")
+  if(module STREQUAL "verification")
+    set(test_spec "~[fragmentation]")  # the fragmentation case: a test of its own, below
+  endif()
   foreach(threads ${thread_counts})
-    add_test(NAME ${module}.omp${threads} COMMAND ${exe})
+    add_test(NAME ${module}.omp${threads} COMMAND ${exe} ${test_spec})
     set_tests_properties(${module}.omp${threads} PROPERTIES
       ENVIRONMENT "OMP_NUM_THREADS=${threads};OMP_PROC_BIND=false"
       WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   endforeach()
 endforeach()
+
+# The CI-sized fragmentation case (96 per energy, 864 drop weight stations): about 26 minutes on
+# 2 threads, so its time shows on its own line; `ctest -E fragmentation` leaves it out.
+if(TARGET oredem_test_verification)
+  add_test(NAME verification_fragmentation.omp2 COMMAND oredem_test_verification "[fragmentation]")
+  set_tests_properties(verification_fragmentation.omp2 PROPERTIES
+    ENVIRONMENT "OMP_NUM_THREADS=2;OMP_PROC_BIND=false"
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+    TIMEOUT 3600)
+endif()
 
 # tests/cli runs the oredem executable itself.
 if(TARGET oredem_test_cli)

@@ -285,39 +285,33 @@ TEST_CASE("drop weight fragmentation: one run per energy, one population", "[ver
   for (int k = 0; k < 4; ++k) CHECK(b.particles[k].peak == a.particles[k].peak);
 }
 
-// Hidden ([.]) and may-fail. Hidden: far beyond the module's time budget with the kernels of
-// today: once a particle breaks the timestep falls 20-30-fold (fragments down to x_min = 0.25 mm: dt
-// about 1e-8 s) and the weight keeps crushing the fragment bed for a few 1e-4 s (50000 steps). A
-// run with 24 particles per energy (216 stations, particles resting on a stable face, main of
-// 2026-12-13 with the energy-consistent wall contact e67e9e1 and the list patches df74fb8) took
-// 1399 s on 2 threads (10616 breakages; breakage host time 16.1% of the wall time); since 4512e7a
-// (the skin follows the fragments down) 861 s and 7.0%; since the GJK warm start (6f16d96) 535 s,
-// 9828 breakages, 9.8%, and 7.0% after 0e53a0e (cheaper patches). Since the EPA warm start
-// (cbe412d) and the support searches' climb (fe3840e): 377.8 s, 50780 steps, 10004 breakages,
-// 9.8% (2026-12-13, main at fe3840e; contact points of faces resting flat change with the narrow
-// phase's start, and the runs are chaotic, so the t-values moved too). At 832ac1d (the branchless
-// pair loop, 2026-12-14): 396.9 s, 101130 steps (1.24e-3 s simulated: a longer crush than before),
-// 10143 breakages, 9.6%. This case itself (96 per
-// energy, 864 stations) was stopped after 712 s at 1.66e-4 s of simulated time (47276 particles,
-// 13814 breakages, 7 steps/s): more than 2 hours on 2 threads. May-fail: at 24 per energy it
-// misses the criteria (t-values in %, simulated vs UFRJ, main at 832ac1d):
+// May-fail, and long: about 26 minutes on 2 threads, so ctest runs it as a test of its own
+// (verification_fragmentation.omp2, tests/CMakeLists.txt). Once a particle breaks the timestep
+// falls 20-40-fold (fragments down to x_min = 0.25 mm, slivers lighter still: dt 6e-9 to 1.3e-8 s)
+// and the weight keeps crushing the fragment bed for a few 1e-4 s (30000-60000 steps). Since
+// 9dc00ad each energy is a simulation of its own (apps/Verification.hpp); in one simulation of all
+// 864 stations this case ran at 7 steps/s and was projected at more than 2 hours.
+// Measured 2026-12-14 (main at 9dc00ad, 2 threads): 1584 s, 299630 steps over the 9 runs, 30075
+// breakages, breakage host time 125 s (7.9%). It misses the criteria (t-values in %, simulated vs
+// UFRJ; every row has t2 > 5, so every row is checked):
 //   E J/kg  broken  t10 (model)   t4 (model)    t2 (model)
-//    150    2/24    0.83 (2.49)   4.37 (5.84)   13.8 (18.1)
-//    250    3/24    0.29 (2.68)   5.89 (6.31)   15.2 (19.3)
-//    400    2/24    2.25 (2.99)   9.58 (7.08)   19.8 (21.4)
-//    550    8/24    1.70 (3.28)   8.34 (7.80)   24.1 (23.2)
-//    750   11/24    0.82 (3.71)  10.06 (8.87)   24.8 (25.9)
-//   1000   16/24    2.17 (4.43)  14.32 (10.7)   35.1 (30.2)
-//   1500   21/24    3.05 (5.78)  16.86 (14.0)   42.0 (37.7)
-//   2000   21/24    4.00 (7.20)  19.05 (17.5)   42.4 (44.9)
-//   3000   24/24    6.63 (10.2)  29.18 (24.7)   63.0 (57.7)
-// t2 is within 25% at all 9 energies and rises with energy; t4 is within 25% at 6 (150 J/kg 25.2%
-// low; 400 and 1000 J/kg 35% and 34% high) and dips at 550 J/kg; t10 (limited by x_min) is low
-// everywhere. With 24 broken-or-not particles per energy, of which 2-24 broke, these are noisy.
-// (At fe3840e: t2 within 25% at 9 energies but not monotonic, t4 at 5.)
-// Run it by hand: oredem_test_verification "[fragmentation]".
+//    150    5/96    1.37 (2.49)   8.64 (5.84)   18.0 (18.1)
+//    250   10/96    0.33 (2.68)   5.09 (6.32)    9.5 (19.4)
+//    400   25/96    0.83 (2.97)   7.04 (7.04)   17.7 (21.3)
+//    550   35/96    0.50 (3.30)   4.23 (7.84)   11.0 (23.3)
+//    750   61/96    1.13 (3.75)   8.07 (8.98)   20.1 (26.2)
+//   1000   60/96    1.69 (4.37)  10.46 (10.5)   26.7 (29.9)
+//   1500   85/96    2.84 (5.74)  17.20 (13.9)   40.4 (37.5)
+//   2000   93/96    4.09 (7.12)  22.15 (17.3)   51.1 (44.5)
+//   3000   92/96    6.07 (10.2)  27.82 (24.5)   61.4 (57.5)
+// t2 is within 25% at 7 of 9 energies (250 and 550 J/kg about half the model); t4 at 6 (150 J/kg
+// 48% high, 550 J/kg 46% low, 2000 J/kg 28% high); neither rises monotonically (dips at 250 and
+// 550 J/kg, where 10 and 35 particles broke: a few large fragments each, so these rows are noisy).
+// From 750 J/kg up, where most particles broke, t2 is within 23% and t4 within 28%. t10, limited by
+// x_min, is low everywhere. (At 24 per energy, one simulation, main at 832ac1d: t2 within 25% at
+// all 9 energies, t4 at 6; 396.9 s.)
 TEST_CASE("drop weight fragmentation: t4 and t2 rise with energy and follow the UFRJ model within 25%",
-          "[.][verification][fragmentation][!mayfail]") {
+          "[verification][fragmentation][!mayfail]") {
   const VerificationResult r = run_case("drop_weight_fragmentation_ci.yaml");
   std::ostringstream s;
   for (const VerificationRow& row : r.rows)
