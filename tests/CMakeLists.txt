@@ -31,7 +31,7 @@ foreach(module ${test_modules})
   endforeach()
 endforeach()
 
-# The CI-sized fragmentation case (96 per energy, 864 drop weight stations): about 26 minutes on
+# The CI-sized fragmentation case (96 per energy, 864 drop weight stations): about 25 minutes on
 # 2 threads, so its time shows on its own line; `ctest -E fragmentation` leaves it out.
 if(TARGET oredem_test_verification)
   add_test(NAME verification_fragmentation.omp2 COMMAND oredem_test_verification "[fragmentation]")

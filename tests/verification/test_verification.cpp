@@ -285,10 +285,10 @@ TEST_CASE("drop weight fragmentation: one run per energy, one population", "[ver
   for (int k = 0; k < 4; ++k) CHECK(b.particles[k].peak == a.particles[k].peak);
 }
 
-// May-fail, and long: about 26 minutes on 2 threads, so ctest runs it as a test of its own
-// (verification_fragmentation.omp2, tests/CMakeLists.txt). Once a particle breaks the timestep
-// falls 20-40-fold (fragments down to x_min = 0.25 mm, slivers lighter still: dt 6e-9 to 1.3e-8 s)
-// and the weight keeps crushing the fragment bed for a few 1e-4 s (30000-60000 steps). Since
+// May-fail, and long: about 25 minutes on 2 threads (1484 s in CI), so ctest runs it as a test
+// of its own (verification_fragmentation.omp2, tests/CMakeLists.txt). Once a particle breaks the
+// timestep falls 20-40-fold (fragments down to x_min = 0.25 mm, slivers lighter still: dt 6e-9 to
+// 1.3e-8 s) and the weight keeps crushing the fragment bed for a few 1e-4 s (30000-60000 steps). Since
 // 9dc00ad each energy is a simulation of its own (apps/Verification.hpp); in one simulation of all
 // 864 stations this case ran at 7 steps/s and was projected at more than 2 hours.
 // Measured 2026-12-14 (main at 9dc00ad, 2 threads): 1584 s, 299630 steps over the 9 runs, 30075
