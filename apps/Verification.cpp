@@ -697,23 +697,32 @@ VerificationResult Driver::run() {
   VerificationResult r;
   start_ = Clock::now();
   // The runs: one simulation of every original, except for fragmentation, which runs one per
-  // energy. Its stations never interact, and in one simulation every station would step at the
-  // timestep the smallest fragment of any energy needs, until the slowest station of any energy
-  // is done, and every list update after a breakage would cost in proportion to all the stations'
-  // lists. Each energy's run has its own timestep and ends when its own weights stop. The
-  // originals are drawn once, in the same order either way, and ids run on from one run to the
-  // next, so fracture energies and cuts (keyed by id) stay distinct draws.
+  // energy, and per at most stations_per_run stations of it. Its stations never interact, and in
+  // one simulation every station would step at the timestep the smallest fragment of any energy
+  // needs, until the slowest station of any energy is done, and every list update after a
+  // breakage costs in proportion to all the stations' lists (the full-size case's 3000 J/kg, 288
+  // stations in one simulation, spent 16% of its first 30 minutes on breakage; the whole
+  // 96-per-energy case 7.9%). Each
+  // run has its own timestep and ends when its own weights stop. The originals are drawn once, in
+  // the same order either way, and ids run on from one run to the next, so fracture energies and
+  // cuts (keyed by id) stay distinct draws.
   const int n_energies = static_cast<int>(c_.energies.size());
   const int n = c_.particles_per_energy * n_energies;
   const bool fragmentation = c_.type == VerificationType::drop_weight_fragmentation;
-  std::vector<std::vector<int>> runs(fragmentation ? n_energies : 1);
-  for (int i = 0; i < n; ++i) runs[fragmentation ? i / c_.particles_per_energy : 0].push_back(i);
+  std::vector<std::vector<int>> runs;
+  for (int i = 0; i < n; ++i) {
+    const bool next_run = runs.empty() || (fragmentation && (i % c_.particles_per_energy == 0 ||
+                                                            static_cast<int>(runs.back().size()) == c_.stations_per_run));
+    if (next_run) runs.emplace_back();
+    runs.back().push_back(i);
+  }
   std::int64_t next_id = 0;
   for (std::size_t k = 0; k < runs.size(); ++k) {
     members_ = runs[k];
     if (runs.size() > 1) {
       char label[96];
-      std::snprintf(label, sizeof label, " (run %zu of %zu: %.4g J/kg)", k + 1, runs.size(), c_.energies[k]);
+      std::snprintf(label, sizeof label, " (run %zu of %zu: %.4g J/kg)", k + 1, runs.size(),
+                    c_.energies[runs[k].front() / c_.particles_per_energy]);
       run_label_ = label;
     }
     run_start_ = Clock::now();

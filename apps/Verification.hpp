@@ -26,6 +26,7 @@
 ///       orientation: resting      # drop weight: resting (default) | random; impacts: random only
 ///       replace_broken: false     # cut broken particles into fragments (fragmentation: always true)
 ///       loading_steps: 15         # N_load of the timestep rule
+///       stations_per_run: 96      # fragmentation only: stations of one energy per simulation (default 96)
 ///       output: out/verification/single_impact  # optional; default out/<case name>; --out wins
 ///
 /// What is measured: an original counts as broken when the breakage trigger fired on it (E_cs
@@ -35,10 +36,12 @@
 /// cutting it and is far cheaper (fragments shorten the timestep 20-fold).
 ///
 /// Geometry: every particle of every energy is in one simulation (its `group` is the energy
-/// index), except for fragmentation, which runs one simulation per energy, one after the other:
-/// its fragments shorten the timestep some 20-fold and each breakage updates the lists, so
-/// energies that share one simulation would all step at the timestep of the smallest fragment
-/// of any of them until the slowest station of any of them is done. The originals are drawn
+/// index), except for fragmentation, which runs one simulation per energy, one after the other
+/// (per `stations_per_run` stations of one energy: 288 per energy is three runs of 96): its
+/// fragments shorten the timestep some 20-fold and each breakage updates the lists, so energies
+/// that share one simulation would all step at the timestep of the smallest fragment of any of
+/// them until the slowest station of any of them is done, and a list update after a breakage
+/// costs in proportion to the lists of every station in the simulation. The originals are drawn
 /// once either way, and ids run on from one run to the next. Stations sit on a square lattice
 /// far enough apart that neighbours never meet, orientations
 /// uniformly random from the seed, each started `gap` x size from the plate (its lowest vertex),
@@ -97,6 +100,7 @@ struct VerificationCase {
   bool resting = false;  ///< drop weight: the particle lies on a stable face (else as drawn, on its lowest vertex)
   bool replace_broken = false;
   int loading_steps = 15;
+  int stations_per_run = 96;  ///< fragmentation: at most this many stations (of one energy) per simulation
   std::string output;  ///< output folder from the case ("" : out/<name>)
 };
 

@@ -67,7 +67,7 @@ VerificationCase read_case(const CaseReader& reader, const std::string& base_dir
   const CaseNode v = root.map("verification");
   v.check_keys({"type", "material", "size", "size_range", "shape", "energies", "energy", "particles_per_energy", "drops",
                 "seed", "min_size", "plate_material", "gamma", "weight_mass_ratio", "gap", "replace_broken",
-                "loading_steps", "orientation", "output"});
+                "loading_steps", "orientation", "stations_per_run", "output"});
   c.type = v.enumeration("type", io::Choices<VerificationType>{
                                      {"single_impact", VerificationType::single_impact},
                                      {"drop_weight", VerificationType::drop_weight},
@@ -160,6 +160,12 @@ VerificationCase read_case(const CaseReader& reader, const std::string& base_dir
   if (const auto r = v.optional_child("replace_broken")) {
     c.replace_broken = r->as_bool();
     if (fragmentation && !c.replace_broken) r->fail("fragmentation needs the fragments: replace_broken must be true");
+  }
+  if (const auto r = v.optional_child("stations_per_run")) {
+    if (!fragmentation) r->fail("only drop_weight_fragmentation splits its stations over several simulations");
+    const long long k = r->as_integer(Bound::positive);
+    if (k > 100000) r->fail("must be at most 100000");
+    c.stations_per_run = static_cast<int>(k);
   }
   c.loading_steps = static_cast<int>(v.integer_or("loading_steps", 15, Bound::positive));
   if (c.loading_steps > 1000) v.child("loading_steps").fail("must be at most 1000");

@@ -13,6 +13,7 @@ verification:
   shape: { preset: 1, seed: 7 }
   energies: [150, 250, 400, 550, 750, 1000, 1500, 2000, 3000 J/kg]
   particles_per_energy: 288
+  stations_per_run: 96            # each energy in three simulations of 96 stations (the default)
   seed: 13
   min_size: 0.25 mm               # x_min about d / 22: smaller cells become tracked fines
   plate_material: steel

@@ -154,6 +154,18 @@ TEST_CASE("verification case files: errors name the file, the line and the key",
     const io::CaseError bad = error_of(good + "  orientation: upright\n");
     CHECK(bad.line() == 9);
   }
+  {
+    // stations_per_run: fragmentation only, a positive integer.
+    const io::CaseError e = error_of(good + "  stations_per_run: 10\n");
+    CHECK(e.line() == 9);
+    CHECK(e.key() == "verification.stations_per_run");
+    const std::string frag = replace("  type: single_impact\n", "  type: drop_weight_fragmentation\n");
+    CHECK(read_verification_string(frag, "f.yaml", base).stations_per_run == 96);
+    CHECK(read_verification_string(frag + "  stations_per_run: 12\n", "f.yaml", base).stations_per_run == 12);
+    const io::CaseError zero = error_of(frag + "  stations_per_run: 0\n");
+    CHECK(zero.line() == 9);
+    CHECK(zero.key() == "verification.stations_per_run");
+  }
   // Every shipped case parses.
   for (const char* name :
        {"single_impact.yaml", "single_impact_ci.yaml", "drop_weight.yaml", "drop_weight_ci.yaml",
@@ -283,6 +295,21 @@ TEST_CASE("drop weight fragmentation: one run per energy, one population", "[ver
     CHECK((b.rows[k].t4 == a.rows[k].t4 || (std::isnan(a.rows[k].t4) && std::isnan(b.rows[k].t4))));
   }
   for (int k = 0; k < 4; ++k) CHECK(b.particles[k].peak == a.particles[k].peak);
+
+  // One station per run (stations_per_run: 1): four runs, ids still running on, the same originals.
+  const VerificationCase single = read_verification_string(text + "  stations_per_run: 1\n", "single.yaml", base);
+  CHECK(single.stations_per_run == 1);
+  VerificationOptions so = o;
+  so.out_dir = "verification_out/fragmentation_runs_single";
+  const VerificationResult one = run_verification(single, so);
+  REQUIRE(one.particles.size() == 4);
+  CHECK(one.particles[0].id == 0);
+  for (int k = 1; k < 4; ++k) {
+    INFO("original " << k);
+    CHECK(one.particles[k].id >= one.particles[k - 1].id + 2);  // after the last run's original and weight
+    CHECK(one.particles[k].size == p.particles[k].size);
+    CHECK(one.particles[k].mass == p.particles[k].mass);
+  }
 }
 
 // May-fail, and long: about 25 minutes on 2 threads (1484 s in CI), so ctest runs it as a test
