@@ -312,7 +312,7 @@ TEST_CASE("drop weight fragmentation: one run per energy, one population", "[ver
   }
 }
 
-// May-fail, and long: about 25 minutes on 2 threads (1484 s in CI), so ctest runs it as a test
+// May-fail, and long: 25-29 minutes on 2 threads (1484 s, 1717 s in CI), so ctest runs it as a test
 // of its own (verification_fragmentation.omp2, tests/CMakeLists.txt). Once a particle breaks the
 // timestep falls 20-40-fold (fragments down to x_min = 0.25 mm, slivers lighter still: dt 6e-9 to
 // 1.3e-8 s) and the weight keeps crushing the fragment bed for a few 1e-4 s (30000-60000 steps). Since
