@@ -43,6 +43,10 @@ constexpr double kSpentEnergyFraction = 0.05;  ///< fragmentation: a weight with
 
 double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
 
+/// \brief \p part as a percentage of \p whole (0 when whole is not positive): the breakage host
+/// time's share of a run's wall time.
+double percent_of(double part, double whole) { return whole > 0 ? 100.0 * part / whole : 0.0; }
+
 /// A uniformly distributed rotation (Shoemake's method).
 Quat random_rotation(std::mt19937_64& rng) {
   const double u1 = uniform01(rng), u2 = uniform01(rng), u3 = uniform01(rng);
@@ -330,7 +334,7 @@ void Driver::progress(const Simulation& sim, const std::string& what, bool force
                "%lld breakages (host time %.3g s, %.1f%% of this run), %d list builds, skin %.3g m, %.1f s\n", c_.name.c_str(),
                run_label_.c_str(), what.c_str(), sim.time(), static_cast<long long>(sim.steps()), sim.timestep(),
                sim.particles().num_alive(), v_max, static_cast<long long>(sim.breakage_events()), sim.breakage_host_seconds(),
-               run_seconds > 0 ? 100.0 * sim.breakage_host_seconds() / run_seconds : 0.0, sim.rebuilds(), sim.skin(),
+               percent_of(sim.breakage_host_seconds(), run_seconds), sim.rebuilds(), sim.skin(),
                std::chrono::duration<double>(now - start_).count());
 }
 
@@ -675,7 +679,7 @@ void print_table(const VerificationCase& c, const VerificationResult& r) {
               r.simulated_time, r.timestep_first, r.timestep_last, r.wall_seconds);
   std::printf("  %lld breakage events; host time replacing broken particles %.3g s (%.1f%% of the wall time)\n",
               r.breakage_events, r.breakage_host_seconds,
-              r.wall_seconds > 0 ? 100.0 * r.breakage_host_seconds / r.wall_seconds : 0.0);
+              percent_of(r.breakage_host_seconds, r.wall_seconds));
   if (fragmentation) {
     std::printf("  %10s %5s %6s %8s %8s %8s %8s %8s %8s\n", "E J/kg", "n", "broken", "t10", "t10_mod", "t4", "t4_mod",
                 "t2", "t2_mod");
@@ -701,11 +705,10 @@ VerificationResult Driver::run() {
   // one simulation every station would step at the timestep the smallest fragment of any energy
   // needs, until the slowest station of any energy is done, and every list update after a
   // breakage costs in proportion to all the stations' lists (the full-size case's 3000 J/kg, 288
-  // stations in one simulation, spent 16% of its first 30 minutes on breakage; the whole
-  // 96-per-energy case 7.9%). Each
-  // run has its own timestep and ends when its own weights stop. The originals are drawn once, in
-  // the same order either way, and ids run on from one run to the next, so fracture energies and
-  // cuts (keyed by id) stay distinct draws.
+  // stations in one simulation, spent 16% of its first 505 s on breakage; the whole 96-per-energy
+  // case 7.9%). Each run has its own timestep and ends when its own weights stop. The originals
+  // are drawn once, in the same order either way, and ids run on from one run to the next, so
+  // fracture energies and cuts (keyed by id) stay distinct draws.
   const int n_energies = static_cast<int>(c_.energies.size());
   const int n = c_.particles_per_energy * n_energies;
   const bool fragmentation = c_.type == VerificationType::drop_weight_fragmentation;
@@ -761,7 +764,7 @@ VerificationResult Driver::run() {
       std::fprintf(stderr, "oredem: verification %s%s: done: %lld steps, %.4g s simulated, %lld breakages, breakage host "
                    "time %.3g s (%.1f%% of the run's %.1f s)\n", c_.name.c_str(), run_label_.c_str(),
                    static_cast<long long>(sim.steps()), sim.time(), static_cast<long long>(sim.breakage_events()),
-                   sim.breakage_host_seconds(), seconds > 0 ? 100.0 * sim.breakage_host_seconds() / seconds : 0.0, seconds);
+                   sim.breakage_host_seconds(), percent_of(sim.breakage_host_seconds(), seconds), seconds);
     }
     // Steps, simulated time, breakage events and host time add up over the runs.
     r.steps += sim.steps();

@@ -142,7 +142,7 @@ struct VerificationResult {
   std::vector<VerificationRow> rows;
   std::vector<ParticleOutcome> particles;  ///< written to particles.csv
   std::string csv;  ///< path of verification.csv
-  long long steps = 0;                          ///< summed over the runs (fragmentation: one per energy)
+  long long steps = 0;                          ///< summed over the runs (fragmentation: several)
   double simulated_time = 0, wall_seconds = 0;  ///< simulated_time: summed over the runs
   double timestep_first = 0, timestep_last = 0;
   double breakage_host_seconds = 0;  ///< host time spent replacing broken particles (Simulation::breakage_host_seconds)

@@ -16,11 +16,9 @@ foreach(module ${test_modules})
   target_link_libraries(${exe} PRIVATE oredem_io oredem_kernels oredem_breakage oredem_core Catch2::Catch2 oredem_warnings)
   target_compile_definitions(${exe} PRIVATE OREDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   set(thread_counts 1 2)
-  if(module STREQUAL "verification")
-    set(thread_counts 2)  # DEM runs of the verification cases: long, so on 2 threads only
-  endif()
   set(test_spec "")
   if(module STREQUAL "verification")
+    set(thread_counts 2)  # DEM runs of the verification cases: long, so on 2 threads only
     set(test_spec "~[fragmentation]")  # the fragmentation case: a test of its own, below
   endif()
   foreach(threads ${thread_counts})

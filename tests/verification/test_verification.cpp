@@ -11,6 +11,7 @@
 #include <string>
 
 #include "apps/Verification.hpp"
+#include "breakage/FractureEnergy.hpp"
 #include "io/CaseReader.hpp"
 
 using namespace oredem;
@@ -35,9 +36,11 @@ VerificationResult run_case(const std::string& name) {
   return r;
 }
 
-std::string replace_all(std::string s, const std::string& from, const std::string& to) {
-  for (std::size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size())) s.replace(at, from.size(), to);
-  return s;
+/// \brief \p text with the first \p from replaced by \p to (which must be there).
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const std::size_t at = text.find(from);
+  REQUIRE(at != std::string::npos);
+  return text.replace(at, from.size(), to);
 }
 
 std::string table(const VerificationResult& r) {
@@ -102,11 +105,7 @@ TEST_CASE("verification case files: errors name the file, the line and the key",
     FAIL("no error for:\n" << text);
     return io::CaseError("", 0, "", "");
   };
-  auto replace = [&](const std::string& from, const std::string& to) {
-    std::string t = good;
-    t.replace(t.find(from), from.size(), to);
-    return t;
-  };
+  auto replace = [&](const std::string& from, const std::string& to) { return replaced(good, from, to); };
   {
     const io::CaseError e = error_of(replace("  min_size: 0.55 mm\n", "  min_size: 0.55 J\n"));
     CHECK(e.file() == "bad.yaml");
@@ -270,11 +269,16 @@ TEST_CASE("drop weight fragmentation: one run per energy, one population", "[ver
   CHECK(a.particles[1].id == 1);
   CHECK(a.particles[2].id > 3);
   CHECK(a.particles[3].id == a.particles[2].id + 1);
-  CHECK(a.particles[0].fracture_energy != a.particles[2].fracture_energy);
-  CHECK(a.particles[1].fracture_energy != a.particles[3].fracture_energy);
+  // Each original's fracture energy is the draw keyed by its own id (so distinct ids, distinct draws).
+  const breakage::TavaresParameters& ore = c.materials.materials[c.material].props.tavares;
+  for (const ParticleOutcome& q : a.particles) {
+    INFO("original id " << q.id);
+    CHECK(q.fracture_energy ==
+          breakage::fracture_energy_quantile(ore, breakage::counter_uniform(c.seed, static_cast<std::uint64_t>(q.id)), q.size));
+  }
   // The same originals as the single-simulation draw.
   const VerificationCase probability =
-      read_verification_string(replace_all(text, "drop_weight_fragmentation", "drop_weight"), "p.yaml", base);
+      read_verification_string(replaced(text, "drop_weight_fragmentation", "drop_weight"), "p.yaml", base);
   VerificationOptions po = o;
   po.out_dir = "verification_out/fragmentation_runs_probability";
   const VerificationResult p = run_verification(probability, po);
