@@ -507,9 +507,19 @@ void Driver::fragmentation_rows(VerificationResult& r) const {
     row.simulated = double(row.broken) / row.n_particles;
     row.analytical = p_sum / row.n_particles;
     const double nan = std::nan("");
-    row.t10 = mass > 0 ? 100 * passing[0] / mass : nan;
-    row.t4 = mass > 0 ? 100 * passing[1] / mass : nan;
-    row.t2 = mass > 0 ? 100 * passing[2] / mass : nan;
+    double* t[3] = {&row.t10, &row.t4, &row.t2};
+    double* se[3] = {&row.t10_se, &row.t4_se, &row.t2_se};
+    for (int k = 0; k < 3; ++k) {
+      *t[k] = mass > 0 ? 100 * passing[k] / mass : nan;
+      // The ratio estimator's standard error (VerificationRow::t2_se): residuals p_i - t m_i.
+      double ss = 0;
+      for (const Original& p : originals_)
+        if (p.energy == e && p.broken) {
+          const double res = p.progeny_passing[k] - passing[k] / mass * p.progeny_mass;
+          ss += res * res;
+        }
+      *se[k] = row.broken >= 2 ? 100 * std::sqrt(ss * row.broken / (row.broken - 1)) / mass : nan;
+    }
     row.t10_model = model_w > 0 ? model[0] / model_w : nan;
     row.t4_model = model_w > 0 ? model[1] / model_w : nan;
     row.t2_model = model_w > 0 ? model[2] / model_w : nan;
@@ -612,14 +622,15 @@ void write_csv(const VerificationCase& c, const VerificationResult& r, const std
   std::ofstream out(path);
   if (!out) throw std::runtime_error("verification: cannot write " + path);
   const bool fragmentation = c.type == VerificationType::drop_weight_fragmentation;
-  out << (fragmentation ? "energy_J_per_kg,n_particles,t10,t4,t2,t10_model,t4_model,t2_model"
+  out << (fragmentation ? "energy_J_per_kg,n_particles,t10,t4,t2,t10_model,t4_model,t2_model,t10_se,t4_se,t2_se"
                         : "energy_J_per_kg,n_particles,simulated,analytical,band_low,band_high")
       << '\n';
-  char buf[256];
+  char buf[320];
   for (const VerificationRow& row : r.rows) {
     if (fragmentation)
-      std::snprintf(buf, sizeof buf, "%.10g,%d,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g", row.energy, row.broken, row.t10,
-                    row.t4, row.t2, row.t10_model, row.t4_model, row.t2_model);
+      std::snprintf(buf, sizeof buf, "%.10g,%d,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g", row.energy,
+                    row.broken, row.t10, row.t4, row.t2, row.t10_model, row.t4_model, row.t2_model, row.t10_se,
+                    row.t4_se, row.t2_se);
     else
       std::snprintf(buf, sizeof buf, "%.10g,%d,%.10g,%.10g,%.10g,%.10g", row.energy, row.n_particles, row.simulated,
                     row.analytical, row.band_low, row.band_high);
@@ -659,14 +670,20 @@ void write_curve_csv(const VerificationCase& c, const VerificationResult& r, con
   }
 }
 
-void write_particles_csv(const VerificationResult& r, const std::string& path) {
+void write_particles_csv(const VerificationCase& c, const VerificationResult& r, const std::string& path) {
   std::ofstream out(path);
   if (!out) throw std::runtime_error("verification: cannot write " + path);
-  out << "id,energy_index,energy_J_per_kg,size_m,mass_kg,fracture_energy_J_per_kg,peak_strain_energy_J_per_kg,broken\n";
-  char buf[256];
+  const bool fragmentation = c.type == VerificationType::drop_weight_fragmentation;
+  out << "id,energy_index,energy_J_per_kg,size_m,mass_kg,fracture_energy_J_per_kg,peak_strain_energy_J_per_kg,broken"
+      << (fragmentation ? ",t10,t4,t2,progeny_mass_kg" : "") << '\n';
+  char buf[320];
   for (const ParticleOutcome& p : r.particles) {
-    std::snprintf(buf, sizeof buf, "%lld,%d,%.10g,%.10g,%.10g,%.10g,%.10g,%d", static_cast<long long>(p.id), p.energy_index,
-                  p.energy, p.size, p.mass, p.fracture_energy, p.peak, p.broken ? 1 : 0);
+    int n = std::snprintf(buf, sizeof buf, "%lld,%d,%.10g,%.10g,%.10g,%.10g,%.10g,%d", static_cast<long long>(p.id),
+                          p.energy_index, p.energy, p.size, p.mass, p.fracture_energy, p.peak, p.broken ? 1 : 0);
+    if (fragmentation && p.progeny_mass > 0)
+      std::snprintf(buf + n, sizeof buf - n, ",%.10g,%.10g,%.10g,%.10g", p.t10, p.t4, p.t2, p.progeny_mass);
+    else if (fragmentation)
+      std::snprintf(buf + n, sizeof buf - n, ",,,,");  // not broken: no progeny
     out << buf << '\n';
   }
 }
@@ -681,12 +698,13 @@ void print_table(const VerificationCase& c, const VerificationResult& r) {
               r.breakage_events, r.breakage_host_seconds,
               percent_of(r.breakage_host_seconds, r.wall_seconds));
   if (fragmentation) {
-    std::printf("  %10s %5s %6s %8s %8s %8s %8s %8s %8s\n", "E J/kg", "n", "broken", "t10", "t10_mod", "t4", "t4_mod",
-                "t2", "t2_mod");
+    // Simulated +- its standard error (over the broken originals), then the model.
+    std::printf("  %10s %5s %6s %14s %8s %14s %8s %14s %8s\n", "E J/kg", "n", "broken", "t10 +- se", "t10_mod",
+                "t4 +- se", "t4_mod", "t2 +- se", "t2_mod");
     for (const VerificationRow& row : r.rows)
-      std::printf("  %10.4g %5d %6d %8.3f %8.3f %8.3f %8.3f %8.3f %8.3f%s\n", row.energy, row.n_particles, row.broken,
-                  row.t10, row.t10_model, row.t4, row.t4_model, row.t2, row.t2_model,
-                  row.uncut ? "  (some uncut)" : "");
+      std::printf("  %10.4g %5d %6d %7.3f +-%5.2f %8.3f %7.3f +-%5.2f %8.3f %7.3f +-%5.2f %8.3f%s\n", row.energy,
+                  row.n_particles, row.broken, row.t10, row.t10_se, row.t10_model, row.t4, row.t4_se, row.t4_model,
+                  row.t2, row.t2_se, row.t2_model, row.uncut ? "  (some uncut)" : "");
   } else {
     std::printf("  %10s %5s %5s %6s %9s %10s %16s\n", repeated ? "drop" : "E J/kg", "n", "broken", "sim", "analytical",
                 "", "99% band");
@@ -782,8 +800,16 @@ VerificationResult Driver::run() {
     case VerificationType::repeated_impacts: break;  // its rows came with its run
   }
   r.wall_seconds = std::chrono::duration<double>(Clock::now() - start_).count();
-  for (const Original& p : originals_)
-    r.particles.push_back({p.id, p.energy, c_.energies[p.energy], p.size, p.mass, p.fracture_energy, p.peak, p.broken});
+  for (const Original& p : originals_) {
+    ParticleOutcome o{p.id, p.energy, c_.energies[p.energy], p.size, p.mass, p.fracture_energy, p.peak, p.broken};
+    const bool sieved = fragmentation && p.broken && p.progeny_mass > 0;
+    const double nan = std::nan("");
+    o.t10 = sieved ? 100 * p.progeny_passing[0] / p.progeny_mass : nan;
+    o.t4 = sieved ? 100 * p.progeny_passing[1] / p.progeny_mass : nan;
+    o.t2 = sieved ? 100 * p.progeny_passing[2] / p.progeny_mass : nan;
+    o.progeny_mass = sieved ? p.progeny_mass : 0;
+    r.particles.push_back(o);
+  }
   return r;
 }
 
@@ -797,7 +823,7 @@ VerificationResult run_verification(const VerificationCase& c, const Verificatio
   fs::create_directories(dir);
   r.csv = (fs::path(dir) / "verification.csv").string();
   write_csv(c, r, r.csv);
-  write_particles_csv(r, (fs::path(dir) / "particles.csv").string());
+  write_particles_csv(c, r, (fs::path(dir) / "particles.csv").string());
   write_curve_csv(c, r, (fs::path(dir) / "verification_curve.csv").string());
   print_table(c, r);
   std::printf("  wrote %s\n", r.csv.c_str());

@@ -125,6 +125,11 @@ struct VerificationRow {
   int uncut = 0;         ///< broken originals the fragmenter could not cut
   // fragmentation (percent passing d/n of the broken originals' progeny, mass-weighted)
   double t10 = 0, t4 = 0, t2 = 0, t10_model = 0, t4_model = 0, t2_model = 0;
+  /// Standard errors of t10, t4, t2 over the broken originals (percentage points): t_n is a ratio
+  /// of sums, sum of passing mass over sum of progeny mass, so se^2 = n/(n-1) sum_i (p_i - t m_i)^2
+  /// / (sum_i m_i)^2 (delta method); NaN below two broken originals. It says how far the row can be
+  /// from the model by chance alone (sampling of the originals' fracture energies, shapes, poses).
+  double t10_se = 0, t4_se = 0, t2_se = 0;
   bool in_band() const { return broken >= band_low * n_particles - 1e-9 && broken <= band_high * n_particles + 1e-9; }
 };
 
@@ -136,6 +141,10 @@ struct ParticleOutcome {
   double fracture_energy = 0;  ///< at the start, J/kg
   double peak = 0;             ///< largest E_cs of its first stressing event, J/kg
   bool broken = false;
+  /// fragmentation, broken originals: percent of its progeny's mass passing d/10, d/4, d/2 of its
+  /// own size, and that mass (kg; its fragments plus tracked fines: equals `mass` when nothing
+  /// was lost); NaN and 0 otherwise
+  double t10 = 0, t4 = 0, t2 = 0, progeny_mass = 0;
 };
 
 struct VerificationResult {

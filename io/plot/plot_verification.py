@@ -6,7 +6,8 @@ usage: plot_verification.py DIR/verification.csv TYPE [TITLE]
   TYPE: single_impact | drop_weight | repeated_impacts  (columns energy_J_per_kg, n_particles,
         simulated, analytical[, band_low, band_high]; the 99% band is drawn as error bars)
         drop_weight_fragmentation  (columns energy_J_per_kg, n_particles, t10, t4, t2,
-        t10_model, t4_model, t2_model)
+        t10_model, t4_model, t2_model[, t10_se, t4_se, t2_se]; the standard errors over the
+        broken originals are drawn as error bars of 2 se)
 Repeated impacts: one row per drop, in order; the x axis is the drop number.
 """
 import csv
@@ -49,7 +50,12 @@ def main():
             src = curve if curve else rows
             ax.plot([r["energy_J_per_kg"] for r in src], [r[name + "_model"] for r in src], "-", color=colour,
                     label=name + " model (UFRJ)")
-            ax.plot(e, [r[name] for r in rows], "o", color=colour, label=name + " simulated")
+            if name + "_se" in rows[0]:
+                se = [2 * r[name + "_se"] if not math.isnan(r[name + "_se"]) else 0 for r in rows]
+                ax.errorbar(e, [r[name] for r in rows], yerr=se, fmt="o", color=colour, capsize=3,
+                            label=name + " simulated (+-2 se)")
+            else:
+                ax.plot(e, [r[name] for r in rows], "o", color=colour, label=name + " simulated")
         ax.set_xscale("log")
         ax.set_xlabel("specific impact energy (J/kg)")
         ax.set_ylabel("percent passing d/n (%)")

@@ -300,6 +300,49 @@ TEST_CASE("drop weight fragmentation: one run per energy, one population", "[ver
   }
   for (int k = 0; k < 4; ++k) CHECK(b.particles[k].peak == a.particles[k].peak);
 
+  // Per original (particles.csv): a broken original's progeny (fragments plus tracked fines) has
+  // its mass (the cells partition it: 1e-10 relative in volume, tests/fragmenter), and each row's
+  // t_n is the progeny-mass-weighted mean of its originals' t_n, with the ratio estimator's
+  // standard error, both recomputed here from the per-original values.
+  int rows_with_se = 0;
+  auto check_progeny = [&](const VerificationResult& v) {
+    for (int k = 0; k < 2; ++k) {
+      INFO("E " << v.rows[k].energy);
+      double m = 0, w2 = 0, w4 = 0;
+      int broken = 0;
+      for (const ParticleOutcome& q : v.particles) {
+        if (q.energy_index != k) continue;
+        if (!q.broken) {
+          CHECK(q.progeny_mass == 0);
+          CHECK(std::isnan(q.t2));
+          continue;
+        }
+        ++broken;
+        CHECK(q.progeny_mass == Approx(q.mass).epsilon(1e-9));
+        CHECK(q.t2 >= q.t4);
+        CHECK(q.t4 >= q.t10);
+        m += q.progeny_mass;
+        w2 += q.progeny_mass * q.t2;
+        w4 += q.progeny_mass * q.t4;
+      }
+      REQUIRE(broken == v.rows[k].broken);
+      if (broken == 0) continue;
+      CHECK(v.rows[k].t2 == Approx(w2 / m).epsilon(1e-12));
+      CHECK(v.rows[k].t4 == Approx(w4 / m).epsilon(1e-12));
+      if (broken < 2) {
+        CHECK(std::isnan(v.rows[k].t2_se));
+        continue;
+      }
+      ++rows_with_se;
+      double ss = 0;
+      for (const ParticleOutcome& q : v.particles)
+        if (q.energy_index == k && q.broken) ss += std::pow(q.progeny_mass * (q.t2 - v.rows[k].t2), 2);
+      CHECK(v.rows[k].t2_se == Approx(std::sqrt(ss * broken / (broken - 1)) / m).epsilon(1e-9));
+    }
+  };
+  check_progeny(a);
+
+
   // One station per run (stations_per_run: 1): four runs, ids still running on, the same originals.
   const VerificationCase single = read_verification_string(text + "  stations_per_run: 1\n", "single.yaml", base);
   CHECK(single.stations_per_run == 1);
@@ -314,6 +357,8 @@ TEST_CASE("drop weight fragmentation: one run per energy, one population", "[ver
     CHECK(one.particles[k].size == p.particles[k].size);
     CHECK(one.particles[k].mass == p.particles[k].mass);
   }
+  check_progeny(one);
+  CHECK(rows_with_se > 0);  // stations_per_run 1: both originals of 1500 J/kg broke
 }
 
 // May-fail, and long: 25-29 minutes on 2 threads (1484 s, 1717 s in CI), so ctest runs it as a test
