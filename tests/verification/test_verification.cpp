@@ -391,9 +391,9 @@ TEST_CASE("drop weight fragmentation: t4 and t2 rise with energy and follow the 
   const VerificationResult r = run_case("drop_weight_fragmentation_ci.yaml");
   std::ostringstream s;
   for (const VerificationRow& row : r.rows)
-    s << "E " << row.energy << ": " << row.broken << "/" << row.n_particles << " broken, t10 " << row.t10 << " ("
-      << row.t10_model << "), t4 " << row.t4 << " (" << row.t4_model << "), t2 " << row.t2 << " (" << row.t2_model
-      << ")\n";
+    s << "E " << row.energy << ": " << row.broken << "/" << row.n_particles << " broken, t10 " << row.t10 << " +- "
+      << row.t10_se << " (" << row.t10_model << "), t4 " << row.t4 << " +- " << row.t4_se << " (" << row.t4_model
+      << "), t2 " << row.t2 << " +- " << row.t2_se << " (" << row.t2_model << ")\n";
   INFO(s.str());
   REQUIRE(r.rows.size() == 9);
   const VerificationRow* previous = nullptr;
