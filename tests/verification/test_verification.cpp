@@ -361,8 +361,8 @@ TEST_CASE("drop weight fragmentation: one run per energy, one population", "[ver
   CHECK(rows_with_se > 0);  // stations_per_run 1: both originals of 1500 J/kg broke
 }
 
-// May-fail, and long: 25-29 minutes on 2 threads (1484 s, 1717 s in CI), so ctest runs it as a test
-// of its own (verification_fragmentation.omp2, tests/CMakeLists.txt). Once a particle breaks the
+// May-fail, and long: 22-29 minutes on 2 threads (1484 s, 1717 s, 1360 s in CI), so ctest runs it as a
+// test of its own (verification_fragmentation.omp2, tests/CMakeLists.txt). Once a particle breaks the
 // timestep falls 20-40-fold (fragments down to x_min = 0.25 mm, slivers lighter still: dt 6e-9 to
 // 1.3e-8 s) and the weight keeps crushing the fragment bed for a few 1e-4 s (30000-60000 steps). Since
 // 9dc00ad each energy is a simulation of its own (apps/Verification.hpp); in one simulation of all
@@ -385,7 +385,11 @@ TEST_CASE("drop weight fragmentation: one run per energy, one population", "[ver
 // 550 J/kg, where 10 and 35 particles broke: a few large fragments each, so these rows are noisy).
 // From 750 J/kg up, where most particles broke, t2 is within 23% and t4 within 28%. t10, limited by
 // x_min, is low everywhere. (At 24 per energy, one simulation, main at 832ac1d: t2 within 25% at
-// all 9 energies, t4 at 6; 396.9 s.)
+// all 9 energies, t4 at 6; 396.9 s.) The same table from CI at fbb803d (1360 s), with the standard
+// errors of t2 over the broken originals: 4.8, 2.7, 3.0, 2.2, 2.1, 2.5, 2.4, 2.4, 2.3, so 250 and
+// 550 J/kg are 3.6 and 5.5 se below the model: not noise. The full-size case (288 per energy, README)
+// shows the same deficit at low energies (t2 11.3 +- 1.9 and 17.9 +- 1.4 there): the DEM's progeny
+// follows E, not E over the particle's fracture energy as the model's E/E50b does.
 TEST_CASE("drop weight fragmentation: t4 and t2 rise with energy and follow the UFRJ model within 25%",
           "[verification][fragmentation][!mayfail]") {
   const VerificationResult r = run_case("drop_weight_fragmentation_ci.yaml");
