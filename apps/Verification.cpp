@@ -115,6 +115,8 @@ struct Original {
   // fragmentation: the progeny sieved when its station finished
   bool harvested = false;
   double progeny_mass = 0, progeny_passing[3] = {0, 0, 0};  ///< kg; passing d/10, d/4, d/2
+  /// Broken, and it has progeny to sieve (not a parent the fragmenter could not cut).
+  bool sieved() const { return broken && progeny_mass > 0; }
 };
 
 class Driver {
@@ -485,6 +487,7 @@ void Driver::fragmentation_rows(VerificationResult& r) const {
     VerificationRow row;
     row.energy = c_.energies[e];
     double mass = 0, passing[3] = {0, 0, 0}, model_w = 0, model[3] = {0, 0, 0}, p_sum = 0;
+    int sieved = 0;  // broken originals with progeny: the sample of the t-values
     for (std::size_t i = 0; i < originals_.size(); ++i) {
       const Original& p = originals_[i];
       if (p.energy != e) continue;
@@ -501,6 +504,8 @@ void Driver::fragmentation_rows(VerificationResult& r) const {
       if (!p.broken) continue;
       ++row.broken;
       if (!cut_.count(p.id)) ++row.uncut;
+      if (!p.sieved()) continue;
+      ++sieved;
       mass += p.progeny_mass;
       for (int k = 0; k < 3; ++k) passing[k] += p.progeny_passing[k];
     }
@@ -514,11 +519,11 @@ void Driver::fragmentation_rows(VerificationResult& r) const {
       // The ratio estimator's standard error (VerificationRow::t2_se): residuals p_i - t m_i.
       double ss = 0;
       for (const Original& p : originals_)
-        if (p.energy == e && p.broken) {
+        if (p.energy == e && p.sieved()) {
           const double res = p.progeny_passing[k] - passing[k] / mass * p.progeny_mass;
           ss += res * res;
         }
-      *se[k] = row.broken >= 2 ? 100 * std::sqrt(ss * row.broken / (row.broken - 1)) / mass : nan;
+      *se[k] = sieved >= 2 ? 100 * std::sqrt(ss * sieved / (sieved - 1)) / mass : nan;
     }
     row.t10_model = model_w > 0 ? model[0] / model_w : nan;
     row.t4_model = model_w > 0 ? model[1] / model_w : nan;
@@ -802,11 +807,9 @@ VerificationResult Driver::run() {
   r.wall_seconds = std::chrono::duration<double>(Clock::now() - start_).count();
   for (const Original& p : originals_) {
     ParticleOutcome o{p.id, p.energy, c_.energies[p.energy], p.size, p.mass, p.fracture_energy, p.peak, p.broken};
-    const bool sieved = fragmentation && p.broken && p.progeny_mass > 0;
-    const double nan = std::nan("");
-    o.t10 = sieved ? 100 * p.progeny_passing[0] / p.progeny_mass : nan;
-    o.t4 = sieved ? 100 * p.progeny_passing[1] / p.progeny_mass : nan;
-    o.t2 = sieved ? 100 * p.progeny_passing[2] / p.progeny_mass : nan;
+    const bool sieved = fragmentation && p.sieved();
+    double* t[3] = {&o.t10, &o.t4, &o.t2};
+    for (int k = 0; k < 3; ++k) *t[k] = sieved ? 100 * p.progeny_passing[k] / p.progeny_mass : std::nan("");
     o.progeny_mass = sieved ? p.progeny_mass : 0;
     r.particles.push_back(o);
   }

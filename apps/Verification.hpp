@@ -127,7 +127,8 @@ struct VerificationRow {
   double t10 = 0, t4 = 0, t2 = 0, t10_model = 0, t4_model = 0, t2_model = 0;
   /// Standard errors of t10, t4, t2 over the broken originals (percentage points): t_n is a ratio
   /// of sums, sum of passing mass over sum of progeny mass, so se^2 = n/(n-1) sum_i (p_i - t m_i)^2
-  /// / (sum_i m_i)^2 (delta method); NaN below two broken originals. It says how far the row can be
+  /// / (sum_i m_i)^2 (delta method), over the n broken originals with progeny (a parent the
+  /// fragmenter could not cut has none); NaN below two. It says how far the row can be
   /// from the model by chance alone (sampling of the originals' fracture energies, shapes, poses).
   double t10_se = 0, t4_se = 0, t2_se = 0;
   bool in_band() const { return broken >= band_low * n_particles - 1e-9 && broken <= band_high * n_particles + 1e-9; }

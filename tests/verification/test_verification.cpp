@@ -326,6 +326,7 @@ TEST_CASE("drop weight fragmentation: one run per energy, one population", "[ver
         w4 += q.progeny_mass * q.t4;
       }
       REQUIRE(broken == v.rows[k].broken);
+      REQUIRE(v.rows[k].uncut == 0);  // every broken original was cut: each has progeny
       if (broken == 0) continue;
       CHECK(v.rows[k].t2 == Approx(w2 / m).epsilon(1e-12));
       CHECK(v.rows[k].t4 == Approx(w4 / m).epsilon(1e-12));
@@ -341,7 +342,6 @@ TEST_CASE("drop weight fragmentation: one run per energy, one population", "[ver
     }
   };
   check_progeny(a);
-
 
   // One station per run (stations_per_run: 1): four runs, ids still running on, the same originals.
   const VerificationCase single = read_verification_string(text + "  stations_per_run: 1\n", "single.yaml", base);
