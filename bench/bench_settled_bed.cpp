@@ -8,7 +8,9 @@
 // peak, is below 5% of that peak, or until the step cap (settle_cap below; the 1e5 beds get a
 // reduced cap, so they are timed while still falling: see counters ke_over_peak, settle_steps).
 // Google Benchmark appends "/iterations:5/manual_time" to the names: filter on
-// 'BM_SettledBed/<shape>/<N>/'.
+// 'BM_SettledBed/<shape>/<N>/'. Environment: OREDEM_BENCH_SETTLE_CAP (steps) replaces the settle
+// cap, OREDEM_BENCH_STEPS the timed steps per iteration (then the end of the settle is printed on
+// stderr); bench/reference/liggghts/ times the sphere bed in LIGGGHTS for comparison.
 // Counters: particle_steps_per_s (N x timed steps / timed seconds), contacts_per_particle (twice
 // the touching particle pairs over N, found after the timed region by a separate skin-0 broad
 // phase and narrow phase sweep: the simulation does not expose its own contact count; wall
@@ -19,7 +21,9 @@
 
 #include <Kokkos_Core.hpp>
 
+#include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <string>
@@ -37,6 +41,21 @@ constexpr int kSettleChunk = 250;        ///< steps between kinetic-energy check
 constexpr double kSettledFraction = 0.05;  ///< settled: kinetic energy below this fraction of its peak
 constexpr double kSieveSize = 0.005;     ///< m
 
+/// The integer in environment variable \p name, or -1 when it is not set. A value that is not an
+/// integer of at least \p min stops the program with a message (not a silent default).
+int env_count(const char* name, int min) {
+  const char* env = std::getenv(name);
+  if (env == nullptr) return -1;
+  char* end = nullptr;
+  errno = 0;
+  const long v = std::strtol(env, &end, 10);
+  if (end == env || *end != '\0' || errno != 0 || v < min || v > 1000000000L) {
+    std::fprintf(stderr, "oredem-bench: %s='%s': expected an integer of at least %d\n", name, env, min);
+    std::exit(2);
+  }
+  return static_cast<int>(v);
+}
+
 /// Step cap of the untimed settle (dt is 4 to 7 us, so 40000 steps are about 0.2 s of physical
 /// time): 40000 steps for 1e3 particles (they settle in 13000 to 25000), 80000 for 1e4 (spheres
 /// settle in 14000, shape1 in 23000, box8 in 32000; a cap of 20000 left the two polyhedron beds
@@ -44,12 +63,17 @@ constexpr double kSieveSize = 0.005;     ///< m
 /// over: the 1e5 figures are those of a bed still compacting).
 /// OREDEM_BENCH_SETTLE_CAP overrides it for every size.
 int settle_cap(int n) {
-  if (const char* env = std::getenv("OREDEM_BENCH_SETTLE_CAP")) return std::atoi(env);
+  if (const int cap = env_count("OREDEM_BENCH_SETTLE_CAP", 0); cap >= 0) return cap;
   return n >= 100000 ? 2000 : n >= 10000 ? 80000 : 40000;
 }
 
 /// Timed steps per benchmark iteration: about 1e5 to 2e5 particle-steps.
-int steps_per_iteration(int n) { return n >= 100000 ? 4 : n >= 10000 ? 20 : 200; }
+/// OREDEM_BENCH_STEPS overrides it for every size (a longer timed region, e.g. to profile a
+/// settled bed with `perf record -D`, the settle left out by the delay).
+int steps_per_iteration(int n) {
+  if (const int steps = env_count("OREDEM_BENCH_STEPS", 1); steps >= 1) return steps;
+  return n >= 100000 ? 4 : n >= 10000 ? 20 : 200;
+}
 
 /// One-minute load average of the machine (Linux; -1 elsewhere): other processes on the cores
 /// make the OpenMP barriers of every kernel slow, so the figures say what the load was.
@@ -96,6 +120,7 @@ long long touching_pairs(Simulation& sim) {
 }
 
 void settled_bed(benchmark::State& state, const std::string& shape_kind, int n) {
+  const int steps = steps_per_iteration(n);  // first: a bad OREDEM_BENCH_STEPS stops before the settle
   Simulation sim(test::two_materials(1e7, 1e9, 0.3, 0.5, 0.5), SimulationSettings{});
   const int shape = test::add_bed_shape(sim, shape_kind, kSieveSize);
   double hx = 0, hz = 0;
@@ -116,9 +141,9 @@ void settled_bed(benchmark::State& state, const std::string& shape_kind, int n) 
     if (falling_off && ke < kSettledFraction * peak) break;
   }
   const int rebuilds_before = sim.rebuilds();
+  if (std::getenv("OREDEM_BENCH_STEPS")) std::fprintf(stderr, "settled after %d steps; timed steps start\n", settle_steps);
 
   // Timed: whole steps between fences.
-  const int steps = steps_per_iteration(n);
   double seconds = 0, fastest = 0;
   long long timed_steps = 0;
   const double load_before = load_average();
