@@ -42,7 +42,7 @@ constexpr double kSettledFraction = 0.05;  ///< settled: kinetic energy below th
 constexpr double kSieveSize = 0.005;     ///< m
 
 /// The integer in environment variable \p name, or -1 when it is not set. A value that is not an
-/// integer of at least \p min stops the program with a message (not a silent default).
+/// integer from \p min to 1e9 stops the program with a message (not a silent default).
 int env_count(const char* name, int min) {
   const char* env = std::getenv(name);
   if (env == nullptr) return -1;
@@ -50,7 +50,7 @@ int env_count(const char* name, int min) {
   errno = 0;
   const long v = std::strtol(env, &end, 10);
   if (end == env || *end != '\0' || errno != 0 || v < min || v > 1000000000L) {
-    std::fprintf(stderr, "oredem-bench: %s='%s': expected an integer of at least %d\n", name, env, min);
+    std::fprintf(stderr, "oredem-bench: %s='%s': expected an integer from %d to 1000000000\n", name, env, min);
     std::exit(2);
   }
   return static_cast<int>(v);
