@@ -9,8 +9,8 @@
 // reduced cap, so they are timed while still falling: see counters ke_over_peak, settle_steps).
 // Google Benchmark appends "/iterations:5/manual_time" to the names: filter on
 // 'BM_SettledBed/<shape>/<N>/'. Environment: OREDEM_BENCH_SETTLE_CAP (steps) replaces the settle
-// cap, OREDEM_BENCH_STEPS the timed steps per iteration (then the end of the settle is printed on
-// stderr); bench/reference/liggghts/ times the sphere bed in LIGGGHTS for comparison.
+// cap, OREDEM_BENCH_STEPS the timed steps per iteration; the end of each settle is printed on
+// stderr. bench/reference/liggghts/ times the sphere bed in LIGGGHTS for comparison.
 // Counters: particle_steps_per_s (N x timed steps / timed seconds), contacts_per_particle (twice
 // the touching particle pairs over N, found after the timed region by a separate skin-0 broad
 // phase and narrow phase sweep: the simulation does not expose its own contact count; wall
@@ -41,11 +41,11 @@ constexpr int kSettleChunk = 250;        ///< steps between kinetic-energy check
 constexpr double kSettledFraction = 0.05;  ///< settled: kinetic energy below this fraction of its peak
 constexpr double kSieveSize = 0.005;     ///< m
 
-/// The integer in environment variable \p name, or -1 when it is not set. A value that is not an
-/// integer from \p min to 1e9 stops the program with a message (not a silent default).
-int env_count(const char* name, int min) {
+/// The integer in environment variable \p name, or \p fallback when it is not set. A value that is
+/// not an integer from \p min to 1e9 stops the program with a message (not a silent default).
+int env_count(const char* name, int min, int fallback) {
   const char* env = std::getenv(name);
-  if (env == nullptr) return -1;
+  if (env == nullptr) return fallback;
   char* end = nullptr;
   errno = 0;
   const long v = std::strtol(env, &end, 10);
@@ -63,16 +63,14 @@ int env_count(const char* name, int min) {
 /// over: the 1e5 figures are those of a bed still compacting).
 /// OREDEM_BENCH_SETTLE_CAP overrides it for every size.
 int settle_cap(int n) {
-  if (const int cap = env_count("OREDEM_BENCH_SETTLE_CAP", 0); cap >= 0) return cap;
-  return n >= 100000 ? 2000 : n >= 10000 ? 80000 : 40000;
+  return env_count("OREDEM_BENCH_SETTLE_CAP", 0, n >= 100000 ? 2000 : n >= 10000 ? 80000 : 40000);
 }
 
 /// Timed steps per benchmark iteration: about 1e5 to 2e5 particle-steps.
 /// OREDEM_BENCH_STEPS overrides it for every size (a longer timed region, e.g. to profile a
 /// settled bed with `perf record -D`, the settle left out by the delay).
 int steps_per_iteration(int n) {
-  if (const int steps = env_count("OREDEM_BENCH_STEPS", 1); steps >= 1) return steps;
-  return n >= 100000 ? 4 : n >= 10000 ? 20 : 200;
+  return env_count("OREDEM_BENCH_STEPS", 1, n >= 100000 ? 4 : n >= 10000 ? 20 : 200);
 }
 
 /// One-minute load average of the machine (Linux; -1 elsewhere): other processes on the cores
@@ -141,7 +139,8 @@ void settled_bed(benchmark::State& state, const std::string& shape_kind, int n) 
     if (falling_off && ke < kSettledFraction * peak) break;
   }
   const int rebuilds_before = sim.rebuilds();
-  if (std::getenv("OREDEM_BENCH_STEPS")) std::fprintf(stderr, "settled after %d steps; timed steps start\n", settle_steps);
+  // On stderr, so that a profiler's delay (perf record -D) can be set to leave the settle out.
+  std::fprintf(stderr, "%s/%d: settled after %d steps; timed steps start\n", shape_kind.c_str(), n, settle_steps);
 
   // Timed: whole steps between fences.
   double seconds = 0, fastest = 0;

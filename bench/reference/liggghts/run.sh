@@ -22,8 +22,8 @@ for np in "${ranks[@]}"; do
     { echo "run.sh: LIGGGHTS failed on $np ranks; its log:" >&2; cat "$work/log.$np" >&2; exit 1; }
   # "Loop time of T on P procs for S steps with N atoms": the first run is the untimed settle.
   awk -v np="$np" '/^Loop time of/ { n++; if (n == 1) next; t += $4; s += $9; atoms = $12; runs++ }
-    /^ +[0-9]+ +[0-9]+ +[-0-9.e]+ +[0-9]+ *$/ { contacts = $4; natoms = $2 }
+    /^ +[0-9]+ +[0-9]+ +[-0-9.e]+ +[0-9]+ *$/ { contacts = $4 }
     END { if (runs == 0) { print "run.sh: no timed run in the log" > "/dev/stderr"; exit 1 }
           printf "LIGGGHTS %d rank(s): %d atoms, %d timed steps in %.3f s: %.3g particle-steps/s; contacts per particle at the end %.2f\n",
-                 np, atoms, s, t, atoms * s / t, contacts / natoms }' "$work/log.$np"
+                 np, atoms, s, t, atoms * s / t, contacts / atoms }' "$work/log.$np"
 done
