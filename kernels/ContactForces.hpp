@@ -20,6 +20,7 @@
 #include "kernels/ContactLaw.hpp"
 #include "kernels/NarrowPhase.hpp"
 #include "kernels/NeighborList.hpp"
+#include "kernels/SeparationBound.hpp"
 
 namespace oredem {
 
@@ -142,6 +143,13 @@ struct ParticlePairForces {
   /// killed since by other means the radius is stale: idle() may then skip a far pair of it, whose
   /// operator() would only have cleared the history's axis, and the pair is gone at the next build.
   Kokkos::View<const double*, MemorySpace> bounding_radius;
+  /// Per pair: the separation horizon of a polyhedron pair found apart along its trial axis, in
+  /// path units (kernels/SeparationBound.hpp), 0 for none. Empty: every pair whose bounding
+  /// spheres overlap goes through the narrow phase.
+  Kokkos::View<std::int64_t*, MemorySpace> horizon;
+  /// Per slot: the particle's path since the last list update, in path units (read only with
+  /// horizon).
+  Kokkos::View<const std::int64_t*, MemorySpace> path;
 
   /// A pair without contact: zero force and point, no history but the narrow phase's last axis
   /// (the next step's trial axis; zero for none) and the vertices its test found along it (\p
@@ -198,6 +206,11 @@ struct ParticlePairForces {
       }
       return;
     }
+    // Apart along the axis that separated the pair, by a gap that its bodies' motion since cannot
+    // have closed: the trial-axis test would find so (kernels/SeparationBound.hpp). Nothing else
+    // is read, nothing is written.
+    const bool bounded = horizon.extent(0) > 0;
+    if (bounded && !out.touching(pair) && still_apart(horizon(pair), path(i), path(j))) return;
     const Vec3& xi = p.x(i);  // references: a copy to the stack was reloaded across its stores (store-forwarding stalls)
     const Vec3& xj = p.x(j);
     const int si = p.shape(i), sj = p.shape(j);
@@ -208,6 +221,7 @@ struct ParticlePairForces {
             ? contact_spheres(shapes.radius(si), xi, shapes.radius(sj), xj)
             : narrow_phase(shapes.view(si), xi, p.q(i), shapes.view(sj), xj, p.q(j), h.normal, h.simplex, false);
     if (!g.touching) {
+      if (bounded) horizon(pair) = separation_horizon(g.separation, path(i), path(j));
       no_contact(pair, h, g.normal, g.simplex);
       return;
     }

@@ -55,6 +55,12 @@ struct ContactGeometry {
   /// Touching polyhedron pair: a tetrahedron of A - B (vertex indices) that encloses the origin
   /// (EPA's closest face and a point behind it), the next step's warm start; n = 0 otherwise.
   SimplexCache simplex;
+  /// Polyhedron pair found apart along its trial axis (the warm start `normal`): the gap between
+  /// the two bodies' projections on that axis, m (> 0), a lower bound of their distance; 0
+  /// otherwise (touching, within the touch tolerance, or apart by another test). The force kernel
+  /// keeps it to skip the pair while the bodies' motion cannot have closed it
+  /// (kernels/SeparationBound.hpp).
+  double separation = 0;
 
   /// \brief What the contact law compresses its spring by, m.
   KOKKOS_INLINE_FUNCTION double spring_overlap() const { return overlap - overlap_relief; }
@@ -728,6 +734,7 @@ KOKKOS_INLINE_FUNCTION ContactGeometry polyhedra_ordered(const ConvexShapeView& 
       if (!(along > touch_tol * L)) {
         c.normal = guess;
         c.simplex = support_hint(ia, ib);
+        c.separation = along < 0 ? -along : 0.0;
         return c;
       }
     }

@@ -310,7 +310,74 @@ void Simulation::build_lists(const std::vector<int>& changed) {
                           broad_.rowsKeptTriangles());
   }
   lists_built_ = true;
+
+  // Separation bounds (kernels/SeparationBound.hpp): the poses now, every path and horizon 0.
+  bool polyhedra = false;
+  if (settings_.separation_bounds) {
+    const auto shapes = shapes_.host_accessor();
+    for (int s = 0; s < shapes_.num_shapes() && !polyhedra; ++s) polyhedra = shapes.kind(s) != ShapeKind::sphere;
+  }
+  if (polyhedra && n > 0) {
+    const auto raw = [](const char* label) { return Kokkos::view_alloc(Kokkos::WithoutInitializing, std::string(label)); };
+    pp_horizon_ = Kokkos::View<std::int64_t*, MemorySpace>("oredem::pp_separation_horizon", pp.numPairs());
+    path_ = Kokkos::View<std::int64_t*, MemorySpace>("oredem::path", n);
+    pose_x_ = Kokkos::View<Vec3*, MemorySpace>(raw("oredem::previous_position"), n);
+    pose_q_ = Kokkos::View<Quat*, MemorySpace>(raw("oredem::previous_orientation"), n);
+    Kokkos::deep_copy(pose_x_, Kokkos::subview(particles_.position, slots));
+    Kokkos::deep_copy(pose_q_, Kokkos::subview(particles_.orientation, slots));
+  } else {
+    pp_horizon_ = Kokkos::View<std::int64_t*, MemorySpace>();
+    path_ = Kokkos::View<std::int64_t*, MemorySpace>();
+    pose_x_ = Kokkos::View<Vec3*, MemorySpace>();
+    pose_q_ = Kokkos::View<Quat*, MemorySpace>();
+  }
   Kokkos::Profiling::popRegion();
+}
+
+void Simulation::bound_motion() {
+  if (pp_horizon_.extent(0) == 0) return;
+  auto x = particles_.position;
+  auto q = particles_.orientation;
+  auto x_prev = pose_x_;
+  auto q_prev = pose_q_;
+  auto radius = radius_;
+  auto path = path_;
+  Kokkos::parallel_for(
+      "oredem::particle_paths", Policy(0, static_cast<int>(path.extent(0))), KOKKOS_LAMBDA(const int i) {
+        if (radius(i) < 0) return;  // dead at the last list update
+        path(i) += path_units_up(motion_bound(x(i), q(i), x_prev(i), q_prev(i), radius(i)));
+        x_prev(i) = x(i);
+        q_prev(i) = q(i);
+      });
+}
+
+std::int64_t Simulation::pairs_kept_apart() const {
+  if (pp_horizon_.extent(0) == 0) return 0;
+  auto x = particles_.position;
+  auto q = particles_.orientation;
+  auto x_prev = pose_x_;
+  auto q_prev = pose_q_;
+  auto radius = radius_;
+  auto path = path_;
+  auto horizon = pp_horizon_;
+  auto touching = pp_.touching;
+  auto row = pp_row_;
+  const NeighborList list = broad_.particlePairs();
+  std::int64_t count = 0;
+  Kokkos::parallel_reduce(
+      "oredem::pairs_kept_apart", Policy(0, list.numPairs()),
+      KOKKOS_LAMBDA(const int pair, std::int64_t& c) {
+        const int i = row(pair), j = list.neighbors(pair);
+        if (touching(pair) || radius(i) < 0 || radius(j) < 0) return;
+        const double reach = radius(i) + radius(j);
+        if (norm2(x(j) - x(i)) >= reach * reach) return;  // idle: not a candidate of the narrow phase
+        // The paths the next force pass will see.
+        const std::int64_t pi = path(i) + path_units_up(motion_bound(x(i), q(i), x_prev(i), q_prev(i), radius(i)));
+        const std::int64_t pj = path(j) + path_units_up(motion_bound(x(j), q(j), x_prev(j), q_prev(j), radius(j)));
+        if (still_apart(horizon(pair), pi, pj)) ++c;
+      },
+      count);
+  return count;
 }
 
 void Simulation::compute_forces() {
@@ -323,7 +390,9 @@ void Simulation::compute_forces() {
 
   const int num_pairs = broad_.particlePairs().numPairs();
   using PairForces = ParticlePairForces<>;
-  const PairForces pair_forces{state, shapes, materials_, pair_table_, broad_.particlePairs(), pp_row_, pp_, dt_, radius_};
+  bound_motion();
+  const PairForces pair_forces{state,   shapes, materials_, pair_table_, broad_.particlePairs(), pp_row_, pp_, dt_, radius_,
+                               pp_horizon_, path_};
   // Dynamic chunks: the cost of a pair ranges from a distance test (bounding spheres apart) to
   // GJK/EPA on two many-vertex fragments, and the fragments of a breakage sit in a few rows, so
   // equal static shares leave one thread waiting for the other (a tenth of a fragmentation run).

@@ -48,6 +48,11 @@ struct SimulationSettings {
   /// only while some particle has a breakable (Tavares) material, and strain_energy is not
   /// updated otherwise.
   bool strain_energy_always = false;
+  /// true: a polyhedron pair found apart along its last separating axis is not tested again
+  /// while its bodies' motion since cannot have closed the gap (kernels/SeparationBound.hpp;
+  /// the same result); false: every pair whose bounding spheres overlap goes through the narrow
+  /// phase on every step.
+  bool separation_bounds = true;
 };
 
 /// \brief A tessellation cell below the minimum global size: it leaves the DEM as tracked fines
@@ -197,6 +202,11 @@ class Simulation {
   /// reinsertion, list rebuild), since the start of this process.
   double breakage_host_seconds() const { return breakage_host_seconds_; }
 
+  /// \brief Candidate pairs (bounding spheres overlapping, no contact on the last step) that the
+  /// next force pass will skip as still apart along the axis that separated them
+  /// (kernels/SeparationBound.hpp); 0 without separation_bounds or polyhedra.
+  std::int64_t pairs_kept_apart() const;
+
   /// \brief Energies, summed on the device.
   EnergyReport energies() const;
 
@@ -219,6 +229,10 @@ class Simulation {
   /// either way.
   void build_lists(const std::vector<int>& changed = {});
   void compute_forces();
+  /// \brief Adds to each particle's path its motion bound since the last force pass
+  /// (kernels/SeparationBound.hpp) and keeps its pose now for the next; nothing without
+  /// separation horizons. Called by compute_forces().
+  void bound_motion();
   /// \brief E_cs, stressing events, damage and the breakage queue (kernels/BreakageTrigger.hpp).
   void trigger_breakage();
   void account_energy();
@@ -251,6 +265,12 @@ class Simulation {
   Kokkos::View<int*, MemorySpace> pp_row_, pw_row_;
   Kokkos::View<ContactKey*, MemorySpace> pp_keys_, pw_keys_;
   PairArrays pp_, pw_;
+  /// Separation bounds (kernels/SeparationBound.hpp): per particle-particle pair its horizon (0:
+  /// none); per slot the path since the last list update and the pose at the last force pass (or
+  /// list update). Empty when separation_bounds is off or no shape is a polyhedron.
+  Kokkos::View<std::int64_t*, MemorySpace> pp_horizon_, path_;
+  Kokkos::View<Vec3*, MemorySpace> pose_x_;
+  Kokkos::View<Quat*, MemorySpace> pose_q_;
 
   Kokkos::View<int*, MemorySpace> queued_, queue_;  ///< per slot: broke this step; the slots that did
   int queue_size_ = 0;
