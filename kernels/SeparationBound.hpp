@@ -34,7 +34,10 @@
 
 #include <cstdint>
 
+#include <Kokkos_Core.hpp>
+
 #include "core/Math.hpp"
+#include "core/Types.hpp"
 #include "core/Vec3.hpp"
 
 namespace oredem {
@@ -73,5 +76,21 @@ KOKKOS_INLINE_FUNCTION std::int64_t separation_horizon(double gap, std::int64_t 
 KOKKOS_INLINE_FUNCTION bool still_apart(std::int64_t horizon, std::int64_t path_i, std::int64_t path_j) {
   return path_i + path_j < horizon;
 }
+
+/// \brief The particles' paths (path units) and their poses at the last force pass, with the
+/// poses now: what a path will be at the next force pass.
+struct ParticlePaths {
+  Kokkos::View<const Vec3*, MemorySpace> x;
+  Kokkos::View<const Quat*, MemorySpace> q;
+  Kokkos::View<Vec3*, MemorySpace> x_prev;
+  Kokkos::View<Quat*, MemorySpace> q_prev;
+  Kokkos::View<const double*, MemorySpace> radius;  ///< bounding radius, -1 for a dead slot
+  Kokkos::View<std::int64_t*, MemorySpace> path;
+
+  /// \brief Slot \p i's path once it is advanced to the pose now.
+  KOKKOS_INLINE_FUNCTION std::int64_t next(int i) const {
+    return path(i) + path_units_up(motion_bound(x(i), q(i), x_prev(i), q_prev(i), radius(i)));
+  }
+};
 
 }  // namespace oredem

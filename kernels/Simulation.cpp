@@ -334,31 +334,25 @@ void Simulation::build_lists(const std::vector<int>& changed) {
   Kokkos::Profiling::popRegion();
 }
 
+ParticlePaths Simulation::particle_paths() const {
+  return {particles_.position, particles_.orientation, pose_x_, pose_q_, radius_, path_};
+}
+
 void Simulation::bound_motion() {
   if (pp_horizon_.extent(0) == 0) return;
-  auto x = particles_.position;
-  auto q = particles_.orientation;
-  auto x_prev = pose_x_;
-  auto q_prev = pose_q_;
-  auto radius = radius_;
-  auto path = path_;
+  const ParticlePaths paths = particle_paths();
   Kokkos::parallel_for(
-      "oredem::particle_paths", Policy(0, static_cast<int>(path.extent(0))), KOKKOS_LAMBDA(const int i) {
-        if (radius(i) < 0) return;  // dead at the last list update
-        path(i) += path_units_up(motion_bound(x(i), q(i), x_prev(i), q_prev(i), radius(i)));
-        x_prev(i) = x(i);
-        q_prev(i) = q(i);
+      "oredem::particle_paths", Policy(0, static_cast<int>(paths.path.extent(0))), KOKKOS_LAMBDA(const int i) {
+        if (paths.radius(i) < 0) return;  // dead at the last list update
+        paths.path(i) = paths.next(i);
+        paths.x_prev(i) = paths.x(i);
+        paths.q_prev(i) = paths.q(i);
       });
 }
 
 std::int64_t Simulation::pairs_kept_apart() const {
   if (pp_horizon_.extent(0) == 0) return 0;
-  auto x = particles_.position;
-  auto q = particles_.orientation;
-  auto x_prev = pose_x_;
-  auto q_prev = pose_q_;
-  auto radius = radius_;
-  auto path = path_;
+  const ParticlePaths paths = particle_paths();
   auto horizon = pp_horizon_;
   auto touching = pp_.touching;
   auto row = pp_row_;
@@ -368,13 +362,10 @@ std::int64_t Simulation::pairs_kept_apart() const {
       "oredem::pairs_kept_apart", Policy(0, list.numPairs()),
       KOKKOS_LAMBDA(const int pair, std::int64_t& c) {
         const int i = row(pair), j = list.neighbors(pair);
-        if (touching(pair) || radius(i) < 0 || radius(j) < 0) return;
-        const double reach = radius(i) + radius(j);
-        if (norm2(x(j) - x(i)) >= reach * reach) return;  // idle: not a candidate of the narrow phase
-        // The paths the next force pass will see.
-        const std::int64_t pi = path(i) + path_units_up(motion_bound(x(i), q(i), x_prev(i), q_prev(i), radius(i)));
-        const std::int64_t pj = path(j) + path_units_up(motion_bound(x(j), q(j), x_prev(j), q_prev(j), radius(j)));
-        if (still_apart(horizon(pair), pi, pj)) ++c;
+        if (touching(pair) || paths.radius(i) < 0 || paths.radius(j) < 0) return;
+        const double reach = paths.radius(i) + paths.radius(j);
+        if (norm2(paths.x(j) - paths.x(i)) >= reach * reach) return;  // idle: not a candidate of the narrow phase
+        if (still_apart(horizon(pair), paths.next(i), paths.next(j))) ++c;  // the paths of the next force pass
       },
       count);
   return count;

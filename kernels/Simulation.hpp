@@ -233,6 +233,8 @@ class Simulation {
   /// (kernels/SeparationBound.hpp) and keeps its pose now for the next; nothing without
   /// separation horizons. Called by compute_forces().
   void bound_motion();
+  /// \brief The separation bounds' particle paths and poses (empty without them).
+  ParticlePaths particle_paths() const;
   /// \brief E_cs, stressing events, damage and the breakage queue (kernels/BreakageTrigger.hpp).
   void trigger_breakage();
   void account_energy();
