@@ -36,7 +36,7 @@ TEST_CASE("separation bound: the trial-axis gap is the gap of the projections", 
     const double overlap = test::support_overlap(a, xa, qa, b, xb, qb, first.normal);
     const double L = a.bounding_radius() + b.bounding_radius();
     if (overlap < 0) {
-      CHECK(g.separation == Approx(-overlap).margin(1e-13 * L));
+      CHECK(g.separation == Approx(-overlap).epsilon(0).margin(1e-13 * L));  // the margin alone
       ++checked;
     } else {
       CHECK(g.separation == 0);  // touching within the tolerance along the axis: no gap to keep
