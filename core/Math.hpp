@@ -3,6 +3,8 @@
 /// \brief Device-callable math functions that build on Kokkos 3.4, 4.x and 5.x, and a few small
 /// helpers (min, max, swap, square) the project writes itself (see shared/design/KOKKOS.md).
 
+#include <cstdint>
+
 #include <Kokkos_Core.hpp>
 
 namespace oredem::math {
@@ -51,6 +53,20 @@ KOKKOS_INLINE_FUNCTION void swap(T& a, T& b) {
 /// \brief x * x.
 template <class T>
 KOKKOS_INLINE_FUNCTION constexpr T square(T x) { return x * x; }
+
+/// \brief Asks a CPU to bring the cache lines of the \p bytes from \p p in for a read soon to
+/// come (a hint: no effect on the results); nothing on a GPU, whose threads hide their loads'
+/// latency by their number.
+KOKKOS_INLINE_FUNCTION void prefetch(const void* p, int bytes = 1) {
+#if defined(__GNUC__) && !defined(__CUDA_ARCH__) && !defined(__HIP_DEVICE_COMPILE__)
+  constexpr std::uintptr_t line = 64;
+  const std::uintptr_t first = reinterpret_cast<std::uintptr_t>(p);
+  for (std::uintptr_t a = first & ~(line - 1); a < first + bytes; a += line) __builtin_prefetch(reinterpret_cast<const void*>(a));
+#else
+  (void)p;
+  (void)bytes;
+#endif
+}
 
 /// \brief True for a finite number (neither NaN nor infinite); works without std::isfinite on device.
 KOKKOS_INLINE_FUNCTION bool is_finite(double x) { return x - x == 0.0; }

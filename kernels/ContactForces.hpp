@@ -140,8 +140,9 @@ struct ParticlePairForces {
   double dt = 0;
   /// Bounding radius of each slot's shape, -1 for a slot dead at the last list build
   /// (Simulation::radius_; every removal in Simulation builds or patches the lists). For a slot
-  /// killed since by other means the radius is stale: idle() may then skip a far pair of it, whose
-  /// operator() would only have cleared the history's axis, and the pair is gone at the next build.
+  /// killed since by other means the radius is stale: idle() may then skip a far or kept-apart
+  /// pair of it, whose operator() would only have cleared the history's axis, and the pair is gone
+  /// at the next build.
   Kokkos::View<const double*, MemorySpace> bounding_radius;
   /// Per pair: the separation horizon of a polyhedron pair found apart along its trial axis, in
   /// path units (kernels/SeparationBound.hpp), 0 for none. Empty: every pair whose bounding
@@ -181,14 +182,28 @@ struct ParticlePairForces {
     return norm2(p.x(j) - p.x(i)) >= reach * reach;
   }
 
-  /// \brief Whether \p pair has nothing to do this step: both particles live, their bounding
-  /// spheres apart, and no contact on the last step (operator() would return at once). Most
-  /// candidate pairs of a settled bed are such. Evaluates everything it reads, with no branch.
+  /// \brief Whether the separation bound of \p pair (of slots \p i, \p j) still holds it apart
+  /// along the axis that separated it (kernels/SeparationBound.hpp); false without bounds.
+  KOKKOS_INLINE_FUNCTION bool kept_apart(const int pair, const int i, const int j) const {
+    return horizon.extent(0) > 0 && still_apart(horizon(pair), path(i), path(j));
+  }
+
+  /// \brief Whether \p pair has nothing to do this step: both particles live, no contact on the
+  /// last step, and their bounding spheres apart or the pair kept apart by its separation bound
+  /// (operator() would return at once). Most candidate pairs of a settled bed are such. Evaluates
+  /// everything it reads with no data-dependent branch (the one on the bounds is the same for
+  /// every pair).
   KOKKOS_INLINE_FUNCTION bool idle(const int pair) const {
     const int i = pair_row(pair), j = list.neighbors(pair);
-    return bounding_spheres_apart(i, j) & (bounding_radius(i) >= 0) & (bounding_radius(j) >= 0) &
-           (out.touching(pair) == 0);
+    return (bounding_spheres_apart(i, j) | kept_apart(pair, i, j)) & (bounding_radius(i) >= 0) &
+           (bounding_radius(j) >= 0) & (out.touching(pair) == 0);
   }
+
+  /// \brief Asks for the history of \p pair, which operator() reads first, ahead of its call (a
+  /// CPU hint, no effect on results). In a settled polyhedron bed the pairs that are not idle lie
+  /// scattered over a history array of several MB, and the wait for those loads was a tenth of the
+  /// step.
+  KOKKOS_INLINE_FUNCTION void prefetch(const int pair) const { math::prefetch(&out.history(pair), sizeof(ContactHistory)); }
 
   KOKKOS_INLINE_FUNCTION void operator()(const int pair) const {
     const int i = pair_row(pair), j = list.neighbors(pair);
@@ -210,7 +225,7 @@ struct ParticlePairForces {
     // have closed: the trial-axis test would find so (kernels/SeparationBound.hpp). Nothing else
     // is read, nothing is written.
     const bool bounded = horizon.extent(0) > 0;
-    if (bounded && !out.touching(pair) && still_apart(horizon(pair), path(i), path(j))) return;
+    if (!out.touching(pair) && kept_apart(pair, i, j)) return;
     const Vec3& xi = p.x(i);  // references: a copy to the stack was reloaded across its stores (store-forwarding stalls)
     const Vec3& xj = p.x(j);
     const int si = p.shape(i), sj = p.shape(j);
@@ -263,7 +278,13 @@ struct PairChunks {
         work[m] = pair;
         m += f.idle(pair) ? 0 : 1;
       }
-      for (int k = 0; k < m; ++k) f(work[k]);
+      // Each pair's first loads asked for two pairs ahead (PairFunctor::prefetch).
+      constexpr int ahead = 2;
+      for (int k = 0; k < ahead && k < m; ++k) f.prefetch(work[k]);
+      for (int k = 0; k < m; ++k) {
+        if (k + ahead < m) f.prefetch(work[k + ahead]);
+        f(work[k]);
+      }
     }
   }
 };
@@ -388,13 +409,24 @@ struct AccumulateContactForces {
           touching[m] = e;
           m += pp_touching(full.pairs(e));
         }
+        // Their forces and points lie scattered over the pair arrays (the lower entries' pairs
+        // are in other rows): ask for all of them before the first is used.
+        for (int k = 0; k < m; ++k) {
+          const int pair = full.pairs(touching[k]);
+          math::prefetch(&pp_force(pair), sizeof(Vec3));
+          math::prefetch(&pp_point(pair), sizeof(Vec3));
+        }
         for (int k = 0; k < m; ++k) {
           const int e = touching[k];
           const int j = full.neighbors(e);
           const int pair = full.pairs(e);
           // pp_force is the force on the pair's higher particle; the lower one gets its opposite.
-          const Vec3 fp = pp_force(pair);
-          const Vec3 fi = j > i ? -fp : fp;
+          // Componentwise by reference: a copy of the force to the stack, chosen by the sign, was
+          // reloaded across its two stores (a store-forwarding stall per entry). s * f is -f or f
+          // exactly.
+          const Vec3& fp = pp_force(pair);
+          const double s = j > i ? -1.0 : 1.0;
+          const Vec3 fi{s * fp.x, s * fp.y, s * fp.z};
           f += fi;
           t += cross(pp_point(pair) - xi, fi);
         }
