@@ -392,7 +392,26 @@ struct AccumulateContactForces {
   Kokkos::View<const unsigned char*, MemorySpace> pw_touching;
   Kokkos::View<Vec3*, MemorySpace> force, torque;
 
+  /// \brief Asks for the forces and points of the pairs of row \p r that touch (a CPU hint, no
+  /// effect on results). They lie scattered over pair arrays of several MB (a lower entry's pair
+  /// is in another row), and their loads were half of the sums' time; asked for a row ahead, they
+  /// arrive while the row before is summed. Branchless: an entry that does not touch asks for
+  /// the row's first pair again.
+  KOKKOS_INLINE_FUNCTION void prefetch_row(const int r) const {
+    const int begin = full.offsets(r), end = full.offsets(r + 1);
+    if (begin == end) return;
+    const int first = full.pairs(begin);
+    for (int e = begin; e < end; ++e) {
+      const int pair = full.pairs(e);
+      const int ask = pp_touching(pair) ? pair : first;
+      math::prefetch(&pp_force(ask), sizeof(Vec3));
+      math::prefetch(&pp_point(ask), sizeof(Vec3));
+    }
+  }
+
   KOKKOS_INLINE_FUNCTION void operator()(const int i) const {
+    if constexpr (std::is_same<ExecutionSpace, Kokkos::DefaultHostExecutionSpace>::value)
+      if (i + 1 < full.numRows()) prefetch_row(i + 1);
     Vec3 f{}, t{};
     if (alive(i)) {
       const Vec3 xi = x(i);
@@ -408,13 +427,6 @@ struct AccumulateContactForces {
         for (int e = c; e < stop; ++e) {
           touching[m] = e;
           m += pp_touching(full.pairs(e));
-        }
-        // Their forces and points lie scattered over the pair arrays (the lower entries' pairs
-        // are in other rows): ask for all of them before the first is used.
-        for (int k = 0; k < m; ++k) {
-          const int pair = full.pairs(touching[k]);
-          math::prefetch(&pp_force(pair), sizeof(Vec3));
-          math::prefetch(&pp_point(pair), sizeof(Vec3));
         }
         for (int k = 0; k < m; ++k) {
           const int e = touching[k];
