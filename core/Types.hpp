@@ -2,6 +2,8 @@
 /// \file
 /// \brief Scalar and small vector types used everywhere in oredem. SI units throughout.
 
+#include <type_traits>
+
 #include <Kokkos_Core.hpp>
 
 namespace oredem {
@@ -13,5 +15,8 @@ using Real = double;
 using ExecutionSpace = Kokkos::DefaultExecutionSpace;
 using MemorySpace = ExecutionSpace::memory_space;
 using HostSpace = Kokkos::HostSpace;
+/// \brief Whether the kernels run on the host's threads (OpenMP, Serial): the CPU-only paths of
+/// the kernels (chunked pair loops, prefetch hints) are chosen on it at compile time.
+inline constexpr bool executes_on_host = std::is_same<ExecutionSpace, Kokkos::DefaultHostExecutionSpace>::value;
 
 }  // namespace oredem

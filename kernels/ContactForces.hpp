@@ -9,7 +9,6 @@
 /// the contact point; i receives -f_j. A wall contact treats the wall as j.
 
 #include <string>
-#include <type_traits>
 #include <utility>
 
 #include <Kokkos_Core.hpp>
@@ -261,7 +260,7 @@ struct ParticlePairForces {
 /// per thread, bit for bit (an idle pair writes nothing). On a GPU a chunk is one pair.
 template <class PairFunctor>
 struct PairChunks {
-  static constexpr int chunk = std::is_same<ExecutionSpace, Kokkos::DefaultHostExecutionSpace>::value ? 64 : 1;
+  static constexpr int chunk = executes_on_host ? 64 : 1;
   PairFunctor f;
   int num_pairs = 0;
 
@@ -410,7 +409,7 @@ struct AccumulateContactForces {
   }
 
   KOKKOS_INLINE_FUNCTION void operator()(const int i) const {
-    if constexpr (std::is_same<ExecutionSpace, Kokkos::DefaultHostExecutionSpace>::value)
+    if constexpr (executes_on_host)
       if (i + 1 < full.numRows()) prefetch_row(i + 1);
     Vec3 f{}, t{};
     if (alive(i)) {
