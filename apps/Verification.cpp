@@ -110,6 +110,9 @@ struct Original {
   int weight_slot = -1;  ///< drop weight
   double fracture_energy = 0;  ///< at the start, J/kg
   double peak = 0;             ///< largest E_cs of its first event (of the last drop), J/kg
+  /// Single impact: the share of E a rigid particle stores in its own spring (rigid_impact_share)
+  /// in its orientation; NaN otherwise.
+  double rigid_share = std::nan("");
   bool touched = false, done = false, broken = false;
   bool gone = false;  ///< removed from the run (repeated impacts)
   // fragmentation: the progeny sieved when its station finished
@@ -288,10 +291,14 @@ void Driver::build_scene(Simulation& sim) {
   {
     auto id = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.particles().id);
     auto mass = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.particles().mass);
+    auto inertia = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.particles().inertia);
     for (int i : members_) {
       Original& p = originals_[i];
       p.id = id(p.slot);
       p.mass = mass(p.slot);
+      if (c_.type == VerificationType::single_impact)
+        p.rigid_share = rigid_impact_share(body_[p.shape], orientation[i], p.mass, inertia(p.slot), ore.young_modulus,
+                                           steel.young_modulus);
     }
   }
 
@@ -465,18 +472,28 @@ void Driver::probability_rows(VerificationResult& r) const {
   for (int e = 0; e < k; ++e) {
     VerificationRow row;
     row.energy = c_.energies[e];
-    double p_sum = 0;
+    double p_sum = 0, rigid_sum = 0;
     for (const Original& p : originals_) {
       if (p.energy != e) continue;
       ++row.n_particles;
       row.broken += p.broken;
       p_sum += breakage::single_impact_fraction_broken(tp, p.size, row.energy);
+      rigid_sum += breakage::single_impact_fraction_broken(tp, p.size, p.rigid_share * row.energy);
     }
     row.simulated = double(row.broken) / row.n_particles;
     row.analytical = p_sum / row.n_particles;
     const auto band = binomial_band(row.n_particles, row.analytical, 0.01 / k);
     row.band_low = double(band.first) / row.n_particles;
     row.band_high = double(band.second) / row.n_particles;
+    if (c_.type == VerificationType::single_impact) {
+      // The same particles as rigid bodies: each breaks with P0 at the energy it stores. The count
+      // of independent particles with unequal probabilities has a variance below the binomial's at
+      // their mean, so the binomial band about the mean is a conservative one.
+      row.analytical_rigid = rigid_sum / row.n_particles;
+      const auto rigid = binomial_band(row.n_particles, row.analytical_rigid, 0.01 / k);
+      row.rigid_band_low = double(rigid.first) / row.n_particles;
+      row.rigid_band_high = double(rigid.second) / row.n_particles;
+    }
     r.rows.push_back(row);
   }
 }
@@ -627,9 +644,10 @@ void write_csv(const VerificationCase& c, const VerificationResult& r, const std
   std::ofstream out(path);
   if (!out) throw std::runtime_error("verification: cannot write " + path);
   const bool fragmentation = c.type == VerificationType::drop_weight_fragmentation;
+  const bool single = c.type == VerificationType::single_impact;
   out << (fragmentation ? "energy_J_per_kg,n_particles,t10,t4,t2,t10_model,t4_model,t2_model,t10_se,t4_se,t2_se"
                         : "energy_J_per_kg,n_particles,simulated,analytical,band_low,band_high")
-      << '\n';
+      << (single ? ",analytical_rigid,rigid_band_low,rigid_band_high" : "") << '\n';
   char buf[320];
   for (const VerificationRow& row : r.rows) {
     if (fragmentation)
@@ -639,7 +657,12 @@ void write_csv(const VerificationCase& c, const VerificationResult& r, const std
     else
       std::snprintf(buf, sizeof buf, "%.10g,%d,%.10g,%.10g,%.10g,%.10g", row.energy, row.n_particles, row.simulated,
                     row.analytical, row.band_low, row.band_high);
-    out << buf << '\n';
+    out << buf;
+    if (single) {
+      std::snprintf(buf, sizeof buf, ",%.10g,%.10g,%.10g", row.analytical_rigid, row.rigid_band_low, row.rigid_band_high);
+      out << buf;
+    }
+    out << '\n';
   }
   if (!out) throw std::runtime_error("verification: error writing " + path);
 }
@@ -652,15 +675,18 @@ void write_curve_csv(const VerificationCase& c, const VerificationResult& r, con
   if (c.type == VerificationType::repeated_impacts || r.particles.empty()) return;
   std::ofstream out(path);
   if (!out) return;
-  out << (fragmentation ? "energy_J_per_kg,t10_model,t4_model,t2_model" : "energy_J_per_kg,analytical") << '\n';
+  const bool single = c.type == VerificationType::single_impact;
+  out << (fragmentation ? "energy_J_per_kg,t10_model,t4_model,t2_model" : "energy_J_per_kg,analytical")
+      << (single ? ",analytical_rigid" : "") << '\n';
   const double lo = c.energies.front() / 1.5, hi = c.energies.back() * 1.5;
   char buf[160];
   for (int k = 0; k <= 60; ++k) {
     const double e = lo * std::pow(hi / lo, k / 60.0);
-    double p_sum = 0, w_sum = 0, t[3] = {0, 0, 0};
+    double p_sum = 0, w_sum = 0, t[3] = {0, 0, 0}, rigid_sum = 0;
     for (const ParticleOutcome& p : r.particles) {
       const double p0 = breakage::single_impact_fraction_broken(tp, p.size, e);
       p_sum += p0;
+      if (single) rigid_sum += breakage::single_impact_fraction_broken(tp, p.size, p.rigid_share * e);
       const double t10 = breakage::ufrj_t10(tp, e, p.size), w = p0 * p.mass;
       w_sum += w;
       t[0] += w * t10;
@@ -669,6 +695,8 @@ void write_curve_csv(const VerificationCase& c, const VerificationResult& r, con
     }
     if (fragmentation)
       std::snprintf(buf, sizeof buf, "%.8g,%.8g,%.8g,%.8g", e, t[0] / w_sum, t[1] / w_sum, t[2] / w_sum);
+    else if (single)
+      std::snprintf(buf, sizeof buf, "%.8g,%.8g,%.8g", e, p_sum / r.particles.size(), rigid_sum / r.particles.size());
     else
       std::snprintf(buf, sizeof buf, "%.8g,%.8g", e, p_sum / r.particles.size());
     out << buf << '\n';
@@ -679,8 +707,9 @@ void write_particles_csv(const VerificationCase& c, const VerificationResult& r,
   std::ofstream out(path);
   if (!out) throw std::runtime_error("verification: cannot write " + path);
   const bool fragmentation = c.type == VerificationType::drop_weight_fragmentation;
+  const bool single = c.type == VerificationType::single_impact;
   out << "id,energy_index,energy_J_per_kg,size_m,mass_kg,fracture_energy_J_per_kg,peak_strain_energy_J_per_kg,broken"
-      << (fragmentation ? ",t10,t4,t2,progeny_mass_kg" : "") << '\n';
+      << (fragmentation ? ",t10,t4,t2,progeny_mass_kg" : "") << (single ? ",rigid_share" : "") << '\n';
   char buf[320];
   for (const ParticleOutcome& p : r.particles) {
     int n = std::snprintf(buf, sizeof buf, "%lld,%d,%.10g,%.10g,%.10g,%.10g,%.10g,%d", static_cast<long long>(p.id),
@@ -689,6 +718,8 @@ void write_particles_csv(const VerificationCase& c, const VerificationResult& r,
       std::snprintf(buf + n, sizeof buf - n, ",%.10g,%.10g,%.10g,%.10g", p.t10, p.t4, p.t2, p.progeny_mass);
     else if (fragmentation)
       std::snprintf(buf + n, sizeof buf - n, ",,,,");  // not broken: no progeny
+    else if (single)
+      std::snprintf(buf + n, sizeof buf - n, ",%.10g", p.rigid_share);
     out << buf << '\n';
   }
 }
@@ -711,12 +742,18 @@ void print_table(const VerificationCase& c, const VerificationResult& r) {
                   row.n_particles, row.broken, row.t10, row.t10_se, row.t10_model, row.t4, row.t4_se, row.t4_model,
                   row.t2, row.t2_se, row.t2_model, row.uncut ? "  (some uncut)" : "");
   } else {
-    std::printf("  %10s %5s %5s %6s %9s %10s %16s\n", repeated ? "drop" : "E J/kg", "n", "broken", "sim", "analytical",
-                "", "99% band");
-    for (const VerificationRow& row : r.rows)
-      std::printf("  %10.4g %5d %5d %6.3f %9.3f %10s [%.3f, %.3f]\n", repeated ? double(row.drop) : row.energy,
+    const bool single = c.type == VerificationType::single_impact;
+    std::printf("  %10s %5s %5s %6s %9s %10s %16s%s\n", repeated ? "drop" : "E J/kg", "n", "broken", "sim", "analytical",
+                "", "99% band", single ? "   rigid-body share of E: analytical, band" : "");
+    for (const VerificationRow& row : r.rows) {
+      std::printf("  %10.4g %5d %5d %6.3f %9.3f %10s [%.3f, %.3f]", repeated ? double(row.drop) : row.energy,
                   row.n_particles, row.broken, row.simulated, row.analytical, row.in_band() ? "in band" : "OUT",
                   row.band_low, row.band_high);
+      if (single)
+        std::printf("   %9.3f %10s [%.3f, %.3f]", row.analytical_rigid, row.in_rigid_band() ? "in band" : "OUT",
+                    row.rigid_band_low, row.rigid_band_high);
+      std::printf("\n");
+    }
   }
 }
 
@@ -806,7 +843,8 @@ VerificationResult Driver::run() {
   }
   r.wall_seconds = std::chrono::duration<double>(Clock::now() - start_).count();
   for (const Original& p : originals_) {
-    ParticleOutcome o{p.id, p.energy, c_.energies[p.energy], p.size, p.mass, p.fracture_energy, p.peak, p.broken};
+    ParticleOutcome o{p.id, p.energy, c_.energies[p.energy], p.size, p.mass, p.fracture_energy, p.peak, p.rigid_share,
+                      p.broken};
     const bool sieved = fragmentation && p.sieved();
     double* t[3] = {&o.t10, &o.t4, &o.t2};
     for (int k = 0; k < 3; ++k) *t[k] = sieved ? 100 * p.progeny_passing[k] / p.progeny_mass : std::nan("");
@@ -817,6 +855,18 @@ VerificationResult Driver::run() {
 }
 
 }  // namespace
+
+double rigid_impact_share(const ConvexPolyhedron& body, const Quat& q, double mass, const Vec3& inertia,
+                          double young_particle, double young_plate) {
+  Vec3 r = rotate(q, body.vertices.front());
+  for (const Vec3& v : body.vertices) {
+    const Vec3 w = rotate(q, v);
+    if (w.z < r.z) r = w;
+  }
+  const Vec3 b = rotate_inverse(q, cross(r, Vec3{0, 0, 1}));  // r x z in the body frame
+  const double inv_m_eff = 1 / mass + b.x * b.x / inertia.x + b.y * b.y / inertia.y + b.z * b.z / inertia.z;
+  return (1 / inv_m_eff) / mass * (young_plate / (young_particle + young_plate));
+}
 
 VerificationResult run_verification(const VerificationCase& c, const VerificationOptions& o) {
   Driver driver(c, o);

@@ -65,6 +65,7 @@
 /// E_cs of its first stressing event, broken (0/1). (band: the 99% exact binomial band about the analytical value, Bonferroni-widened for the
 /// number of rows), and verification.png drawn by io/plot/plot_verification.py.
 
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <utility>
@@ -122,6 +123,10 @@ struct VerificationRow {
   int broken = 0;        ///< originals broken (cumulative for repeated impacts)
   double simulated = 0, analytical = 0;  ///< fractions broken
   double band_low = 0, band_high = 0;    ///< fractions, see binomial_band
+  /// Single impact: the analytical fraction broken of rigid particles, each at the share of E it
+  /// stores in its own spring in its orientation (the mean of P0(d, s E), s the particle's
+  /// `rigid_share`), and its band; NaN for the other types.
+  double analytical_rigid = std::nan(""), rigid_band_low = std::nan(""), rigid_band_high = std::nan("");
   int uncut = 0;         ///< broken originals the fragmenter could not cut
   // fragmentation (percent passing d/n of the broken originals' progeny, mass-weighted)
   double t10 = 0, t4 = 0, t2 = 0, t10_model = 0, t4_model = 0, t2_model = 0;
@@ -132,6 +137,10 @@ struct VerificationRow {
   /// from the model by chance alone (sampling of the originals' fracture energies, shapes, poses).
   double t10_se = 0, t4_se = 0, t2_se = 0;
   bool in_band() const { return broken >= band_low * n_particles - 1e-9 && broken <= band_high * n_particles + 1e-9; }
+  /// Single impact: whether `broken` lies in the band about `analytical_rigid`.
+  bool in_rigid_band() const {
+    return broken >= rigid_band_low * n_particles - 1e-9 && broken <= rigid_band_high * n_particles + 1e-9;
+  }
 };
 
 /// \brief What became of one original (the last drop's event for repeated impacts).
@@ -141,6 +150,10 @@ struct ParticleOutcome {
   double energy = 0, size = 0, mass = 0;  ///< J/kg, m, kg
   double fracture_energy = 0;  ///< at the start, J/kg
   double peak = 0;             ///< largest E_cs of its first stressing event, J/kg
+  /// Single impact: the share of E a rigid particle in its orientation stores in its own spring
+  /// at the peak of a frictionless impact (m_eff / m at its lowest vertex, times Y_w / (Y_i + Y_w));
+  /// NaN for the other types.
+  double rigid_share = std::nan("");
   bool broken = false;
   /// fragmentation, broken originals: percent of its progeny's mass passing d/10, d/4, d/2 of its
   /// own size, and that mass (kg; its fragments plus tracked fines: equals `mass` when nothing
@@ -168,6 +181,22 @@ struct VerificationOptions {
 /// \brief Runs the case (Kokkos must be initialised), writes DIR/verification.csv (+ .png) and
 /// prints a table; returns the rows.
 VerificationResult run_verification(const VerificationCase& c, const VerificationOptions& o);
+
+/// \brief The share of a frictionless impact's energy E = v^2 / 2 that a rigid particle stores in
+/// its own spring at the peak of the compression, when it meets a stiff plate of normal +z with
+/// its lowest vertex, moving straight down without spin: m_eff / m times Y_w / (Y_i + Y_w).
+///
+/// The contact impulse P at the vertex (r from the centre of mass) stops the vertex's approach at
+/// P = m_eff v, with 1 / m_eff = 1 / m + (r x z)^T I^-1 (r x z); the kinetic energy left then
+/// (translation and spin) is m v^2 / 2 - m_eff v^2 / 2, so the contact's springs hold
+/// m_eff v^2 / 2, which springs in series split by stiffness (K_i = Y_i d, K_w = Y_w d; spec
+/// section 3). This is the instantaneous answer, with the lever arm of the vertex as it first
+/// touches: a particle that turns during the contact, or that a second vertex stops, stores more.
+/// \p body: its body frame (centroid at the origin, principal axes); \p q: body to world;
+/// \p inertia: principal moments, kg m^2. An orientation with several vertices tied lowest (a face
+/// or an edge down) takes the first of them, not their centroid.
+double rigid_impact_share(const ConvexPolyhedron& body, const Quat& q, double mass, const Vec3& inertia,
+                          double young_particle, double young_plate);
 
 /// \brief The exact binomial band [lo, hi] (counts) of Binomial(n, p): lo the alpha/2 quantile,
 /// hi the 1 - alpha/2 quantile (smallest x with CDF(x) >= q).

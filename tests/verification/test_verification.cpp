@@ -4,6 +4,7 @@
 // never a reason to widen the band. Registered on 2 OpenMP threads only (tests/CMakeLists.txt).
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -12,6 +13,7 @@
 
 #include "apps/Verification.hpp"
 #include "breakage/FractureEnergy.hpp"
+#include "core/ShapeGenerators.hpp"
 #include "io/CaseReader.hpp"
 
 using namespace oredem;
@@ -62,6 +64,65 @@ void check_in_band(const VerificationResult& r) {
 }
 
 }  // namespace
+
+namespace {
+/// 1 / m_eff - 1 / m = u^T I_w^-1 u for u = r x z, with the world-frame inertia tensor I_w = R diag(I)
+/// R^T inverted by cofactors: the world-frame computation, against the body-frame diagonal one.
+double world_frame_inverse_mass_term(const Quat& q, const Vec3& inertia, const Vec3& u) {
+  const Vec3 e[3] = {rotate(q, Vec3{1, 0, 0}), rotate(q, Vec3{0, 1, 0}), rotate(q, Vec3{0, 0, 1})};
+  const double moments[3] = {inertia.x, inertia.y, inertia.z};
+  double m[3][3] = {};
+  for (int k = 0; k < 3; ++k) {
+    const double c[3] = {e[k].x, e[k].y, e[k].z};
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) m[a][b] += moments[k] * c[a] * c[b];
+  }
+  const double det = m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
+                     m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+  double inv[3][3];
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) {
+      const int a1 = (b + 1) % 3, a2 = (b + 2) % 3, b1 = (a + 1) % 3, b2 = (a + 2) % 3;
+      inv[a][b] = (m[a1][b1] * m[a2][b2] - m[a1][b2] * m[a2][b1]) / det;
+    }
+  const double v[3] = {u.x, u.y, u.z};
+  double sum = 0;
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) sum += v[a] * inv[a][b] * v[b];
+  return sum;
+}
+}  // namespace
+
+TEST_CASE("rigid-body share of a vertex impact against a plate", "[verification][single_impact]") {
+  const double lx = 0.010, ly = 0.014, lz = 0.020, density = 2700, y_ore = 5e8, y_steel = 1e11;
+  const ConvexPolyhedron box = make_box(lx, ly, lz);
+  const double mass = density * lx * ly * lz;
+  const Vec3 inertia{mass / 12 * (ly * ly + lz * lz), mass / 12 * (lx * lx + lz * lz), mass / 12 * (lx * lx + ly * ly)};
+  const double springs = y_steel / (y_ore + y_steel);
+  SECTION("a corner straight below the centre stores the springs' share of E") {
+    // The body diagonal (lx, ly, lz) turned onto -z: that corner is lowest, with no lever arm.
+    const Vec3 a = normalized(Vec3{lx, ly, lz}), b{0, 0, -1};
+    const Quat q = Quat::from_axis_angle(cross(a, b), std::acos(dot(a, b)));
+    CHECK(rigid_impact_share(box, q, mass, inertia, y_ore, y_steel) == Approx(springs).epsilon(1e-12));
+  }
+  SECTION("a generic orientation: the body-frame formula equals the world-frame one") {
+    double lowest = 1;
+    for (const double angle : {0.4, 1.1, 2.3}) {
+      const Quat q = Quat::from_axis_angle(Vec3{1, 2, 3}, angle);
+      Vec3 r{0, 0, 1e300};  // the lowest of the eight corners
+      for (int k = 0; k < 8; ++k) {
+        const Vec3 c = rotate(q, Vec3{(k & 1 ? 0.5 : -0.5) * lx, (k & 2 ? 0.5 : -0.5) * ly, (k & 4 ? 0.5 : -0.5) * lz});
+        if (c.z < r.z) r = c;
+      }
+      const double expected = 1 / (1 / mass + world_frame_inverse_mass_term(q, inertia, cross(r, Vec3{0, 0, 1}))) / mass * springs;
+      INFO("angle " << angle);
+      CHECK(rigid_impact_share(box, q, mass, inertia, y_ore, y_steel) == Approx(expected).epsilon(1e-10));
+      CHECK(expected < springs);
+      lowest = std::min(lowest, expected);
+    }
+    CHECK(lowest < 0.8 * springs);  // an off-centre corner among them: a real lever arm
+  }
+}
 
 TEST_CASE("exact binomial bands", "[verification][band]") {
   // Binomial(100, 0.5): P(X <= 36) = 0.0033, P(X <= 37) = 0.0060; P(X <= 62) = 0.9940, P(X <= 63) = 0.9967.
@@ -186,10 +247,44 @@ TEST_CASE("verification case files: errors name the file, the line and the key",
 // E_cs of an unbroken particle is a median 0.8 of the impact energy (10% quantile 0.6), the rest
 // staying kinetic at the instant of peak compression; tests/dem/test_impact_energy.cpp shows the
 // DEM gets that share exactly (a centred impact stores 0.995 E, an edge impact at lever arm 0.3 a
-// stores E m_eff/m = 0.65 E).
+// stores E m_eff/m = 0.65 E), and the next test holds the DEM to P0 at each particle's share.
 TEST_CASE("single impact: breakage probability of 5.5 mm copper ore within the binomial band of P0",
           "[verification][single_impact][!mayfail]") {
   check_in_band(run_case("single_impact_ci.yaml"));
+}
+
+// The reference the DEM can be held to: the same particles as rigid bodies, each breaking with
+// P0(d, s E) at the share s of E it stores in its orientation (rigid_impact_share). With the shipped
+// seed (11): 2, 19, 35, 60, 82 of 96 broken against 0.056, 0.182, 0.346, 0.535, 0.795, all in band;
+// seeds 13, 15-18 are in band at every energy too, seed 14 misses at 350 J/kg by one particle (30
+// of 96, band up to 29). The full-size case (480 per energy) is in band at every energy (0.040,
+// 0.185, 0.381, 0.619, 0.812 against 0.054, 0.180, 0.348, 0.560, 0.789). The DEM lies a little
+// above the reference at the higher energies, as it should: s is the share at the instant the lowest
+// vertex touches, a lower bound. An unbroken particle's peak E_cs is at least 0.999 s E and a median
+// 1.04-1.06 s E (it turns during the contact, and a second vertex may stop it).
+TEST_CASE("single impact: breakage probability within the binomial band of rigid particles' P0 at their energy share",
+          "[verification][single_impact]") {
+  const VerificationResult r = run_case("single_impact_ci.yaml");
+  std::ostringstream s;
+  for (const VerificationRow& row : r.rows)
+    s << "E " << row.energy << ": " << row.broken << "/" << row.n_particles << ", rigid-body analytical "
+      << row.analytical_rigid << ", band [" << row.rigid_band_low << ", " << row.rigid_band_high << "]\n";
+  INFO(s.str());
+  REQUIRE(r.rows.size() == 5);
+  for (const VerificationRow& row : r.rows) {
+    INFO("E " << row.energy << " J/kg: " << row.broken << " of " << row.n_particles);
+    CHECK(row.n_particles >= 96);
+    // The share lowers the energy: below P0(E) and rising with E.
+    CHECK(row.analytical_rigid < row.analytical);
+    CHECK(row.in_rigid_band());
+  }
+  for (std::size_t k = 1; k < r.rows.size(); ++k) CHECK(r.rows[k].analytical_rigid > r.rows[k - 1].analytical_rigid);
+  // Every original has its share, between the springs' split over a vertex below the centre and
+  // the smallest a box-like body can give.
+  for (const ParticleOutcome& p : r.particles) {
+    CHECK(p.rigid_share > 0.2);
+    CHECK(p.rigid_share <= 1e11 / (1e11 + 5e8) * (1 + 1e-12));
+  }
 }
 
 // The particle lies on a stable face (the one it tips onto from its random orientation).
