@@ -122,6 +122,15 @@ struct Original {
   bool sieved() const { return broken && progeny_mass > 0; }
 };
 
+/// Sets the row's rigid-body reference (a fraction of \p n) and its 99% binomial band, widened for
+/// \p rows rows like the other band.
+void set_rigid(VerificationRow& row, int n, double analytical_rigid, int rows) {
+  row.analytical_rigid = analytical_rigid;
+  const auto band = binomial_band(n, analytical_rigid, 0.01 / rows);
+  row.rigid_band_low = double(band.first) / n;
+  row.rigid_band_high = double(band.second) / n;
+}
+
 class Driver {
  public:
   Driver(const VerificationCase& c, const VerificationOptions& o) : c_(c), o_(o), rng_(c.seed) {}
@@ -489,10 +498,7 @@ void Driver::probability_rows(VerificationResult& r) const {
       // The same particles as rigid bodies: each breaks with P0 at the energy it stores. The count
       // of independent particles with unequal probabilities has a variance below the binomial's at
       // their mean, so the binomial band about the mean is a conservative one.
-      row.analytical_rigid = rigid_sum / row.n_particles;
-      const auto rigid = binomial_band(row.n_particles, row.analytical_rigid, 0.01 / k);
-      row.rigid_band_low = double(rigid.first) / row.n_particles;
-      row.rigid_band_high = double(rigid.second) / row.n_particles;
+      set_rigid(row, row.n_particles, rigid_sum / row.n_particles, k);
     }
     r.rows.push_back(row);
   }
@@ -585,6 +591,28 @@ void Driver::repeated_impacts(Simulation& sim, VerificationResult& r) {
                    c_.name.c_str());
     for (int i = 0; i < c_.drops; ++i) analytical[i] += curve[i] / n;
   }
+  // The second reference: the same particles as rigid bodies, each drop at the share of E it
+  // stores in a random orientation (rigid_impact_share), damaged by that energy when it survives
+  // (varying_impacts_broken). Averaged over random orientation sequences drawn apart from the run's
+  // (so it does not depend on which particles broke): at least 1600 sequences in all.
+  std::vector<double> rigid(c_.drops, 0.0);
+  {
+    const MaterialProperties& steel = c_.materials.materials[c_.plate_material].props;
+    auto inertia = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.particles().inertia);
+    std::mt19937_64 orientations(c_.seed ^ 0x9e3779b97f4a7c15ULL);
+    const int sequences = std::max(1, (1600 + n - 1) / n);
+    std::vector<double> energies(c_.drops);
+    for (const Original& p : originals_)
+      for (int k = 0; k < sequences; ++k) {
+        for (double& e : energies)
+          e = ek * rigid_impact_share(body_[p.shape], random_rotation(orientations), p.mass, inertia(p.slot),
+                                      ore.young_modulus, steel.young_modulus);
+        if (!breakage::varying_impacts_broken(model, p.size, energies.data(), c_.drops, curve.data()))
+          std::fprintf(stderr, "oredem: verification %s: warning: the rigid-body repeated-impact curve did not "
+                               "converge\n", c_.name.c_str());
+        for (int i = 0; i < c_.drops; ++i) rigid[i] += curve[i] / (double(n) * sequences);
+      }
+  }
   int cumulative = 0;
   HostParticles h;
   for (int drop = 1; drop <= c_.drops; ++drop) {
@@ -618,6 +646,7 @@ void Driver::repeated_impacts(Simulation& sim, VerificationResult& r) {
     const auto band = binomial_band(n, row.analytical, 0.01 / c_.drops);
     row.band_low = double(band.first) / n;
     row.band_high = double(band.second) / n;
+    set_rigid(row, n, rigid[drop - 1], c_.drops);
     r.rows.push_back(row);
     if (!o_.quiet)
       std::fprintf(stderr, "oredem: verification %s: drop %d/%d: %d of %d broken (%.3f; model %.3f), t = %.4g s, %.1f s\n",
@@ -632,6 +661,7 @@ void Driver::repeated_impacts(Simulation& sim, VerificationResult& r) {
         const auto b = binomial_band(n, rest.analytical, 0.01 / c_.drops);
         rest.band_low = double(b.first) / n;
         rest.band_high = double(b.second) / n;
+        set_rigid(rest, n, rigid[d - 1], c_.drops);
         r.rows.push_back(rest);
       }
       break;
@@ -644,10 +674,10 @@ void write_csv(const VerificationCase& c, const VerificationResult& r, const std
   std::ofstream out(path);
   if (!out) throw std::runtime_error("verification: cannot write " + path);
   const bool fragmentation = c.type == VerificationType::drop_weight_fragmentation;
-  const bool single = c.type == VerificationType::single_impact;
+  const bool rigid = c.type == VerificationType::single_impact || c.type == VerificationType::repeated_impacts;
   out << (fragmentation ? "energy_J_per_kg,n_particles,t10,t4,t2,t10_model,t4_model,t2_model,t10_se,t4_se,t2_se"
                         : "energy_J_per_kg,n_particles,simulated,analytical,band_low,band_high")
-      << (single ? ",analytical_rigid,rigid_band_low,rigid_band_high" : "") << '\n';
+      << (rigid ? ",analytical_rigid,rigid_band_low,rigid_band_high" : "") << '\n';
   char buf[320];
   for (const VerificationRow& row : r.rows) {
     if (fragmentation)
@@ -658,7 +688,7 @@ void write_csv(const VerificationCase& c, const VerificationResult& r, const std
       std::snprintf(buf, sizeof buf, "%.10g,%d,%.10g,%.10g,%.10g,%.10g", row.energy, row.n_particles, row.simulated,
                     row.analytical, row.band_low, row.band_high);
     out << buf;
-    if (single) {
+    if (rigid) {
       std::snprintf(buf, sizeof buf, ",%.10g,%.10g,%.10g", row.analytical_rigid, row.rigid_band_low, row.rigid_band_high);
       out << buf;
     }
@@ -742,14 +772,14 @@ void print_table(const VerificationCase& c, const VerificationResult& r) {
                   row.n_particles, row.broken, row.t10, row.t10_se, row.t10_model, row.t4, row.t4_se, row.t4_model,
                   row.t2, row.t2_se, row.t2_model, row.uncut ? "  (some uncut)" : "");
   } else {
-    const bool single = c.type == VerificationType::single_impact;
+    const bool rigid = c.type == VerificationType::single_impact || repeated;
     std::printf("  %10s %5s %5s %6s %9s %10s %16s%s\n", repeated ? "drop" : "E J/kg", "n", "broken", "sim", "analytical",
-                "", "99% band", single ? "   rigid-body share of E: analytical, band" : "");
+                "", "99% band", rigid ? "   rigid-body share of E: analytical, band" : "");
     for (const VerificationRow& row : r.rows) {
       std::printf("  %10.4g %5d %5d %6.3f %9.3f %10s [%.3f, %.3f]", repeated ? double(row.drop) : row.energy,
                   row.n_particles, row.broken, row.simulated, row.analytical, row.in_band() ? "in band" : "OUT",
                   row.band_low, row.band_high);
-      if (single)
+      if (rigid)
         std::printf("   %9.3f %10s [%.3f, %.3f]", row.analytical_rigid, row.in_rigid_band() ? "in band" : "OUT",
                     row.rigid_band_low, row.rigid_band_high);
       std::printf("\n");

@@ -125,7 +125,9 @@ struct VerificationRow {
   double band_low = 0, band_high = 0;    ///< fractions, see binomial_band
   /// Single impact: the analytical fraction broken of rigid particles, each at the share of E it
   /// stores in its own spring in its orientation (the mean of P0(d, s E), s the particle's
-  /// `rigid_share`), and its band; NaN for the other types.
+  /// `rigid_share`), and its band. Repeated impacts: the same for the cumulative fraction, each
+  /// drop at the share of a random orientation (breakage::varying_impacts_broken, averaged over
+  /// orientation sequences drawn apart from the run's). NaN for the other types.
   double analytical_rigid = std::nan(""), rigid_band_low = std::nan(""), rigid_band_high = std::nan("");
   int uncut = 0;         ///< broken originals the fragmenter could not cut
   // fragmentation (percent passing d/n of the broken originals' progeny, mass-weighted)

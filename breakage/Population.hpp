@@ -83,6 +83,32 @@ KOKKOS_INLINE_FUNCTION bool repeated_impact_broken(const TavaresModel& model, do
   return all_ok;
 }
 
+/// \brief Cumulative fraction broken after 1..n impacts of particles of size d (m) whose impact
+/// energies vary from impact to impact, \p ek[0..n-1] (J/kg), Tavares, exact: a particle of initial
+/// fracture energy E0 survives impact k iff its fracture energy then, F_{k-1}(E0) (F_0 = E0,
+/// F_j = g_j(F_{j-1}) with g_j the damage of impact j), exceeds ek[k-1]. Each F_j increases with E0,
+/// so that holds iff E0 > h_k, the E0 with F_{k-1}(E0) = ek[k-1], found back from ek[k-1] through
+/// g_{k-1}^-1, ..., g_1^-1 (critical_fracture_energy). It survives impacts 1..k iff E0 > c_k =
+/// max(h_1..h_k): writes P0(c_k) into \p cumulative_broken[k-1]. With equal energies this is
+/// repeated_impact_broken (h_k increases, c_k = h_k = Ecrit_k). Returns false when a root was not
+/// found. O(n^2) bisections.
+KOKKOS_INLINE_FUNCTION bool varying_impacts_broken(const TavaresModel& model, double d, const double* ek, int n,
+                                                   double* cumulative_broken) {
+  bool all_ok = true;
+  double c = 0.0;
+  for (int k = 0; k < n; ++k) {
+    double h = ek[k];
+    for (int j = k - 1; j >= 0; --j) {
+      bool ok = false;
+      h = critical_fracture_energy(ek[j], model.params.gamma, h, ok);
+      all_ok = all_ok && ok;
+    }
+    c = math::max(c, h);
+    cumulative_broken[k] = fracture_energy_cdf(model.params, c, d);
+  }
+  return all_ok;
+}
+
 /// \brief Cumulative fraction broken after 1..n impacts at Ek of particles of size d, Ab-t10:
 /// P(i max(0, Ek - E_min)) into \p cumulative_broken[i-1], and E_cum into \p cumulative_energy.
 KOKKOS_INLINE_FUNCTION bool repeated_impact_broken(const AbT10Model& model, double d, double ek, int n,

@@ -5,8 +5,8 @@ analytical curve, written next to the CSV as verification.png.
 usage: plot_verification.py DIR/verification.csv TYPE [TITLE]
   TYPE: single_impact | drop_weight | repeated_impacts  (columns energy_J_per_kg, n_particles,
         simulated, analytical[, band_low, band_high]; the 99% band is drawn as error bars; single
-        impact also analytical_rigid, rigid_band_low, rigid_band_high: the model at the rigid-body
-        share of E each particle stores, drawn dashed with its band)
+        impact and repeated impacts also analytical_rigid, rigid_band_low, rigid_band_high: the model
+        at the rigid-body share of E each particle stores, drawn dashed with its band)
         drop_weight_fragmentation  (columns energy_J_per_kg, n_particles, t10, t4, t2,
         t10_model, t4_model, t2_model[, t10_se, t4_se, t2_se]; the standard errors over the
         broken originals are drawn as error bars of 2 se)
@@ -78,10 +78,13 @@ def main():
         else:
             ax.plot(x, [r["analytical"] for r in rows], "-", color="C0", label="analytical (Tavares)")
         if "analytical_rigid" in rows[0]:
-            # Single impact: the same particles as rigid bodies, each at the share of E it stores.
+            # The same particles as rigid bodies, each impact at the share of E it stores.
             if curve and "analytical_rigid" in curve[0]:
                 ax.plot([r["energy_J_per_kg"] for r in curve], [r["analytical_rigid"] for r in curve], "--",
                         color="C2", label="analytical at the rigid-body energy share")
+            else:
+                ax.plot(x, [r["analytical_rigid"] for r in rows], "--", color="C2",
+                        label="analytical at the rigid-body energy share")
             lo = [r["analytical_rigid"] - r["rigid_band_low"] for r in rows]
             hi = [r["rigid_band_high"] - r["analytical_rigid"] for r in rows]
             ax.errorbar(x, [r["analytical_rigid"] for r in rows], yerr=[lo, hi], fmt="+", color="C2", alpha=0.6,

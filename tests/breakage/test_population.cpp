@@ -138,6 +138,50 @@ TEST_CASE("repeated impacts: exact result agrees with a 1e5-particle Monte Carlo
   }
 }
 
+TEST_CASE("impacts at varying energies: equal energies give repeated_impact_broken, varying ones a Monte Carlo",
+          "[breakage][population]") {
+  const double d = 37.5e-3;
+  for (int ore : {0, 2}) {
+    const TavaresModel m = model_for(ore, ore_parameters(ore).gamma);
+    const double ek = ore == 0 ? 85.6 : 9.4;
+    double same[kImpacts], exact[kImpacts], energies[kImpacts];
+    for (double& e : energies) e = ek;
+    REQUIRE(varying_impacts_broken(m, d, energies, kImpacts, same));
+    REQUIRE(repeated_impact_broken(m, d, ek, kImpacts, exact));
+    for (int k = 0; k < kImpacts; ++k) CHECK(same[k] == Approx(exact[k]).epsilon(1e-12));
+    // Energies that vary (a weak impact after a strong one does nothing, a strong one after weak
+    // ones breaks the damaged particles): against the explicit process, E0 drawn, damaged impact by
+    // impact, 1e5 particles (standard error at most 0.0016).
+    for (int k = 0; k < kImpacts; ++k) energies[k] = ek * (0.4 + 0.9 * ((k * 7) % 11) / 10.0);
+    double varying[kImpacts];
+    REQUIRE(varying_impacts_broken(m, d, energies, kImpacts, varying));
+    std::vector<double> mc(kImpacts, 0.0);
+    const int n = 100000;
+    for (int i = 0; i < n; ++i) {
+      double e = fracture_energy_quantile(m.params, counter_uniform(7000 + ore, static_cast<std::uint64_t>(i)), d);
+      for (int k = 0; k < kImpacts; ++k) {
+        if (energies[k] >= e) {
+          for (int j = k; j < kImpacts; ++j) mc[j] += 1.0 / n;
+          break;
+        }
+        e *= 1.0 - explicit_damage(energies[k] / e, m.params.gamma);
+      }
+    }
+    for (int k = 0; k < kImpacts; ++k) {
+      INFO(test::kOreNames[ore] << " impact " << k + 1 << " at " << energies[k] << " J/kg: exact " << varying[k]
+                                << " MC " << mc[k]);
+      CHECK(std::fabs(varying[k] - mc[k]) < 0.01);
+      if (k > 0) CHECK(varying[k] >= varying[k - 1]);
+    }
+    // Not the equal-energy curve at the mean energy: the test can tell the energies apart.
+    double mean_e = 0;
+    for (double e : energies) mean_e += e / kImpacts;
+    double at_mean[kImpacts];
+    REQUIRE(repeated_impact_broken(m, d, mean_e, kImpacts, at_mean));
+    CHECK(std::fabs(at_mean[2] - varying[2]) > 0.02);
+  }
+}
+
 TEST_CASE("repeated impacts: larger gamma means less damage per impact, fewer broken", "[breakage][population]") {
   // From (3.20): D* = [2g/(2g+5-5D) Ek/E]^(2g/5) with a base below 1, so a larger exponent 2g/5
   // gives a smaller D* (checked directly in test_damage.cpp): larger gamma -> less damage.

@@ -63,6 +63,24 @@ void check_in_band(const VerificationResult& r) {
   }
 }
 
+/// Every row within the band about the rigid-body reference (VerificationRow::analytical_rigid),
+/// which lies below the analytical value of the full energy.
+void check_in_rigid_band(const VerificationResult& r) {
+  std::ostringstream s;
+  for (const VerificationRow& row : r.rows)
+    s << "E " << row.energy << " drop " << row.drop << ": " << row.broken << "/" << row.n_particles
+      << ", rigid-body analytical " << row.analytical_rigid << ", band [" << row.rigid_band_low << ", "
+      << row.rigid_band_high << "]" << (row.in_rigid_band() ? "" : " OUT") << "\n";
+  INFO(s.str());
+  REQUIRE(!r.rows.empty());
+  for (const VerificationRow& row : r.rows) {
+    INFO("E " << row.energy << " J/kg, drop " << row.drop << ": " << row.broken << " of " << row.n_particles);
+    CHECK(row.n_particles >= 96);
+    CHECK(row.analytical_rigid < row.analytical);
+    CHECK(row.in_rigid_band());
+  }
+}
+
 }  // namespace
 
 namespace {
@@ -265,19 +283,8 @@ TEST_CASE("single impact: breakage probability of 5.5 mm copper ore within the b
 TEST_CASE("single impact: breakage probability within the binomial band of rigid particles' P0 at their energy share",
           "[verification][single_impact]") {
   const VerificationResult r = run_case("single_impact_ci.yaml");
-  std::ostringstream s;
-  for (const VerificationRow& row : r.rows)
-    s << "E " << row.energy << ": " << row.broken << "/" << row.n_particles << ", rigid-body analytical "
-      << row.analytical_rigid << ", band [" << row.rigid_band_low << ", " << row.rigid_band_high << "]\n";
-  INFO(s.str());
   REQUIRE(r.rows.size() == 5);
-  for (const VerificationRow& row : r.rows) {
-    INFO("E " << row.energy << " J/kg: " << row.broken << " of " << row.n_particles);
-    CHECK(row.n_particles >= 96);
-    // The share lowers the energy: below P0(E) and rising with E.
-    CHECK(row.analytical_rigid < row.analytical);
-    CHECK(row.in_rigid_band());
-  }
+  check_in_rigid_band(r);
   for (std::size_t k = 1; k < r.rows.size(); ++k) CHECK(r.rows[k].analytical_rigid > r.rows[k - 1].analytical_rigid);
   // Every original has its share, between the springs' split over a vertex below the centre and
   // the smallest a box-like body can give.
@@ -307,7 +314,8 @@ TEST_CASE("drop weight: breakage probability of 5.5 mm copper ore within the bin
 // May fail. After e67e9e1 copper is in band with the shipped seed at every drop (60 of 100 after 20
 // drops against 0.731), but seeds 14 and 16 miss it at 3 and 2 drops, and the full-size case (400
 // particles) is out of band from drop 3 on (250 of 400, 0.625, after 20 drops). Simulated is below
-// the analytical curve at every drop for both ores: the same rigid-body share as the single impact.
+// the analytical curve at every drop for both ores: the same rigid-body share as the single impact
+// (the rigid-body reference below holds every drop in band).
 TEST_CASE("repeated impacts: cumulative broken of 37.5 mm copper ore within the binomial band",
           "[verification][repeated_impacts][!mayfail]") {
   check_in_band(run_case("repeated_impacts_copper_ci.yaml"));
@@ -327,6 +335,23 @@ TEST_CASE("repeated impacts: limestone #1 with gamma 2.5 and 10 within the binom
           "[verification][repeated_impacts][!mayfail]") {
   SECTION("gamma 2.5") { check_in_band(run_case("repeated_impacts_limestone_gamma2.5_ci.yaml")); }
   SECTION("gamma 10") { check_in_band(run_case("repeated_impacts_limestone_gamma10_ci.yaml")); }
+}
+
+// The rigid-body reference: each drop at the share of E a rigid particle stores in a random
+// orientation, damaged by that energy when it survives (breakage::varying_impacts_broken, averaged
+// over 1600 orientation sequences drawn apart from the run's). The CI cases are in band at every
+// drop with the shipped seeds and with seeds 13-16 (16 of 16 runs); after 20 drops copper 60 of
+// 100 (reference 0.605), limestone #1 65 (0.663), gamma 2.5 90 (0.954), gamma 10 44 (0.430). The
+// full-size cases (400 particles) are in band at every drop as well: after 20 drops 250, 267, 376,
+// 172 of 400 against 0.605, 0.663, 0.954, 0.430, where they are out of the band of the full
+// energy's curve from drop 2-3 on. So damage accumulates as the model says, at the energy the
+// particle stores.
+TEST_CASE("repeated impacts: cumulative broken within the binomial band of rigid particles at their energy shares",
+          "[verification][repeated_impacts]") {
+  SECTION("copper") { check_in_rigid_band(run_case("repeated_impacts_copper_ci.yaml")); }
+  SECTION("limestone #1") { check_in_rigid_band(run_case("repeated_impacts_limestone_ci.yaml")); }
+  SECTION("limestone #1, gamma 2.5") { check_in_rigid_band(run_case("repeated_impacts_limestone_gamma2.5_ci.yaml")); }
+  SECTION("limestone #1, gamma 10") { check_in_rigid_band(run_case("repeated_impacts_limestone_gamma10_ci.yaml")); }
 }
 
 // Fragmentation runs one simulation per energy (apps/Verification.hpp). The runs must still make
