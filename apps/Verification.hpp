@@ -60,9 +60,11 @@
 ///
 /// Output in DIR: verification.csv, one row per energy (per drop for repeated impacts):
 ///   probabilities and repeated impacts: energy_J_per_kg,n_particles,simulated,analytical,band_low,band_high
-///   fragmentation: energy_J_per_kg,n_particles,t10,t4,t2,t10_model,t4_model,t2_model
+///     (single and repeated impacts then also analytical_rigid,rigid_band_low,rigid_band_high:
+///     the reference of rigid particles at the share of E each stores, VerificationRow)
+///   fragmentation: energy_J_per_kg,n_particles,t10,t4,t2,t10_model,t4_model,t2_model,t10_se,t4_se,t2_se
 /// and particles.csv, one row per original: id, energy, size, mass, initial fracture energy, peak
-/// E_cs of its first stressing event, broken (0/1). (band: the 99% exact binomial band about the analytical value, Bonferroni-widened for the
+/// E_cs of its first stressing event, broken (0/1) (single impact: and its rigid_share). (band: the 99% exact binomial band about the analytical value, Bonferroni-widened for the
 /// number of rows), and verification.png drawn by io/plot/plot_verification.py.
 
 #include <cmath>
@@ -139,7 +141,7 @@ struct VerificationRow {
   /// from the model by chance alone (sampling of the originals' fracture energies, shapes, poses).
   double t10_se = 0, t4_se = 0, t2_se = 0;
   bool in_band() const { return broken >= band_low * n_particles - 1e-9 && broken <= band_high * n_particles + 1e-9; }
-  /// Single impact: whether `broken` lies in the band about `analytical_rigid`.
+  /// Single and repeated impacts: whether `broken` lies in the band about `analytical_rigid`.
   bool in_rigid_band() const {
     return broken >= rigid_band_low * n_particles - 1e-9 && broken <= rigid_band_high * n_particles + 1e-9;
   }
