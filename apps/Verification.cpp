@@ -478,6 +478,7 @@ void Driver::harvest_stations(Simulation& sim, const HostParticles& h, const std
 void Driver::probability_rows(VerificationResult& r) const {
   const breakage::TavaresParameters& tp = c_.materials.materials[c_.material].props.tavares;
   const int k = static_cast<int>(c_.energies.size());
+  const bool single = c_.type == VerificationType::single_impact;
   for (int e = 0; e < k; ++e) {
     VerificationRow row;
     row.energy = c_.energies[e];
@@ -487,17 +488,19 @@ void Driver::probability_rows(VerificationResult& r) const {
       ++row.n_particles;
       row.broken += p.broken;
       p_sum += breakage::single_impact_fraction_broken(tp, p.size, row.energy);
-      rigid_sum += breakage::single_impact_fraction_broken(tp, p.size, p.rigid_share * row.energy);
+      if (single) rigid_sum += breakage::single_impact_fraction_broken(tp, p.size, p.rigid_share * row.energy);
     }
     row.simulated = double(row.broken) / row.n_particles;
     row.analytical = p_sum / row.n_particles;
     const auto band = binomial_band(row.n_particles, row.analytical, 0.01 / k);
     row.band_low = double(band.first) / row.n_particles;
     row.band_high = double(band.second) / row.n_particles;
-    if (c_.type == VerificationType::single_impact) {
+    if (single) {
       // The same particles as rigid bodies: each breaks with P0 at the energy it stores. The count
       // of independent particles with unequal probabilities has a variance below the binomial's at
-      // their mean, so the binomial band about the mean is a conservative one.
+      // their mean, and a band about the mean that contains the mean holds it at least as often as
+      // for the binomial (Hoeffding 1956), so the binomial band is a conservative one (as for P0(E),
+      // whose particles differ by size).
       set_rigid(row, row.n_particles, rigid_sum / row.n_particles, k);
     }
     r.rows.push_back(row);
