@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <sstream>
 #include <string>
 
@@ -244,15 +245,25 @@ TEST_CASE("verification case files: errors name the file, the line and the key",
     CHECK(zero.line() == 9);
     CHECK(zero.key() == "verification.stations_per_run");
   }
-  // Every shipped case parses.
-  for (const char* name :
-       {"single_impact.yaml", "single_impact_ci.yaml", "drop_weight.yaml", "drop_weight_ci.yaml",
-        "drop_weight_fragmentation.yaml", "drop_weight_fragmentation_ci.yaml", "repeated_impacts_copper.yaml",
-        "repeated_impacts_copper_ci.yaml", "repeated_impacts_limestone.yaml", "repeated_impacts_limestone_ci.yaml",
-        "repeated_impacts_limestone_gamma2.5.yaml", "repeated_impacts_limestone_gamma2.5_ci.yaml",
-        "repeated_impacts_limestone_gamma10.yaml", "repeated_impacts_limestone_gamma10_ci.yaml"}) {
+  // Every shipped case parses (every file of cases/verification), and the single impacts of the
+  // spec's populations are there, with x_min = d / 10 of their mean size.
+  int shipped = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(case_path(""))) {
+    if (entry.path().extension() != ".yaml") continue;
+    ++shipped;
+    INFO(entry.path().string());
+    CHECK_NOTHROW(read_verification_case(entry.path().string()));
+  }
+  CHECK(shipped >= 19);
+  for (const char* name : {"single_impact.yaml", "single_impact_granulite.yaml", "single_impact_limestone_1.yaml",
+                           "single_impact_limestone_2.yaml", "single_impact_copper_2mm.yaml",
+                           "single_impact_copper_28.9mm.yaml"}) {
     INFO(name);
-    CHECK_NOTHROW(read_verification_case(case_path(name)));
+    const VerificationCase c = read_verification_case(case_path(name));
+    CHECK(c.type == VerificationType::single_impact);
+    CHECK(c.particles_per_energy >= 96);
+    CHECK(c.energies.size() == 5);
+    CHECK(c.min_size == Approx(0.1 * 0.5 * (c.size_min + c.size_max)).epsilon(0.05));
   }
 }
 
