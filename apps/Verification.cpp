@@ -597,24 +597,40 @@ void Driver::repeated_impacts(Simulation& sim, VerificationResult& r) {
   // The second reference: the same particles as rigid bodies, each drop at the share of E it
   // stores in a random orientation (rigid_impact_share), damaged by that energy when it survives
   // (varying_impacts_broken). Averaged over random orientation sequences drawn apart from the run's
-  // (so it does not depend on which particles broke): at least 1600 sequences in all.
+  // (so it does not depend on which particles broke): at least 1600 sequences in all. Each particle
+  // draws from its own stream and its curve is summed in particle order afterwards, so the host
+  // threads share the work (O(drops^2) bisections a sequence) and the result does not depend on
+  // how many there are.
   std::vector<double> rigid(c_.drops, 0.0);
   {
     const MaterialProperties& steel = c_.materials.materials[c_.plate_material].props;
     auto inertia = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.particles().inertia);
-    std::mt19937_64 orientations(c_.seed ^ 0x9e3779b97f4a7c15ULL);
     const int sequences = std::max(1, (1600 + n - 1) / n);
-    std::vector<double> energies(c_.drops);
-    for (const Original& p : originals_)
-      for (int k = 0; k < sequences; ++k) {
-        for (double& e : energies)
-          e = ek * rigid_impact_share(body_[p.shape], random_rotation(orientations), p.mass, inertia(p.slot),
-                                      ore.young_modulus, steel.young_modulus);
-        if (!breakage::varying_impacts_broken(model, p.size, energies.data(), c_.drops, curve.data()))
-          std::fprintf(stderr, "oredem: verification %s: warning: the rigid-body repeated-impact curve did not "
-                               "converge\n", c_.name.c_str());
-        for (int i = 0; i < c_.drops; ++i) rigid[i] += curve[i] / (double(n) * sequences);
-      }
+    const int drops = c_.drops;
+    std::vector<double> per_particle(static_cast<std::size_t>(n) * drops, 0.0);
+    std::vector<int> converged(n, 1);
+    Kokkos::parallel_for(
+        "oredem::verification::rigid_repeated_impacts",
+        Kokkos::RangePolicy<Kokkos::DefaultHostExecutionSpace, Kokkos::Schedule<Kokkos::Dynamic>>(0, n), [&](const int i) {
+          const Original& p = originals_[i];
+          std::seed_seq seq{static_cast<std::uint32_t>(c_.seed), static_cast<std::uint32_t>(c_.seed >> 32), 0x7f4a7c15u,
+                            static_cast<std::uint32_t>(i)};
+          std::mt19937_64 orientations(seq);
+          std::vector<double> energies(drops), cum(drops);
+          for (int k = 0; k < sequences; ++k) {
+            for (double& e : energies)
+              e = ek * rigid_impact_share(body_[p.shape], random_rotation(orientations), p.mass, inertia(p.slot),
+                                          ore.young_modulus, steel.young_modulus);
+            if (!breakage::varying_impacts_broken(model, p.size, energies.data(), drops, cum.data())) converged[i] = 0;
+            for (int d = 0; d < drops; ++d) per_particle[static_cast<std::size_t>(i) * drops + d] += cum[d] / sequences;
+          }
+        });
+    Kokkos::fence();
+    for (int i = 0; i < n; ++i)
+      for (int d = 0; d < drops; ++d) rigid[d] += per_particle[static_cast<std::size_t>(i) * drops + d] / n;
+    if (std::count(converged.begin(), converged.end(), 0) > 0)
+      std::fprintf(stderr, "oredem: verification %s: warning: the rigid-body repeated-impact curve did not converge\n",
+                   c_.name.c_str());
   }
   int cumulative = 0;
   HostParticles h;
