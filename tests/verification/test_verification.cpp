@@ -352,7 +352,7 @@ TEST_CASE("repeated impacts: limestone #1 with gamma 2.5 and 10 within the binom
 // orientation, damaged by that energy when it survives (breakage::varying_impacts_broken, averaged
 // over 1600 orientation sequences drawn apart from the run's). The CI cases are in band at every
 // drop with the shipped seeds and with seeds 13-16 (16 of 16 runs); after 20 drops copper 60 of
-// 100 (reference 0.605), limestone #1 65 (0.663), gamma 2.5 90 (0.954), gamma 10 44 (0.430). The
+// 100 (reference 0.605), limestone #1 65 (0.662), gamma 2.5 90 (0.954), gamma 10 44 (0.430). The
 // full-size cases (400 particles) are in band at every drop as well: after 20 drops 250, 267, 376,
 // 172 of 400 against 0.605, 0.663, 0.954, 0.430, where they are out of the band of the full
 // energy's curve from drop 2-3 on. So damage accumulates as the model says, at the energy the
