@@ -82,9 +82,7 @@ void check_in_rigid_band(const VerificationResult& r) {
   }
 }
 
-}  // namespace
 
-namespace {
 /// 1 / m_eff - 1 / m = u^T I_w^-1 u for u = r x z, with the world-frame inertia tensor I_w = R diag(I)
 /// R^T inverted by cofactors: the world-frame computation, against the body-frame diagonal one.
 double world_frame_inverse_mass_term(const Quat& q, const Vec3& inertia, const Vec3& u) {
