@@ -122,13 +122,19 @@ struct Original {
   bool sieved() const { return broken && progeny_mass > 0; }
 };
 
-/// Sets the row's rigid-body reference (a fraction of \p n) and its 99% binomial band, widened for
-/// \p rows rows like the other band.
-void set_rigid(VerificationRow& row, int n, double analytical_rigid, int rows) {
-  row.analytical_rigid = analytical_rigid;
-  const auto band = binomial_band(n, analytical_rigid, 0.01 / rows);
-  row.rigid_band_low = double(band.first) / n;
-  row.rigid_band_high = double(band.second) / n;
+/// Sets \p value to the analytical fraction \p p of a row of \p n particles and [\p low, \p high]
+/// to its 99% exact binomial band (fractions), Bonferroni-widened for \p rows rows: the band about
+/// P0(E) and the one about the rigid-body reference alike.
+void set_banded(double p, int n, int rows, double& value, double& low, double& high) {
+  value = p;
+  const auto band = binomial_band(n, p, 0.01 / rows);
+  low = double(band.first) / n;
+  high = double(band.second) / n;
+}
+
+/// Whether a case's rows carry the rigid-body reference (VerificationRow::analytical_rigid).
+bool has_rigid_reference(VerificationType t) {
+  return t == VerificationType::single_impact || t == VerificationType::repeated_impacts;
 }
 
 class Driver {
@@ -491,17 +497,15 @@ void Driver::probability_rows(VerificationResult& r) const {
       if (single) rigid_sum += breakage::single_impact_fraction_broken(tp, p.size, p.rigid_share * row.energy);
     }
     row.simulated = double(row.broken) / row.n_particles;
-    row.analytical = p_sum / row.n_particles;
-    const auto band = binomial_band(row.n_particles, row.analytical, 0.01 / k);
-    row.band_low = double(band.first) / row.n_particles;
-    row.band_high = double(band.second) / row.n_particles;
+    set_banded(p_sum / row.n_particles, row.n_particles, k, row.analytical, row.band_low, row.band_high);
     if (single) {
       // The same particles as rigid bodies: each breaks with P0 at the energy it stores. The count
       // of independent particles with unequal probabilities has a variance below the binomial's at
       // their mean, and a band about the mean that contains the mean holds it at least as often as
       // for the binomial (Hoeffding 1956), so the binomial band is a conservative one (as for P0(E),
       // whose particles differ by size).
-      set_rigid(row, row.n_particles, rigid_sum / row.n_particles, k);
+      set_banded(rigid_sum / row.n_particles, row.n_particles, k, row.analytical_rigid, row.rigid_band_low,
+                 row.rigid_band_high);
     }
     r.rows.push_back(row);
   }
@@ -661,11 +665,8 @@ void Driver::repeated_impacts(Simulation& sim, VerificationResult& r) {
     row.n_particles = n;
     row.broken = cumulative;
     row.simulated = double(cumulative) / n;
-    row.analytical = analytical[drop - 1];
-    const auto band = binomial_band(n, row.analytical, 0.01 / c_.drops);
-    row.band_low = double(band.first) / n;
-    row.band_high = double(band.second) / n;
-    set_rigid(row, n, rigid[drop - 1], c_.drops);
+    set_banded(analytical[drop - 1], n, c_.drops, row.analytical, row.band_low, row.band_high);
+    set_banded(rigid[drop - 1], n, c_.drops, row.analytical_rigid, row.rigid_band_low, row.rigid_band_high);
     r.rows.push_back(row);
     if (!o_.quiet)
       std::fprintf(stderr, "oredem: verification %s: drop %d/%d: %d of %d broken (%.3f; model %.3f), t = %.4g s, %.1f s\n",
@@ -676,11 +677,8 @@ void Driver::repeated_impacts(Simulation& sim, VerificationResult& r) {
       for (int d = drop + 1; d <= c_.drops; ++d) {
         VerificationRow rest = row;
         rest.drop = d;
-        rest.analytical = analytical[d - 1];
-        const auto b = binomial_band(n, rest.analytical, 0.01 / c_.drops);
-        rest.band_low = double(b.first) / n;
-        rest.band_high = double(b.second) / n;
-        set_rigid(rest, n, rigid[d - 1], c_.drops);
+        set_banded(analytical[d - 1], n, c_.drops, rest.analytical, rest.band_low, rest.band_high);
+        set_banded(rigid[d - 1], n, c_.drops, rest.analytical_rigid, rest.rigid_band_low, rest.rigid_band_high);
         r.rows.push_back(rest);
       }
       break;
@@ -693,7 +691,7 @@ void write_csv(const VerificationCase& c, const VerificationResult& r, const std
   std::ofstream out(path);
   if (!out) throw std::runtime_error("verification: cannot write " + path);
   const bool fragmentation = c.type == VerificationType::drop_weight_fragmentation;
-  const bool rigid = c.type == VerificationType::single_impact || c.type == VerificationType::repeated_impacts;
+  const bool rigid = has_rigid_reference(c.type);
   out << (fragmentation ? "energy_J_per_kg,n_particles,t10,t4,t2,t10_model,t4_model,t2_model,t10_se,t4_se,t2_se"
                         : "energy_J_per_kg,n_particles,simulated,analytical,band_low,band_high")
       << (rigid ? ",analytical_rigid,rigid_band_low,rigid_band_high" : "") << '\n';
@@ -791,7 +789,7 @@ void print_table(const VerificationCase& c, const VerificationResult& r) {
                   row.n_particles, row.broken, row.t10, row.t10_se, row.t10_model, row.t4, row.t4_se, row.t4_model,
                   row.t2, row.t2_se, row.t2_model, row.uncut ? "  (some uncut)" : "");
   } else {
-    const bool rigid = c.type == VerificationType::single_impact || repeated;
+    const bool rigid = has_rigid_reference(c.type);
     std::printf("  %10s %5s %5s %6s %9s %10s %16s%s\n", repeated ? "drop" : "E J/kg", "n", "broken", "sim", "analytical",
                 "", "99% band", rigid ? "   rigid-body share of E: analytical, band" : "");
     for (const VerificationRow& row : r.rows) {

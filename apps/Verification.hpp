@@ -140,11 +140,13 @@ struct VerificationRow {
   /// fragmenter could not cut has none); NaN below two. It says how far the row can be
   /// from the model by chance alone (sampling of the originals' fracture energies, shapes, poses).
   double t10_se = 0, t4_se = 0, t2_se = 0;
-  bool in_band() const { return broken >= band_low * n_particles - 1e-9 && broken <= band_high * n_particles + 1e-9; }
-  /// Single and repeated impacts: whether `broken` lies in the band about `analytical_rigid`.
-  bool in_rigid_band() const {
-    return broken >= rigid_band_low * n_particles - 1e-9 && broken <= rigid_band_high * n_particles + 1e-9;
+  /// Whether `broken` lies in the band [low, high] (fractions of n_particles).
+  bool broken_within(double low, double high) const {
+    return broken >= low * n_particles - 1e-9 && broken <= high * n_particles + 1e-9;
   }
+  bool in_band() const { return broken_within(band_low, band_high); }
+  /// Single and repeated impacts: whether `broken` lies in the band about `analytical_rigid`.
+  bool in_rigid_band() const { return broken_within(rigid_band_low, rigid_band_high); }
 };
 
 /// \brief What became of one original (the last drop's event for repeated impacts).

@@ -46,42 +46,37 @@ std::string replaced(std::string text, const std::string& from, const std::strin
   return text.replace(at, from.size(), to);
 }
 
-std::string table(const VerificationResult& r) {
+/// Which analytical value a check holds the rows to: P0 at the full energy, or the rigid-body
+/// reference (VerificationRow::analytical_rigid), which lies below it.
+enum class Reference { full_energy, rigid_body };
+
+std::string table(const VerificationResult& r, Reference ref = Reference::full_energy) {
+  const bool rigid = ref == Reference::rigid_body;
   std::ostringstream s;
   for (const VerificationRow& row : r.rows)
     s << "E " << row.energy << " drop " << row.drop << ": " << row.broken << "/" << row.n_particles << " = "
-      << row.simulated << ", analytical " << row.analytical << ", band [" << row.band_low << ", " << row.band_high
-      << "]" << (row.in_band() ? "" : " OUT") << "\n";
+      << row.simulated << (rigid ? ", rigid-body analytical " : ", analytical ")
+      << (rigid ? row.analytical_rigid : row.analytical) << ", band [" << (rigid ? row.rigid_band_low : row.band_low)
+      << ", " << (rigid ? row.rigid_band_high : row.band_high) << "]"
+      << ((rigid ? row.in_rigid_band() : row.in_band()) ? "" : " OUT") << "\n";
   return s.str();
 }
 
-void check_in_band(const VerificationResult& r) {
-  INFO(table(r));
-  for (const VerificationRow& row : r.rows) {
-    INFO("E " << row.energy << " J/kg, drop " << row.drop << ": " << row.broken << " of " << row.n_particles);
-    CHECK(row.n_particles >= 96);
-    CHECK(row.in_band());
-  }
-}
-
-/// Every row within the band about the rigid-body reference (VerificationRow::analytical_rigid),
-/// which lies below the analytical value of the full energy.
-void check_in_rigid_band(const VerificationResult& r) {
-  std::ostringstream s;
-  for (const VerificationRow& row : r.rows)
-    s << "E " << row.energy << " drop " << row.drop << ": " << row.broken << "/" << row.n_particles
-      << ", rigid-body analytical " << row.analytical_rigid << ", band [" << row.rigid_band_low << ", "
-      << row.rigid_band_high << "]" << (row.in_rigid_band() ? "" : " OUT") << "\n";
-  INFO(s.str());
+/// Every row (at least one) of at least 96 particles within the band about \p ref.
+void check_in_band(const VerificationResult& r, Reference ref = Reference::full_energy) {
+  INFO(table(r, ref));
   REQUIRE(!r.rows.empty());
   for (const VerificationRow& row : r.rows) {
     INFO("E " << row.energy << " J/kg, drop " << row.drop << ": " << row.broken << " of " << row.n_particles);
     CHECK(row.n_particles >= 96);
-    CHECK(row.analytical_rigid < row.analytical);
-    CHECK(row.in_rigid_band());
+    if (ref == Reference::full_energy) {
+      CHECK(row.in_band());
+    } else {
+      CHECK(row.analytical_rigid < row.analytical);
+      CHECK(row.in_rigid_band());
+    }
   }
 }
-
 
 /// 1 / m_eff - 1 / m = u^T I_w^-1 u for u = r x z, with the world-frame inertia tensor I_w = R diag(I)
 /// R^T inverted by cofactors: the world-frame computation, against the body-frame diagonal one.
@@ -293,13 +288,16 @@ TEST_CASE("single impact: breakage probability within the binomial band of rigid
           "[verification][single_impact]") {
   const VerificationResult r = run_case("single_impact_ci.yaml");
   REQUIRE(r.rows.size() == 5);
-  check_in_rigid_band(r);
+  check_in_band(r, Reference::rigid_body);
   for (std::size_t k = 1; k < r.rows.size(); ++k) CHECK(r.rows[k].analytical_rigid > r.rows[k - 1].analytical_rigid);
-  // Every original has its share, between the springs' split over a vertex below the centre and
-  // the smallest a box-like body can give.
+  // Every original has its share, at most the springs' split Y_w / (Y_i + Y_w) (a vertex straight
+  // below the centre) and above the smallest a box-like body can give.
+  const VerificationCase c = read_verification_case(case_path("single_impact_ci.yaml"));
+  const double y_ore = c.materials.materials[c.material].props.young_modulus;
+  const double y_plate = c.materials.materials[c.plate_material].props.young_modulus;
   for (const ParticleOutcome& p : r.particles) {
     CHECK(p.rigid_share > 0.2);
-    CHECK(p.rigid_share <= 1e11 / (1e11 + 5e8) * (1 + 1e-12));
+    CHECK(p.rigid_share <= y_plate / (y_ore + y_plate) * (1 + 1e-12));
   }
 }
 
@@ -357,10 +355,10 @@ TEST_CASE("repeated impacts: limestone #1 with gamma 2.5 and 10 within the binom
 // particle stores.
 TEST_CASE("repeated impacts: cumulative broken within the binomial band of rigid particles at their energy shares",
           "[verification][repeated_impacts]") {
-  SECTION("copper") { check_in_rigid_band(run_case("repeated_impacts_copper_ci.yaml")); }
-  SECTION("limestone #1") { check_in_rigid_band(run_case("repeated_impacts_limestone_ci.yaml")); }
-  SECTION("limestone #1, gamma 2.5") { check_in_rigid_band(run_case("repeated_impacts_limestone_gamma2.5_ci.yaml")); }
-  SECTION("limestone #1, gamma 10") { check_in_rigid_band(run_case("repeated_impacts_limestone_gamma10_ci.yaml")); }
+  SECTION("copper") { check_in_band(run_case("repeated_impacts_copper_ci.yaml"), Reference::rigid_body); }
+  SECTION("limestone #1") { check_in_band(run_case("repeated_impacts_limestone_ci.yaml"), Reference::rigid_body); }
+  SECTION("limestone #1, gamma 2.5") { check_in_band(run_case("repeated_impacts_limestone_gamma2.5_ci.yaml"), Reference::rigid_body); }
+  SECTION("limestone #1, gamma 10") { check_in_band(run_case("repeated_impacts_limestone_gamma10_ci.yaml"), Reference::rigid_body); }
 }
 
 // Fragmentation runs one simulation per energy (apps/Verification.hpp). The runs must still make
