@@ -121,6 +121,58 @@ TEST_CASE("narrow phase: cube corner down onto a face", "[narrow_phase]") {
   }
 }
 
+TEST_CASE("narrow phase: nearly parallel faces, a cube tilted by 1e-10 to 0.01 rad on a slab", "[narrow_phase]") {
+  // A unit cube (half-size 0.5) turned by theta about x stands on a slab (half-sizes 2, 2, 0.5,
+  // top at z = 0.5) with its lowest edge delta into it. Exact answer: the overlap is delta along
+  // +z (the slab's face). The other candidate, along the cube's tilted bottom normal, is about
+  // delta + 1.5 theta deeper (the wide slab projects far along a tilted axis), so for theta =
+  // 1e-10 the two differ by 1.5e-10: the overlap's tolerance, 1e-11 (EPA stops at a support gap of
+  // 1e-12 of R_A + R_B = 3.7), tells them apart. The point is mid-way along the normal, on the
+  // cube's lowest edge (y = -0.5 cos theta + 0.5 sin theta from its centre, theta > 0).
+  const HostShape cube = test::make_box(0.5, 0.5, 0.5);
+  const HostShape slab = test::make_box(2, 2, 0.5);
+  const Vec3 xs{0.1, 0.2, 0.0};
+  const auto centre = [&](double theta, double delta) {
+    const double t = std::fabs(theta);
+    return Vec3{0.3, -0.4, 0.5 + 0.5 * std::cos(t) + 0.5 * std::sin(t) - delta};
+  };
+  for (double theta : {1e-10, 1e-8, 1e-6, 1e-4, 1e-3, 0.01, -1e-10, -1e-6, -0.01}) {
+    for (double delta : {1e-9, 1e-6, 1e-3, 0.05}) {
+      CAPTURE(theta, delta);
+      const Quat q = Quat::from_axis_angle({1, 0, 0}, theta);
+      const Vec3 xc = centre(theta, delta);
+      check_pair(slab.view(), xs, Quat{}, cube.view(), xc, q, delta, {0, 0, 1}, 1e-11);
+      const ContactGeometry g = narrow_phase(slab.view(), xs, Quat{}, cube.view(), xc, q);
+      const double edge_y = (theta > 0 ? -1.0 : 1.0) * (0.5 * std::cos(theta) - 0.5 * std::fabs(std::sin(theta)));
+      CHECK(g.point.z == Approx(0.5 - 0.5 * delta).margin(1e-11));
+      CHECK(g.point.y - xc.y == Approx(edge_y).margin(1e-9 + 2 * delta * std::fabs(theta)));
+      CHECK(std::fabs(g.point.x - xc.x) <= 0.5 + 1e-12);
+      CHECK(g.feature_a == feature::encode(feature::face, 1));  // the slab's +z face
+    }
+  }
+  SECTION("rocking from one edge through face on face to the other, warm-started step to step") {
+    // The force kernel's path: each evaluation starts from the last one's normal and tetrahedron.
+    // The tilt runs from 0.01 down to 0, through it and on to -0.01, 2001 poses at delta = 1e-4.
+    Vec3 guess;
+    SimplexCache cache;
+    double worst_overlap = 0, worst_normal = 0;
+    for (int k = 0; k <= 2000; ++k) {
+      const double theta = 0.01 * std::pow(1.0 - k / 1000.0, 3);
+      const Quat q = Quat::from_axis_angle({1, 0, 0}, theta);
+      const ContactGeometry g =
+          narrow_phase(slab.view(), xs, Quat{}, cube.view(), centre(theta, 1e-4), q, guess, cache, false);
+      REQUIRE(g.touching);
+      worst_overlap = std::fmax(worst_overlap, std::fabs(g.overlap - 1e-4));
+      worst_normal = std::fmax(worst_normal, norm(g.normal - Vec3{0, 0, 1}));
+      guess = g.normal;
+      cache = g.simplex;
+    }
+    INFO("worst overlap error " << worst_overlap << ", worst normal error " << worst_normal);
+    CHECK(worst_overlap < 1e-11);
+    CHECK(worst_normal < 1e-9);
+  }
+}
+
 TEST_CASE("narrow phase: separated pairs do not touch", "[narrow_phase]") {
   const HostShape cube = test::make_box(0.5, 0.5, 0.5);
   const ConvexShapeView c = cube.view();
