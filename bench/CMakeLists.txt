@@ -5,15 +5,31 @@ if(bench_sources)
   target_link_libraries(oredem-bench PRIVATE oredem_kernels oredem_breakage oredem_core benchmark::benchmark oredem_warnings)
 endif()
 
-# Short runs of the benchmarks as ctests (OpenMP, 2 threads): the 1000-particle settled beds
-# (a short settle; the 1e4 and 1e5 beds are left to manual runs, see bench/RESULTS.md) and
-# the neighbour-list builds with a small minimum time.
+# Short runs of the benchmarks as ctests (OpenMP, 2 threads, label "bench"): each settled bed,
+# BM_SettledBed/<shape>/<N>, as a ctest of its own, bench.settled_bed.<shape>.<N>, with a short
+# settle (2000 steps for 1e3, 250 for 1e4, none for 1e5) so that it checks that the benchmark
+# runs and reports, not its figures (see bench/RESULTS.md for those); and the neighbour-list
+# builds with a small minimum time.
 if(TARGET oredem-bench AND OREDEM_ENABLE_TESTS)
-  add_test(NAME bench.settled_bed_short COMMAND oredem-bench "--benchmark_filter=BM_SettledBed/.*/1000/")
+  foreach(shape shape1 box8 sphere)
+    foreach(n 1000 10000 100000)
+      if(n EQUAL 1000)
+        set(cap 2000)
+      elseif(n EQUAL 10000)
+        set(cap 250)
+      else()
+        set(cap 0)
+      endif()
+      add_test(NAME bench.settled_bed.${shape}.${n} COMMAND oredem-bench "--benchmark_filter=BM_SettledBed/${shape}/${n}/")
+      set_tests_properties(bench.settled_bed.${shape}.${n} PROPERTIES
+        ENVIRONMENT "OMP_NUM_THREADS=2;OMP_PROC_BIND=false;OREDEM_BENCH_SETTLE_CAP=${cap}"
+        LABELS bench TIMEOUT 600
+        # Not a pass either: a filter that matches nothing, or a benchmark that skips with an error
+        # (the exit code is checked as well).
+        FAIL_REGULAR_EXPRESSION "Failed to match any benchmarks;ERROR OCCURRED")
+    endforeach()
+  endforeach()
   add_test(NAME bench.neighbor_short COMMAND oredem-bench "--benchmark_filter=BM_NeighborBuild" --benchmark_min_time=0.01)
-  set_tests_properties(bench.settled_bed_short bench.neighbor_short PROPERTIES
+  set_tests_properties(bench.neighbor_short PROPERTIES
     ENVIRONMENT "OMP_NUM_THREADS=2;OMP_PROC_BIND=false" LABELS bench TIMEOUT 600)
-  # The ctest checks that the benchmarks run, not their figures: a short settle keeps it quick.
-  set_tests_properties(bench.settled_bed_short PROPERTIES
-    ENVIRONMENT "OMP_NUM_THREADS=2;OMP_PROC_BIND=false;OREDEM_BENCH_SETTLE_CAP=2000")
 endif()
