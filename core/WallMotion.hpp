@@ -294,7 +294,30 @@ struct ActiveWindow {
 };
 
 /// \brief Which motion a WallMotion holds.
-enum class MotionKind : int { fixed, constant_velocity, tabulated_translation, rotation, gyration, free_spin, gyration_free_spin };
+enum class MotionKind : int {
+  fixed,
+  constant_velocity,
+  tabulated_translation,
+  rotation,
+  gyration,
+  free_spin,
+  gyration_free_spin,
+  composed  ///< two prescribed motions of different kinds, one after the other (see WallMotion::compose, compose_kinematics)
+};
+
+/// \brief The motion that carries a body through \p inner first and then through \p outer: world
+/// = outer(t) o inner(t) o mesh. Pose R = R_o R_i, T = R_o T_i + T_o; angular velocity
+/// w_o + R_o w_i; the reference point is inner's carried by outer, o = P_o(o_i), moving at
+/// v_o(o) + R_o v_i(o_i) (differentiate P_o(P_i(b)) in time).
+KOKKOS_INLINE_FUNCTION RigidKinematics compose_kinematics(const RigidKinematics& inner, const RigidKinematics& outer) {
+  RigidKinematics k;
+  k.pose.rotation = outer.pose.rotation * inner.pose.rotation;
+  k.pose.translation = outer.pose.apply(inner.pose.translation);
+  k.omega = outer.omega + rotate(outer.pose.rotation, inner.omega);
+  k.origin = outer.pose.apply(inner.origin);
+  k.origin_velocity = outer.velocity_at(k.origin) + rotate(outer.pose.rotation, inner.origin_velocity);
+  return k;
+}
 
 /// \brief Any one wall motion (a tagged record of the kinds above; trivially copyable, so it lives
 /// in a device View). Prescribed motions run on the motion time tau = t - start_time; before
@@ -309,6 +332,8 @@ struct WallMotion {
   AxisRotation rotation;
   Gyration gyration;
   FreeSpin spin;  ///< free_spin, and the spin of gyration_free_spin
+  /// composed: the kinds of the two records above that it applies, inner (to the mesh) first.
+  MotionKind inner = MotionKind::fixed, outer = MotionKind::fixed;
 
   static WallMotion fixed() { return {}; }
   static WallMotion translation(const Vec3& velocity, double start_time = 0) {
@@ -355,6 +380,36 @@ struct WallMotion {
     return m;
   }
 
+  /// \brief Whether \p k is a prescribed motion that compose() accepts.
+  static bool composable(MotionKind k) {
+    return k == MotionKind::constant_velocity || k == MotionKind::tabulated_translation || k == MotionKind::rotation ||
+           k == MotionKind::gyration;
+  }
+  /// \brief \p a, then \p b: world = b(t) o a(t) o mesh (e.g. a rotor turning about its own axis,
+  /// \p a, on a frame that moves, \p b). Both must be prescribed motions (translation by velocity
+  /// or table, rotation, gyration) of different kinds, started at the same time (one record of each
+  /// kind is stored); the result starts at their start time. Throws std::invalid_argument
+  /// otherwise. A free spin composes only with a gyration (gyrating_and_spinning).
+  static WallMotion compose(const WallMotion& a, const WallMotion& b) {
+    if (!composable(a.kind) || !composable(b.kind))
+      throw std::invalid_argument(
+          "only prescribed motions compose (translation, rotation, gyration; a free spin composes with a gyration "
+          "as gyration_free_spin)");
+    if (a.kind == b.kind) throw std::invalid_argument("the two composed motions must be of different kinds");
+    if (a.start_time != b.start_time) throw std::invalid_argument("the two composed motions must start at the same time");
+    WallMotion m = a;
+    switch (b.kind) {
+      case MotionKind::constant_velocity: m.constant_velocity = b.constant_velocity; break;
+      case MotionKind::tabulated_translation: m.table = b.table; break;
+      case MotionKind::rotation: m.rotation = b.rotation; break;
+      default: m.gyration = b.gyration; break;
+    }
+    m.kind = MotionKind::composed;
+    m.inner = a.kind;
+    m.outer = b.kind;
+    return m;
+  }
+
   /// \brief True for the kinds with a free-spin state.
   KOKKOS_INLINE_FUNCTION bool has_free_spin() const {
     return kind == MotionKind::free_spin || kind == MotionKind::gyration_free_spin;
@@ -371,10 +426,11 @@ struct WallMotion {
     RigidKinematics k;
     switch (kind) {
       case MotionKind::fixed: break;
-      case MotionKind::constant_velocity: k = constant_velocity.kinematics(tau); break;
-      case MotionKind::tabulated_translation: k = table.kinematics(tau); break;
-      case MotionKind::rotation: k = rotation.kinematics(tau); break;
-      case MotionKind::gyration: k = gyration.kinematics(tau); break;
+      case MotionKind::constant_velocity:
+      case MotionKind::tabulated_translation:
+      case MotionKind::rotation:
+      case MotionKind::gyration: k = prescribed(kind, tau); break;
+      case MotionKind::composed: k = compose_kinematics(prescribed(inner, tau), prescribed(outer, tau)); break;
       case MotionKind::free_spin: return spin.kinematics(t);
       case MotionKind::gyration_free_spin: {
         if (started) return GyrationWithFreeSpin{gyration, spin}.kinematics(tau);
@@ -392,6 +448,17 @@ struct WallMotion {
   }
   KOKKOS_INLINE_FUNCTION Pose pose(double t) const { return kinematics(t).pose; }
   KOKKOS_INLINE_FUNCTION Vec3 velocity_at(const Vec3& p, double t) const { return kinematics(t).velocity_at(p); }
+
+  /// \brief The kinematics of this record's prescribed motion of kind \p k at motion time \p tau.
+  KOKKOS_INLINE_FUNCTION RigidKinematics prescribed(MotionKind k, double tau) const {
+    switch (k) {
+      case MotionKind::constant_velocity: return constant_velocity.kinematics(tau);
+      case MotionKind::tabulated_translation: return table.kinematics(tau);
+      case MotionKind::rotation: return rotation.kinematics(tau);
+      case MotionKind::gyration: return gyration.kinematics(tau);
+      default: return {};
+    }
+  }
 
   /// \brief The world line of the free-spin axis at time t (point and unit direction): torques
   /// about it drive advance_free_spin. Zero direction for kinds without free spin.

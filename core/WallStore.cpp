@@ -29,7 +29,11 @@ int WallStore::add(Wall wall) {
   if (!problem.empty()) throw std::invalid_argument(who + "invalid mesh: " + problem);
   if (!(wall.off_time > wall.on_time)) throw std::invalid_argument(who + "off_time must be after on_time");
   if (wall.material < 0) throw std::invalid_argument(who + "negative material index");
-  if (wall.motion.kind == MotionKind::tabulated_translation && wall.motion.table.num_knots == 0)
+  const MotionKind kind = wall.motion.kind;
+  const bool tabulated = kind == MotionKind::tabulated_translation ||
+                         (kind == MotionKind::composed && (wall.motion.inner == MotionKind::tabulated_translation ||
+                                                           wall.motion.outer == MotionKind::tabulated_translation));
+  if (tabulated && wall.motion.table.num_knots == 0)
     throw std::invalid_argument(who + "empty translation table");
   if (uploaded_) {
     // Keep the free-spin states the device has advanced (explicit copy back).

@@ -280,3 +280,47 @@ TEST_CASE("active windows switch walls on and off at set times", "[wall][motion]
   CHECK(ActiveWindow{-inf, inf}.active(-1e30));
   CHECK_FALSE(ActiveWindow{-inf, 0.0}.active(0.0));
 }
+
+TEST_CASE("composed motions: the pose is the outer motion's after the inner one's, velocity_at its derivative",
+          "[wall][motion]") {
+  // A rotor that turns about its own axis (+z through (0.1, 0, 0)) at 300 rpm on a frame moving at
+  // (0.2, -0.1, 0.05) m/s; and a mantle that gyrates while a table shifts it.
+  const WallMotion spin = WallMotion::axis_rotation(AxisRotation::make({0.1, 0, 0}, {0, 0, 1}, 300 * rpm), 0.01);
+  const WallMotion drift = WallMotion::translation({0.2, -0.1, 0.05}, 0.01);
+  const WallMotion rotor = WallMotion::compose(spin, drift);
+  const WallMotion table = WallMotion::translation_table({0.0, 0.02, 0.05}, {{0, 0, 0}, {0.003, 0, 0.001}, {0, 0.002, 0}});
+  const WallMotion mantle = WallMotion::compose(WallMotion::gyrating(cone_gyration(0.002)), table);
+  REQUIRE(rotor.kind == MotionKind::composed);
+  const Vec3 b{0.13, 0.04, -0.02};
+  for (double t : {0.0, 0.005, 0.011, 0.03, 0.047}) {
+    CAPTURE(t);
+    // The pose by hand: turn b about the rotor's axis by its angle, then shift it by the drift.
+    const double tau = std::max(0.0, t - 0.01);
+    const Vec3 turned = spin.pose(t).apply(b);
+    const Vec3 expected = turned + tau * Vec3{0.2, -0.1, 0.05};
+    CHECK(norm(rotor.pose(t).apply(b) - expected) < 1e-15);
+    CHECK(norm(mantle.pose(t).apply(b) - table.pose(t).apply(WallMotion::gyrating(cone_gyration(0.002)).pose(t).apply(b))) <
+          1e-15);
+  }
+  // The velocity field is the pose's time derivative (O(h^2) central differences; the table's
+  // knots at 0.02 s, and the rotor's start at 0.01 s, are avoided).
+  CHECK(fd_velocity_error(rotor, 1e-6, {0.015, 0.03, 0.047}) < 1e-7);
+  CHECK(fd_velocity_error(mantle, 1e-6, {0.005, 0.012, 0.03, 0.047}) < 1e-7);
+  // Before its start the rotor holds its first pose at rest.
+  CHECK(norm(rotor.velocity_at({0.3, 0.1, 0}, 0.005)) == 0.0);
+  // The order matters: turning after the shift turns the shifted body about the fixed axis.
+  const WallMotion other = WallMotion::compose(drift, spin);
+  CHECK(norm(other.pose(0.04).apply(b) - rotor.pose(0.04).apply(b)) > 1e-3);
+  CHECK(fd_velocity_error(other, 1e-6, {0.015, 0.03}) < 1e-7);
+}
+
+TEST_CASE("composed motions: what cannot compose is refused", "[wall][motion]") {
+  const WallMotion r = WallMotion::axis_rotation(AxisRotation::make({0, 0, 0}, {0, 0, 1}, 10.0));
+  const WallMotion v = WallMotion::translation({1, 0, 0});
+  CHECK_THROWS_WITH(WallMotion::compose(r, r), Catch::Contains("different kinds"));
+  CHECK_THROWS_WITH(WallMotion::compose(r, WallMotion::translation({1, 0, 0}, 0.5)), Catch::Contains("same time"));
+  CHECK_THROWS_WITH(WallMotion::compose(WallMotion::free_spinning(FreeSpin::make({0, 0, 0}, {0, 0, 1}, 1.0, 0.0, 0.0)), v),
+                    Catch::Contains("only prescribed motions"));
+  CHECK_THROWS_WITH(WallMotion::compose(WallMotion::fixed(), v), Catch::Contains("only prescribed motions"));
+  CHECK_THROWS_WITH(WallMotion::compose(WallMotion::compose(r, v), v), Catch::Contains("only prescribed motions"));
+}
