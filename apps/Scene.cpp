@@ -1,10 +1,12 @@
 #include "apps/Scene.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <map>
 #include <random>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -37,6 +39,57 @@ double bounding_radius_per_size(const io::CaseShape& s) {
 }
 
 std::string length(double m) { return format_quantity(m, Quantity::length, 4); }
+
+/// Bounding spheres placed so far, hashed on a uniform grid whose cell is at least the largest
+/// diameter: a sphere can overlap only spheres in its own cell and the 26 around it.
+class PlacedSpheres {
+ public:
+  /// Rehashes for spheres of diameter up to \p diameter (a new generator may have larger ones).
+  void reserve_diameter(double diameter) {
+    if (diameter <= cell_) return;
+    cell_ = diameter;
+    cells_.clear();
+    for (int k = 0; k < static_cast<int>(centres_.size()); ++k) cells_[key(cell_of(centres_[k]))].push_back(k);
+  }
+  bool overlaps(const Vec3& c, double r) const {
+    const auto [ix, iy, iz] = cell_of(c);
+    for (long long dx = -1; dx <= 1; ++dx)
+      for (long long dy = -1; dy <= 1; ++dy)
+        for (long long dz = -1; dz <= 1; ++dz) {
+          const auto it = cells_.find(key({ix + dx, iy + dy, iz + dz}));
+          if (it == cells_.end()) continue;
+          for (const int k : it->second) {
+            const double reach = r + radii_[k];
+            if (norm2(centres_[k] - c) < reach * reach) return true;
+          }
+        }
+    return false;
+  }
+  void add(const Vec3& c, double r) {
+    centres_.push_back(c);
+    radii_.push_back(r);
+    if (cell_ > 0) cells_[key(cell_of(c))].push_back(static_cast<int>(centres_.size()) - 1);
+  }
+
+ private:
+  using Cell = std::array<long long, 3>;
+  Cell cell_of(const Vec3& c) const {
+    return {static_cast<long long>(std::floor(c.x / cell_)), static_cast<long long>(std::floor(c.y / cell_)),
+            static_cast<long long>(std::floor(c.z / cell_))};
+  }
+  static std::uint64_t key(const Cell& c) {
+    // Cells of one scene span far less than 2^21 in each direction.
+    const auto part = [](long long v) { return static_cast<std::uint64_t>(v) & 0x1FFFFFULL; };
+    return part(c[0]) | part(c[1]) << 21 | part(c[2]) << 42;
+  }
+  double cell_ = 0;
+  std::vector<Vec3> centres_;
+  std::vector<double> radii_;
+  std::unordered_map<std::uint64_t, std::vector<int>> cells_;
+};
+
+/// Random placement gives up on a particle after this many tries in the region.
+constexpr int kPlacementTries = 10000;
 
 }  // namespace
 
@@ -72,11 +125,14 @@ SceneCounts add_case_particles(const io::CaseDescription& c, Simulation& sim) {
     return id;
   };
 
+  PlacedSpheres placed;  // every generator's bounding spheres, for random placement
+  std::vector<double> radius_per_size;  // bounding radius per unit sieve size of each case shape
+  for (const io::CaseShape& s : c.shapes) radius_per_size.push_back(bounding_radius_per_size(s));
   for (std::size_t g = 0; g < c.particles.size(); ++g) {
     const io::CaseLattice& L = c.particles[g];
     std::mt19937_64 rng(c.settings.seed + 0x9E3779B97F4A7C15ULL * (g + 1));
     double r_per_size = 0;
-    for (const auto& f : L.shapes) r_per_size = std::max(r_per_size, bounding_radius_per_size(c.shapes[f.shape]));
+    for (const auto& f : L.shapes) r_per_size = std::max(r_per_size, radius_per_size[f.shape]);
     const double diameter = 2 * r_per_size * L.size_max;
     if (L.spacing > 0 && L.spacing < diameter)
       throw L.spacing_at.error("the spacing " + length(L.spacing) + " is smaller than the largest bounding diameter " +
@@ -86,7 +142,15 @@ SceneCounts add_case_particles(const io::CaseDescription& c, Simulation& sim) {
     // Lattice sites.
     long long nx, ny, nz, count;
     Vec3 first;
-    if (L.has_region) {
+    if (L.random_placement) {
+      const Vec3 extent = L.region_max - L.region_min;
+      for (int d = 0; d < 3; ++d)
+        if (extent[d] < diameter)
+          throw L.region_at.error("the region is too small for particles of bounding diameter " + length(diameter));
+      count = *L.count;
+      nx = ny = nz = 1;
+      placed.reserve_diameter(diameter);
+    } else if (L.has_region) {
       const Vec3 extent = L.region_max - L.region_min;
       long long n[3];
       for (int d = 0; d < 3; ++d) {
@@ -122,6 +186,7 @@ SceneCounts add_case_particles(const io::CaseDescription& c, Simulation& sim) {
 
     std::vector<ParticleSpec> specs;
     specs.reserve(static_cast<std::size_t>(count));
+    double sphere_volume = 0;  // of this generator's bounding spheres, m3
     for (long long k = 0; k < count; ++k) {
       const long long ix = k % nx, iy = (k / nx) % ny, iz = k / (nx * ny);
       // Draws in a fixed order: shape, size class, orientation.
@@ -140,7 +205,28 @@ SceneCounts add_case_particles(const io::CaseDescription& c, Simulation& sim) {
       ParticleSpec s;
       s.shape = shape_id(shape, class_size(size_class));
       s.material = L.material;
-      s.position = first + pitch * Vec3{double(ix), double(iy), double(iz)};
+      const double radius = radius_per_size[shape] * class_size(size_class);
+      if (L.random_placement) {
+        // Random sequential placement: centres uniform in the box shrunk by the particle's
+        // bounding radius, tried until its bounding sphere meets no other.
+        const Vec3 lo = L.region_min + radius * Vec3{1, 1, 1}, span = L.region_max - L.region_min - 2 * radius * Vec3{1, 1, 1};
+        int tries = 0;
+        do {
+          if (++tries > kPlacementTries) {
+            const Vec3 e = L.region_max - L.region_min;
+            throw L.region_at.error("random placement put " + std::to_string(k) + " of count " + std::to_string(count) +
+                                    " particles in the region (their bounding spheres fill " +
+                                    std::to_string(static_cast<int>(std::lround(100 * sphere_volume / (e.x * e.y * e.z)))) +
+                                    "% of it) and found no free place for the next in " + std::to_string(kPlacementTries) +
+                                    " tries: enlarge the region, lower count, or use type lattice");
+          }
+          s.position = lo + Vec3{span.x * uniform01(rng), span.y * uniform01(rng), span.z * uniform01(rng)};
+        } while (placed.overlaps(s.position, radius));
+      } else {
+        s.position = first + pitch * Vec3{double(ix), double(iy), double(iz)};
+      }
+      placed.add(s.position, radius);
+      sphere_volume += 4.0 / 3.0 * M_PI * radius * radius * radius;
       // Not random: the shape as its prototype was given (body frame back to the input frame).
       s.orientation = L.random_orientation ? random : sim.shapes().frame_change(s.shape).rotation;
       s.velocity = L.velocity;

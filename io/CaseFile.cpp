@@ -328,10 +328,15 @@ int shape_index(const std::vector<CaseShape>& shapes, const CaseNode& node) {
 
 CaseLattice read_lattice(const CaseNode& n, const CaseDescription& c) {
   n.expect_map();
-  n.enumeration("type", {"lattice"});
-  n.check_keys({"type", "shape", "material", "size", "size_range", "region", "count", "origin", "columns", "spacing",
-                "velocity", "angular_velocity", "random_orientation"});
+  const std::string type = n.enumeration("type", {"lattice", "random"});
   CaseLattice g;
+  g.random_placement = type == "random";
+  if (g.random_placement)
+    n.check_keys({"type", "shape", "material", "size", "size_range", "region", "count", "velocity", "angular_velocity",
+                  "random_orientation"});
+  else
+    n.check_keys({"type", "shape", "material", "size", "size_range", "region", "count", "origin", "columns", "spacing",
+                  "velocity", "angular_velocity", "random_orientation"});
   g.at = location(n);
   const CaseNode shape = n.child("shape");
   if (shape.is_sequence()) {
@@ -375,6 +380,7 @@ CaseLattice read_lattice(const CaseNode& n, const CaseDescription& c) {
     for (const char* k : {"origin", "columns"})
       if (n.has(k)) n.child(k).fail("is for a lattice without a region");
   } else {
+    if (g.random_placement) n.fail("type random places the particles in a region: give region");
     g.origin = vector_quantity(n.child("origin"), Quantity::length);
     if (const auto cols = n.optional_child("columns")) {
       cols->expect_sequence(2);
@@ -386,6 +392,7 @@ CaseLattice read_lattice(const CaseNode& n, const CaseDescription& c) {
     }
     n.child("count");  // required without a region
   }
+  if (g.random_placement) n.child("count");  // required: random placement does not fill the region
   if (const auto count = n.optional_child("count")) {
     g.count = count->as_integer(Bound::positive);
     if (*g.count > 100000000LL) count->fail("at most 100000000 particles per generator");

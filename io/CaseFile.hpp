@@ -66,6 +66,13 @@
 ///         velocity: [0, 0, -0.1 m/s]       # optional, default 0
 ///         angular_velocity: [0, 0, 0 rad/s]  # optional, default 0
 ///         random_orientation: true  # optional, default true
+///       - type: random              # uniform random centres in a region instead of a lattice:
+///         shape: ore                # region (a box) and count required, no origin, columns or
+///         material: copper_ore      # spacing; no bounding sphere overlaps another particle's
+///         size: 5.5 mm              # (of this generator or an earlier one) or leaves the box.
+///         region: { box: { min: [-20 mm, -20 mm, 5 mm], max: [20 mm, 20 mm, 60 mm] } }
+///         count: 100                # random sequential placement fills up to about a third of
+///                                   # the box with bounding spheres; beyond, an error says so
 ///
 /// Vectors are sequences of three quantities; an element without a unit takes the unit of the
 /// last element that has one (`[0, 0, -9.81 m/s2]`, `[10, 20, 5 mm]`), and at least one needs it
@@ -128,8 +135,10 @@ struct CaseShapeFraction {
   double fraction = 1;
 };
 
-/// \brief A `particles:` lattice generator.
+/// \brief A `particles:` generator: a lattice (type lattice) or random centres in a region (type
+/// random).
 struct CaseLattice {
+  bool random_placement = false;  ///< type random: uniform random centres in the region, no overlaps
   std::vector<CaseShapeFraction> shapes;
   int material = 0;            ///< index into the material library
   double size_min = 0, size_max = 0;  ///< sieve size range, m (equal for a single size)
