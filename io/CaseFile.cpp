@@ -36,10 +36,9 @@ std::string unit_part(const std::string& text) {
   return first == std::string::npos ? std::string() : rest.substr(first);
 }
 
-/// \p n quantities of a sequence; bare numbers take the unit written last in the sequence.
-std::vector<double> quantities(const CaseNode& node, Quantity q, std::size_t n, Bound bound = Bound::any) {
-  node.expect_sequence(n);
-  const std::vector<CaseNode> e = node.elements();
+/// The quantities of elements \p e (of one sequence); bare numbers take the unit written last
+/// among them. \p example is a sequence like \p e with that unit once, for the error's hint.
+std::vector<double> quantities(const std::vector<CaseNode>& e, Quantity q, Bound bound, const std::string& example) {
   std::string unit;
   for (const CaseNode& c : e)
     if (c.is_scalar())
@@ -56,11 +55,17 @@ std::vector<double> quantities(const CaseNode& node, Quantity q, std::size_t n, 
       out.push_back(c.as_quantity(q, bound, unit));
     } catch (const CaseError& err) {
       if (unit.empty() && q != Quantity::dimensionless)
-        c.fail(err.message() + " (write the unit once, e.g. [0, 0, 1 " + si_unit(q) + "])");
+        c.fail(err.message() + " (write the unit once, e.g. " + example + ")");
       throw;
     }
   }
   return out;
+}
+
+/// \p n quantities of a sequence; bare numbers take the unit written last in the sequence.
+std::vector<double> quantities(const CaseNode& node, Quantity q, std::size_t n, Bound bound = Bound::any) {
+  node.expect_sequence(n);
+  return quantities(node.elements(), q, bound, "[0, 0, 1 " + std::string(si_unit(q)) + "]");
 }
 
 Vec3 vec3(const std::vector<double>& v) { return {v[0], v[1], v[2]}; }
@@ -248,6 +253,40 @@ TriangleMesh read_wall_mesh(const CaseNode& n, const std::string& base_dir) {
   return mesh;
 }
 
+/// A translation given as positions in time, `positions: [[t, x, y, z], ...]`: the wall's mesh
+/// displaced by (x, y, z) from where it is written at motion time t (t - start_time), linear in
+/// between (core's TabulatedTranslation: the velocity is each segment's slope), held at the first
+/// row before it and at the last row after it. t is a time with its unit in every row; x, y, z are
+/// a length vector like any other (bare numbers take the unit written last among the three).
+WallMotion read_translation_table(const CaseNode& table, double start) {
+  if (!table.is_sequence())
+    table.fail("expected a sequence of rows [t, x, y, z], e.g. [[0 s, 0, 0, 0], [0.1 s, 0, 0, -5 mm]]");
+  const std::vector<CaseNode> rows = table.elements();
+  // One row would be a fixed offset, not a motion; the knots live in a fixed-size device array.
+  if (rows.size() < 2) table.fail("needs at least 2 rows [t, x, y, z], got " + std::to_string(rows.size()));
+  constexpr std::size_t max_rows = TabulatedTranslation::max_knots;
+  if (rows.size() > max_rows)
+    table.fail("at most " + std::to_string(max_rows) + " rows (the knot limit of a tabulated translation), got " +
+               std::to_string(rows.size()));
+  std::vector<double> times;
+  std::vector<Vec3> displacements;
+  std::string previous;  // the previous row's time as written
+  for (const CaseNode& row : rows) {
+    if (!row.is_sequence()) row.fail("a row must be a sequence [t, x, y, z], e.g. [0.1 s, 0, 0, -5 mm]");
+    const std::vector<CaseNode> e = row.elements();
+    if (e.size() != 4)
+      row.fail("a row must hold 4 values [t, x, y, z] (a time, then the displacement), got " + std::to_string(e.size()));
+    const double t = e[0].as_quantity(Quantity::time, Bound::non_negative);
+    if (!times.empty() && !(t > times.back()))
+      e[0].fail("times must increase strictly from row to row: '" + e[0].as_string() + "' is not after the previous row's '" +
+                previous + "'");
+    times.push_back(t);
+    previous = e[0].as_string();
+    displacements.push_back(vec3(quantities({e[1], e[2], e[3]}, Quantity::length, Bound::any, "[0.1 s, 0, 0, -5 mm]")));
+  }
+  return WallMotion::translation_table(times, displacements, start);
+}
+
 WallMotion read_motion(const CaseNode& n) {
   n.expect_map();
   const std::string type =
@@ -267,8 +306,15 @@ WallMotion read_motion(const CaseNode& n) {
     }
     const double start = n.quantity_or("start_time", Quantity::time, 0.0, Bound::non_negative);
     if (type == "translation") {
-      n.check_keys({"type", "velocity", "start_time"});
-      return WallMotion::translation(vector_quantity(n.child("velocity"), Quantity::velocity), start);
+      n.check_keys({"type", "velocity", "positions", "start_time"});
+      const auto velocity = n.optional_child("velocity");
+      const auto positions = n.optional_child("positions");
+      if (velocity && positions) positions->fail("give velocity or positions, not both");
+      if (positions) return read_translation_table(*positions, start);
+      if (!velocity)
+        throw CaseError(n.file(), n.line(), n.key() + ".velocity",
+                        "missing required key (or positions: rows [t, x, y, z] of the wall's displacement in time)");
+      return WallMotion::translation(vector_quantity(*velocity, Quantity::velocity), start);
     }
     if (type == "rotation") {
       n.check_keys({"type", "speed", "axis", "point", "angle", "start_time"});

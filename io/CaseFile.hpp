@@ -43,7 +43,10 @@
 ///           size: [40 mm, 40 mm, 40 mm]
 ///         motion:                   # optional, default fixed; every kind takes start_time (0 s)
 ///           type: fixed             # fixed
-///           # translation:  velocity [vx, vy, vz m/s]
+///           # translation:  velocity [vx, vy, vz m/s], or instead positions: 2..32 rows
+///           #               [t, x, y, z], e.g. [[0 s, 0, 0, 0], [0.1 s, 0, 0, -5 mm]]: the
+///           #               displacement at motion time t (strictly increasing, a unit in every
+///           #               row), linear in between, held before the first and after the last row
 ///           # rotation:     speed "60 rpm", axis (default +z), point (default origin), angle (0 deg)
 ///           # gyration:     speed (precession), inclination "0.5 deg", axis, pivot, offset (0 m),
 ///           #               phase (0 deg)

@@ -262,3 +262,110 @@ TEST_CASE("case file: errors name the file, the line and the key", "[case_file]"
                "particles[1].origin", "without a region");
   }
 }
+
+namespace {
+
+const std::string kPlateMotion = "    motion: { type: rotation, speed: 60 rpm }";
+
+/// kGood with the plate moved by a table of positions: \p rows the lines after `positions:`.
+std::string with_positions(const std::string& rows, const std::string& extra = "") {
+  return edit(kPlateMotion, "    motion:\n      type: translation\n" + extra + "      positions:\n" + rows);
+}
+
+/// The line of kGood's plate motion: with_positions' `positions:` is 2 lines (+ extra lines) below it.
+int positions_line(int extra_lines = 0) { return line_of(kPlateMotion) + 2 + extra_lines; }
+
+}  // namespace
+
+TEST_CASE("case file: a translation given as positions in time is the table's linear interpolation", "[case_file][motion]") {
+  const CaseDescription c = parse(with_positions("        - [0 s, 0, 0, 0]\n"
+                                                 "        - [0.1 s, 0, 0, -5 mm]\n"
+                                                 "        - [0.3 s, 10, 0, -5 mm]\n"
+                                                 "        - [400 ms, 10, 2, 1 mm]\n",
+                                                 "      start_time: 50 ms\n"));
+  REQUIRE(c.walls.size() == 3);
+  const oredem::WallMotion& m = c.walls[2].motion;
+  REQUIRE(m.kind == oredem::MotionKind::tabulated_translation);
+  CHECK(m.start_time == 0.05);
+  REQUIRE(m.table.num_knots == 4);
+  CHECK(m.table.time[3] == 0.4);
+  CHECK(same(m.table.translation[2], Vec3{0.01, 0, -0.005}));
+
+  // Hand-computed: at world time t the table is read at tau = t - 50 ms, linear in each segment.
+  struct Expected {
+    double t;
+    Vec3 x, v;  // m, m/s
+  };
+  const Expected expected[] = {
+      {0.02, {0, 0, 0}, {0, 0, 0}},                    // before start_time: the first row, at rest
+      {0.10, {0, 0, -0.0025}, {0, 0, -0.05}},          // tau 0.05: halfway down the first segment
+      {0.25, {0.005, 0, -0.005}, {0.05, 0, 0}},        // tau 0.2: halfway along x
+      {0.40, {0.01, 0.001, -0.002}, {0, 0.02, 0.06}},  // tau 0.35: halfway up the last segment
+      {0.50, {0.01, 0.002, 0.001}, {0, 0, 0}},         // tau 0.45: after the last row, held at rest
+  };
+  const Vec3 p{0.003, -0.02, 0.001};  // any point of the wall: a translation moves all alike
+  for (const Expected& e : expected) {
+    INFO("t = " << e.t << " s");
+    const oredem::Pose pose = m.pose(e.t);
+    CHECK(pose.rotation.w == 1.0);
+    const Vec3 v = m.velocity_at(p, e.t);
+    for (int d = 0; d < 3; ++d) {
+      CHECK(pose.translation[d] == Approx(e.x[d]).margin(1e-15));
+      CHECK(v[d] == Approx(e.v[d]).margin(1e-13));
+    }
+  }
+
+  // The limit itself is accepted: max_knots rows.
+  std::string rows;
+  for (int k = 0; k < oredem::TabulatedTranslation::max_knots; ++k)
+    rows += "        - [" + std::to_string(k) + " ms, 0, 0, " + std::to_string(k % 3) + " mm]\n";
+  CHECK(parse(with_positions(rows)).walls[2].motion.table.num_knots == oredem::TabulatedTranslation::max_knots);
+}
+
+TEST_CASE("case file: errors of a translation given as positions name the line and the key", "[case_file][motion]") {
+  const std::string k = "walls.plate.motion";
+  const std::string row0 = "        - [0 s, 0, 0, 0]\n";
+  const int first_row = positions_line() + 1;
+  SECTION("velocity or positions, exactly one") {
+    check_error(with_positions(row0 + "        - [0.1 s, 0, 0, -5 mm]\n", "      velocity: [0, 0, -1 m/s]\n"),
+                positions_line(1), k + ".positions", "give velocity or positions, not both");
+    check_edit(kPlateMotion, "    motion: { type: translation }", k + ".velocity", "missing required key (or positions");
+    check_edit(kPlateMotion, "    motion: { type: translation, position: [[0 s, 0, 0, 0]] }", k + ".position",
+               "did you mean 'positions'?");
+  }
+  SECTION("times must increase strictly") {
+    check_error(with_positions(row0 + "        - [0.2 s, 0, 0, -5 mm]\n        - [0.1 s, 0, 0, -5 mm]\n"), first_row + 2,
+                k + ".positions[2][0]", "times must increase strictly from row to row: '0.1 s' is not after the previous row's '0.2 s'");
+    check_error(with_positions(row0 + "        - [100 ms, 0, 0, -5 mm]\n        - [0.1 s, 0, 0, -5 mm]\n"), first_row + 2,
+                k + ".positions[2][0]", "times must increase strictly");
+    check_error(with_positions("        - [-1 s, 0, 0, 0]\n        - [0.1 s, 0, 0, -5 mm]\n"), first_row,
+                k + ".positions[0][0]", "must not be negative");
+  }
+  SECTION("a row is 4 numbers [t, x, y, z]") {
+    check_error(with_positions(row0 + "        - [0.1 s, 0, -5 mm]\n"), first_row + 1, k + ".positions[1]",
+                "a row must hold 4 values [t, x, y, z]");
+    check_error(with_positions(row0 + "        - [0.1 s, 0, 0, 0, -5 mm]\n"), first_row + 1, k + ".positions[1]",
+                "got 5");
+    check_error(with_positions(row0 + "        - 0.1 s\n"), first_row + 1, k + ".positions[1]",
+                "a row must be a sequence [t, x, y, z]");
+    check_error(with_positions(row0 + "        - [0.1 s, 0, down, -5 mm]\n"), first_row + 1, k + ".positions[1][2]",
+                "'down'");
+    check_error(with_positions(row0 + "        - [0.1, 0, 0, -5 mm]\n"), first_row + 1, k + ".positions[1][0]",
+                "needs a unit");
+    check_error(with_positions(row0 + "        - [0.1 s, 0, 0, -5]\n"), first_row + 1, k + ".positions[1][1]",
+                "write the unit once");
+    check_error(with_positions(row0 + "        - [0.1 s, 0, 0, -5 s]\n"), first_row + 1, k + ".positions[1][1]",
+                "length");
+  }
+  SECTION("at least 2 rows, at most max_knots") {
+    check_error(with_positions(row0), positions_line(), k + ".positions", "needs at least 2 rows [t, x, y, z], got 1");
+    check_edit(kPlateMotion, "    motion: { type: translation, positions: [] }", k + ".positions", "got 0");
+    check_edit(kPlateMotion, "    motion: { type: translation, positions: 5 mm }", k + ".positions",
+               "expected a sequence of rows [t, x, y, z]");
+    std::string rows;
+    for (int r = 0; r <= oredem::TabulatedTranslation::max_knots; ++r)
+      rows += "        - [" + std::to_string(r) + " ms, 0, 0, 1 mm]\n";
+    check_error(with_positions(rows), positions_line(), k + ".positions",
+                "at most 32 rows (the knot limit of a tabulated translation), got 33");
+  }
+}
