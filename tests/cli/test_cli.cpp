@@ -1,23 +1,33 @@
 // The oredem executable (OREDEM_EXE): bad arguments and bad case files give one line on stderr
 // starting "oredem:" and exit code 2; a tiny case writes its outputs; a run stopped halfway and
-// restarted ends bit-identical to an uninterrupted one.
+// restarted ends bit-identical to an uninterrupted one; progress lines on stderr.
 #include <catch2/catch.hpp>
 
+#include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <regex>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "core/ParticleStore.hpp"
 #include "core/ShapeStore.hpp"
 #include "io/Checkpoint.hpp"
+
+// Last: <signal.h> defines si_value, a parameter name in core/Units.hpp.
+#include <csignal>
+
+extern char** environ;
 
 namespace fs = std::filesystem;
 
@@ -141,6 +151,89 @@ template <class T>
 bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
   return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
 }
+
+/// Polls \p done every 10 ms for at most \p seconds of wall time; true once it holds.
+bool wait_until(const std::function<bool()>& done, double seconds) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (!done()) {
+    if (std::chrono::steady_clock::now() > deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return true;
+}
+
+/// `oredem ARGS` running in \p dir, started with fork + exec (no shell between, so a signal sent
+/// to pid reaches oredem itself), stdout and stderr to files in \p dir. Killed (SIGKILL) if the
+/// test leaves it running, e.g. when a REQUIRE fails.
+class Child {
+ public:
+  Child(const fs::path& dir, const std::vector<std::string>& args)
+      : out_(dir / "child_stdout.txt"), err_(dir / "child_stderr.txt") {
+    // Everything the child needs is built before fork: between fork and exec a child of this
+    // multithreaded process (Kokkos' OpenMP threads) may only make async-signal-safe calls.
+    std::vector<std::string> argv_s{OREDEM_EXE};
+    argv_s.insert(argv_s.end(), args.begin(), args.end());
+    std::vector<std::string> env_s{"OMP_PROC_BIND=false"};  // unbound threads: no Kokkos advice
+    for (char** e = environ; *e; ++e)
+      if (std::strncmp(*e, "OMP_PROC_BIND=", 14) != 0) env_s.emplace_back(*e);
+    std::vector<char*> argv, envp;
+    for (auto& a : argv_s) argv.push_back(a.data());
+    for (auto& e : env_s) envp.push_back(e.data());
+    argv.push_back(nullptr);
+    envp.push_back(nullptr);
+    const std::string dir_s = dir.string(), out_s = out_.string(), err_s = err_.string();
+    pid_ = ::fork();
+    REQUIRE(pid_ >= 0);
+    if (pid_ == 0) {
+      const int o = ::open(out_s.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      const int e = ::open(err_s.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      if (o < 0 || e < 0 || ::chdir(dir_s.c_str()) != 0 || ::dup2(o, 1) < 0 || ::dup2(e, 2) < 0) ::_exit(126);
+      ::execve(argv[0], argv.data(), envp.data());
+      ::_exit(127);
+    }
+  }
+  Child(const Child&) = delete;
+  Child& operator=(const Child&) = delete;
+  ~Child() {
+    if (pid_ > 0) {
+      ::kill(pid_, SIGKILL);
+      ::waitpid(pid_, nullptr, 0);
+    }
+  }
+
+  pid_t pid() const { return pid_; }
+  std::string err() const { return read_text(err_); }
+  std::string out() const { return read_text(out_); }
+
+  /// Sends \p sig (while the child has not been reaped, so the pid is still its own).
+  void signal(int sig) const {
+    REQUIRE(pid_ > 0);
+    REQUIRE(::kill(pid_, sig) == 0);
+  }
+
+  /// Waits at most \p seconds for the child to end; its waitpid status, or -1 when it did not
+  /// end in time (then it is killed).
+  int wait(double seconds) {
+    int status = -1;
+    const bool ended = wait_until(
+        [&] {
+          const pid_t r = ::waitpid(pid_, &status, WNOHANG);
+          return r == pid_ || r < 0;
+        },
+        seconds);
+    if (!ended) {
+      ::kill(pid_, SIGKILL);
+      ::waitpid(pid_, nullptr, 0);
+      status = -1;
+    }
+    pid_ = -1;
+    return status;
+  }
+
+ private:
+  pid_t pid_ = -1;
+  fs::path out_, err_;
+};
 
 }  // namespace
 
@@ -308,4 +401,50 @@ TEST_CASE("oredem run: the shipped breakage example keeps its mass in particles 
   const std::string psd = read_text(d / "out" / "size_distribution.csv");
   CHECK(psd.rfind("sieve_mm,all,copper_ore,copper_ore/particles0\n", 0) == 0);
   CHECK(fs::is_regular_file(d / "out" / "size_distribution_mass.csv"));
+}
+
+TEST_CASE("oredem run without --quiet shows progress: simulated time, steps per second and an ETA", "[cli][progress]") {
+  // Progress lines come every ~2 s of wall time, so the run is made far longer than that (10 s
+  // simulated: minutes of wall time) and stopped by a signal once the first line is out.
+  const fs::path d = work_dir("progress");
+  const double duration = 10;  // s, as in the case below
+  write_case(d / "long.yaml",
+             replaced(replaced(kTiny, "duration: 0.01 s", "duration: 10 s"), "output_interval: 0.0025 s", "output_interval: 1 s"));
+  Child child(d, {"run", "long.yaml", "--out", "out"});
+  const std::regex progress(R"(oredem: t = (\S+) / (\S+) s \((\S+)%\), step (\d+), (\S+) steps/s, (\S+) particle-steps/s, )"
+                            R"((\d+) particles, (\d+) breakages, ETA (\d+):(\d\d):(\d\d)\n)");
+  std::smatch m;
+  std::string err;
+  const bool shown = wait_until(
+      [&] {
+        err = child.err();
+        return std::regex_search(err, m, std::regex(R"(oredem: t = [^\n]*\n)"));
+      },
+      60);
+  INFO("stderr: " << err);
+  REQUIRE(shown);  // no progress line within 60 s
+  child.signal(SIGINT);
+  const int status = child.wait(60);
+  CHECK((WIFEXITED(status) && WEXITSTATUS(status) == 130));
+
+  // The start line, then the progress line with its numbers.
+  CHECK(err.rfind("oredem: run long.yaml: 12 particles, ", 0) == 0);
+  CHECK(err.find("timestep 2e-06 s (shorter once fragments appear), about 5000000 steps to 10 s\n") != std::string::npos);
+  REQUIRE(std::regex_search(err, m, progress));
+  const double t = std::stod(m[1]), end = std::stod(m[2]), percent = std::stod(m[3]);
+  const double step = std::stod(m[4]), rate = std::stod(m[5]), particle_rate = std::stod(m[6]);
+  const double eta = 3600.0 * std::stod(m[9]) + 60.0 * std::stod(m[10]) + std::stod(m[11]);
+  CHECK(end == duration);
+  CHECK(t > 0);
+  CHECK(t < duration);
+  CHECK(std::abs(percent - 100 * t / duration) <= 0.051);  // printed with one decimal
+  CHECK(step == Approx(t / 2e-6).epsilon(1e-5));           // a fixed 2 us timestep
+  CHECK(rate > 0);
+  CHECK(particle_rate == Approx(12 * rate).epsilon(1e-3));
+  CHECK(std::stoi(m[7]) == 12);
+  CHECK(std::stoi(m[8]) == 0);
+  // The ETA is the remaining simulated time at the rate so far: elapsed = step / rate (from
+  // step 0), rate of simulated time = t / elapsed. Rounded to 1 s; rate has 4 digits.
+  const double expected_eta = (duration - t) * (step / rate) / t;
+  CHECK(std::abs(eta - expected_eta) <= 1 + 1e-3 * expected_eta);
 }
