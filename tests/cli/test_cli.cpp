@@ -1,6 +1,7 @@
 // The oredem executable (OREDEM_EXE): bad arguments and bad case files give one line on stderr
 // starting "oredem:" and exit code 2; a tiny case writes its outputs; a run stopped halfway and
-// restarted ends bit-identical to an uninterrupted one; progress lines on stderr.
+// restarted ends bit-identical to an uninterrupted one; progress lines on stderr; SIGINT and
+// SIGTERM stop a run with a checkpoint it can be restarted from.
 #include <catch2/catch.hpp>
 
 #include <fcntl.h>
@@ -235,6 +236,15 @@ class Child {
   fs::path out_, err_;
 };
 
+/// The simulated time recorded in a checkpoint of `oredem run`, s.
+double checkpoint_time(const fs::path& checkpoint) {
+  oredem::ParticleStore particles;
+  oredem::ShapeStore shapes;
+  oredem::CheckpointExtras extras;
+  oredem::read_checkpoint(checkpoint.string(), particles, shapes, &extras);
+  return extras.doubles("simulation_time_timestep_skin_absorbed").at(0);
+}
+
 }  // namespace
 
 TEST_CASE("oredem run: bad arguments and bad case files", "[cli]") {
@@ -447,4 +457,59 @@ TEST_CASE("oredem run without --quiet shows progress: simulated time, steps per 
   // step 0), rate of simulated time = t / elapsed. Rounded to 1 s; rate has 4 digits.
   const double expected_eta = (duration - t) * (step / rate) / t;
   CHECK(std::abs(eta - expected_eta) <= 1 + 1e-3 * expected_eta);
+}
+
+TEST_CASE("oredem run: SIGINT and SIGTERM stop a run with a checkpoint; --restart ends bit-identical", "[cli][signal]") {
+  const fs::path d = work_dir("signal");
+  // 20000 steps (about 3 s on 2 threads): long enough that a signal sent once the first frame
+  // after t = 0 is out lands mid-run; frames every 0.5 ms so that comes early.
+  const std::string text = replaced(replaced(kTiny, "duration: 0.01 s", "duration: 0.04 s"), "output_interval: 0.0025 s",
+                                    "output_interval: 0.0005 s");
+  write_case(d / "sig.yaml", text);
+  REQUIRE(run(d, "run sig.yaml --out full --quiet").code == 0);
+  const Particles full = read_particles(d / "full" / "checkpoint.h5");
+  REQUIRE(full.slots == 12);
+  const std::string full_series = read_text(d / "full" / "series.csv");
+
+  for (const int sig : {SIGINT, SIGTERM}) {
+    const std::string name = sig == SIGINT ? "int" : "term";
+    {
+      INFO("signal SIG" << (sig == SIGINT ? "INT" : "TERM"));
+      const fs::path out = d / name;
+      Child child(d, {"run", "sig.yaml", "--out", name, "--quiet"});
+      // The frame at 0.5 ms is written inside the step loop, after the handlers are installed.
+      const bool stepping = wait_until([&] { return fs::exists(out / "particles_000001.h5"); }, 60);
+      INFO("stderr: " << child.err());
+      REQUIRE(stepping);  // the run never reached its second frame within 60 s
+      child.signal(sig);
+      const int status = child.wait(60);
+      REQUIRE(status != -1);  // it did not exit within 60 s of the signal
+      CHECK_FALSE(WIFSIGNALED(status));
+      REQUIRE(WIFEXITED(status));
+      CHECK(WEXITSTATUS(status) == 130);
+      const std::string said = child.out();
+      CHECK(said.find("stopped by a signal") != std::string::npos);
+      CHECK(said.find("continue with: oredem run sig.yaml --out " + name + " --restart " + name + "/checkpoint.h5") !=
+            std::string::npos);
+      CHECK(child.err().empty());
+
+      // Stopped halfway: the checkpoint is at a time before the end, with all 12 particles.
+      REQUIRE(fs::is_regular_file(out / "checkpoint.h5"));
+      const double stopped_at = checkpoint_time(out / "checkpoint.h5");
+      CHECK(stopped_at > 0);
+      CHECK(stopped_at < 0.04);
+      CHECK(read_particles(out / "checkpoint.h5").slots == 12);
+
+      const Result r = run(d, "run sig.yaml --out " + name + " --quiet --restart " + name + "/checkpoint.h5");
+      INFO("restart stderr: " << r.err);
+      REQUIRE(r.code == 0);
+      const Particles b = read_particles(out / "checkpoint.h5");
+      CHECK(b.slots == full.slots);
+      CHECK(same_bits(full.x, b.x));
+      CHECK(same_bits(full.v, b.v));
+      CHECK(same_bits(full.w, b.w));
+      CHECK(same_bits(full.q, b.q));
+      CHECK(read_text(out / "series.csv") == full_series);
+    }
+  }
 }
