@@ -44,8 +44,10 @@ std::string length(double m) { return format_quantity(m, Quantity::length, 4); }
 /// diameter: a sphere can overlap only spheres in its own cell and the 26 around it.
 class PlacedSpheres {
  public:
-  /// Rehashes for spheres of diameter up to \p diameter (a new generator may have larger ones).
+  /// Rehashes for a new generator's spheres of diameter up to \p diameter: the cell must hold the
+  /// largest diameter of the spheres to test and of those placed (a pair's reach, r_a + r_b).
   void reserve_diameter(double diameter) {
+    diameter = std::max(diameter, largest_diameter_);
     if (diameter <= cell_) return;
     cell_ = diameter;
     cells_.clear();
@@ -66,6 +68,8 @@ class PlacedSpheres {
     return false;
   }
   void add(const Vec3& c, double r) {
+    largest_diameter_ = std::max(largest_diameter_, 2 * r);
+    if (2 * r > cell_ && cell_ > 0) reserve_diameter(2 * r);  // not for a generator's own particles (sized in advance)
     centres_.push_back(c);
     radii_.push_back(r);
     if (cell_ > 0) cells_[key(cell_of(c))].push_back(static_cast<int>(centres_.size()) - 1);
@@ -82,7 +86,7 @@ class PlacedSpheres {
     const auto part = [](long long v) { return static_cast<std::uint64_t>(v) & 0x1FFFFFULL; };
     return part(c[0]) | part(c[1]) << 21 | part(c[2]) << 42;
   }
-  double cell_ = 0;
+  double cell_ = 0, largest_diameter_ = 0;
   std::vector<Vec3> centres_;
   std::vector<double> radii_;
   std::unordered_map<std::uint64_t, std::vector<int>> cells_;

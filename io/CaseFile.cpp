@@ -289,10 +289,31 @@ WallMotion read_translation_table(const CaseNode& table, double start) {
 
 WallMotion read_motion(const CaseNode& n) {
   n.expect_map();
-  const std::string type =
-      n.enumeration("type", {"fixed", "translation", "rotation", "gyration", "free_spin", "gyration_free_spin"});
+  const std::string type = n.enumeration(
+      "type", {"fixed", "translation", "rotation", "gyration", "free_spin", "gyration_free_spin", "composed"});
   const Vec3 z{0, 0, 1};
   try {
+    if (type == "composed") {
+      // Two prescribed motions, the first carrying the mesh, the second carrying the result
+      // (WallMotion::compose); the start time is the composed motion's.
+      n.check_keys({"type", "motions", "start_time"});
+      const CaseNode list = n.child("motions");
+      list.expect_sequence(2);
+      const double start = n.quantity_or("start_time", Quantity::time, 0.0, Bound::non_negative);
+      WallMotion parts[2];
+      const std::vector<CaseNode> e = list.elements();
+      for (int k = 0; k < 2; ++k) {
+        e[k].expect_map();
+        const std::string kind = e[k].enumeration("type", {"translation", "rotation", "gyration"});
+        if (e[k].has("start_time")) e[k].child("start_time").fail("give start_time once, for the composed motion");
+        parts[k] = read_motion(e[k]);
+        parts[k].start_time = start;
+        if (k == 1 && parts[1].kind == parts[0].kind)
+          e[1].child("type").fail("the two composed motions must be of different kinds (this " + kind +
+                                  " would take the place of the first)");
+      }
+      return WallMotion::compose(parts[0], parts[1]);
+    }
     if (type == "fixed") {
       n.check_keys({"type"});
       return WallMotion::fixed();

@@ -52,6 +52,9 @@
 ///           #               phase (0 deg)
 ///           # free_spin:    moment_of_inertia "1.304 kg m2", axis, point, speed (initial, 0 rpm)
 ///           # gyration_free_spin: the gyration keys plus moment_of_inertia and spin_speed
+///           # composed:     motions, two of translation / rotation / gyration of different
+///           #               kinds, without start_time: the first moves the mesh, the second
+///           #               moves the result (a rotor turning on a moving frame)
 ///         on_time: 0 s              # optional: the wall takes part for on_time <= t < off_time
 ///         off_time: 0.4 s           # optional
 ///     particles:                    # required, a list of generators

@@ -513,3 +513,64 @@ TEST_CASE("oredem run: SIGINT and SIGTERM stop a run with a checkpoint; --restar
     }
   }
 }
+
+TEST_CASE("oredem run: random placement fills its region without overlaps, the same for the same seed", "[cli]") {
+  // A lattice layer at the bottom and 120 randomly placed particles (shape mix, size range) in a
+  // region overlapping it; no gravity and no velocity, so after a few steps without contact the
+  // checkpoint holds the placed centres. Every bounding sphere must lie in its generator's box and
+  // meet no other particle's, and the seed must decide the placement.
+  const std::string text = replaced(replaced(replaced(replaced(kTiny, "duration: 0.01 s", "duration: 2e-5 s"), "output_interval: 0.0025 s", "output_interval: 1e-5 s"), "  seed: 5\n",
+                                             "  seed: 5\n  gravity: [0, 0, 0]\n"),
+                                    "    count: 12\n    velocity: [0, 0, -0.3 m/s]\n",
+                                    "    count: 12\n"
+                                    "  - type: random\n"
+                                    "    shape: [{ name: ore, fraction: 0.5 }, { name: ball, fraction: 0.5 }]\n"
+                                    "    material: ore\n"
+                                    "    size_range: [2 mm, 3 mm]\n"
+                                    "    region: { box: { min: [-11, -11, 1.5 mm], max: [11, 11, 19 mm] } }\n"
+                                    "    count: 120\n");
+  const fs::path d = work_dir("random");
+  write_case(d / "a.yaml", text);
+  write_case(d / "b.yaml", text);
+  write_case(d / "c.yaml", replaced(text, "seed: 5", "seed: 6"));
+  write_case(d / "full.yaml", replaced(text, "count: 120", "count: 2000"));
+  for (const char* name : {"a", "b", "c"}) {
+    const Result r = run(d, std::string("run ") + name + ".yaml --out " + name + " --quiet");
+    INFO(name << ": " << r.err);
+    REQUIRE(r.code == 0);
+  }
+  oredem::ParticleStore particles;
+  oredem::ShapeStore shapes;
+  oredem::read_checkpoint((d / "a" / "checkpoint.h5").string(), particles, shapes);
+  const int n = particles.num_slots();
+  REQUIRE(n == 132);
+  const auto x = host(particles.position, n);
+  const auto shape = host(particles.shape, n);
+  const oredem::HostShapeAccessor acc = shapes.host_accessor();
+  const double lo[3] = {-0.011, -0.011, 0.0015}, hi[3] = {0.011, 0.011, 0.019};
+  int outside = 0, overlapping = 0;
+  for (int i = 0; i < n; ++i) {
+    const double r = acc.bounding_radius(shape[i]);
+    for (int k = 0; k < 3; ++k) outside += x[i][k] - r < lo[k] - 1e-12 || x[i][k] + r > hi[k] + 1e-12;
+    for (int j = 0; j < i; ++j) {
+      const double reach = r + acc.bounding_radius(shape[j]);
+      overlapping += oredem::norm2(x[i] - x[j]) < reach * reach;
+    }
+  }
+  CHECK(outside == 0);
+  CHECK(overlapping == 0);
+  const Particles a = read_particles(d / "a" / "checkpoint.h5");
+  const Particles b = read_particles(d / "b" / "checkpoint.h5");
+  const Particles c = read_particles(d / "c" / "checkpoint.h5");
+  CHECK(same_bits(a.x, b.x));
+  CHECK_FALSE(same_bits(a.x, c.x));
+  // Too many for the region: one line at the region's line, saying how far it got.
+  const Result r = run(d, "run full.yaml --quiet");
+  INFO(r.err);
+  CHECK(r.code == 2);
+  const std::size_t region = text.find("    region:", text.find("type: random"));
+  const long line = 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(region), '\n');
+  CHECK(r.err.find("full.yaml:" + std::to_string(line) + ": key 'particles[1].region': random placement put ") !=
+        std::string::npos);
+  CHECK(r.err.find("of count 2000 particles in the region") != std::string::npos);
+}

@@ -369,3 +369,62 @@ TEST_CASE("case file: errors of a translation given as positions name the line a
                 "at most 32 rows (the knot limit of a tabulated translation), got 33");
   }
 }
+
+TEST_CASE("case file: a composed motion is its two motions one after the other", "[case_file][motion]") {
+  const std::string composed = "    motion: { type: composed, start_time: 0.1 s, motions: [{ type: rotation, speed: 60 rpm, "
+                               "point: [0, 10 mm, 0] }, { type: translation, velocity: [0, 0, -1 m/s] }] }";
+  const CaseDescription c = parse(edit(kPlateMotion, composed));
+  const oredem::WallMotion& m = c.walls[2].motion;
+  REQUIRE(m.kind == oredem::MotionKind::composed);
+  CHECK(m.inner == oredem::MotionKind::rotation);
+  CHECK(m.outer == oredem::MotionKind::constant_velocity);
+  CHECK(m.start_time == 0.1);
+  // By hand at t = 0.35 s (tau 0.25 s): a quarter turn (60 rpm) about +z through (0, 10 mm, 0),
+  // then 0.25 m down. The point (10 mm, 10 mm, 0) turns to (0, 20 mm, 0) and drops.
+  const Vec3 x = m.pose(0.35).apply(Vec3{0.01, 0.01, 0});
+  CHECK(x.x == Approx(0.0).margin(1e-15));
+  CHECK(x.y == Approx(0.02).margin(1e-15));
+  CHECK(x.z == Approx(-0.25).margin(1e-15));
+  const Vec3 v = m.velocity_at(x, 0.35);  // 2 pi rad/s about the moved axis, plus 1 m/s down
+  CHECK(v.x == Approx(-2 * M_PI * 0.01).margin(1e-12));
+  CHECK(v.y == Approx(0.0).margin(1e-12));
+  CHECK(v.z == Approx(-1.0).margin(1e-12));
+  const std::string k = "walls.plate.motion";
+  check_edit(kPlateMotion, "    motion: { type: composed, motions: [{ type: rotation, speed: 60 rpm }] }", k + ".motions",
+             "expected a sequence of 2");
+  check_edit(kPlateMotion,
+             "    motion: { type: composed, motions: [{ type: rotation, speed: 60 rpm }, { type: rotation, speed: 1 rpm }] }",
+             k + ".motions[1].type", "must be of different kinds");
+  check_edit(kPlateMotion,
+             "    motion: { type: composed, motions: [{ type: free_spin, moment_of_inertia: 1 kg m2 }, { type: rotation, "
+             "speed: 1 rpm }] }",
+             k + ".motions[0].type", "free_spin");
+  check_edit(kPlateMotion,
+             "    motion: { type: composed, motions: [{ type: rotation, speed: 60 rpm, start_time: 1 s }, { type: "
+             "translation, velocity: [0, 0, 1 m/s] }] }",
+             k + ".motions[0].start_time", "give start_time once");
+}
+
+TEST_CASE("case file: particles of type random need a region and a count, and take no lattice keys", "[case_file]") {
+  const std::string lattice = "  - type: lattice\n    shape: ore";
+  const std::string random = edit(lattice.substr(0, lattice.find('\n')), "  - type: random");
+  const CaseDescription c = parse(random);
+  REQUIRE(c.particles.size() == 2);
+  CHECK(c.particles[0].random_placement);
+  CHECK_FALSE(c.particles[1].random_placement);
+  CHECK(*c.particles[0].count == 100);
+  CHECK(same(c.particles[0].region_max, Vec3{0.02, 0.02, 0.06}));
+  // Line numbers are those of kGood (edit() replaces one line by one).
+  const int at = line_of(lattice);
+  const auto edit2 = [&](const std::string& old, const std::string& now) {
+    std::string t = random;
+    const auto p = t.find(old);
+    REQUIRE(p != std::string::npos);
+    return t.replace(p, old.size(), now);
+  };
+  check_error(edit2("    count: 100\n", "    # no count\n"), at, "particles[0].count", "missing required key");
+  check_error(edit2("    region: { box: { min: [-20, -20, 5 mm], max: [20, 20, 60 mm] } }\n", "    origin: [0, 0, 0]\n"),
+              line_of("    region: { box: { min: [-20, -20, 5 mm]"), "particles[0].origin", "unknown key");
+  check_error(edit2("    count: 100\n", "    count: 100\n    spacing: 1 cm\n"), line_of("    count: 100") + 1,
+              "particles[0].spacing", "unknown key");
+}
