@@ -82,6 +82,8 @@ inline std::vector<Triangle> open_box(double hx, double hy, double hz) {
 #include <random>
 
 #include "core/ShapeGenerators.hpp"
+#include "core/TriangleMesh.hpp"
+#include "core/WallMotion.hpp"
 #include "kernels/Simulation.hpp"
 
 namespace oredem::test {
@@ -93,6 +95,33 @@ inline int add_bed_shape(Simulation& sim, const std::string& kind, double size, 
   ConvexPolyhedron p = kind == "box8" ? make_box(1.0, 0.8, 0.6) : generate_particle_shape(spec_particle_shape(1), seed);
   scale_to_sieve_size(p, size);
   return sim.shapes().add(p);
+}
+
+/// A host copy of a device View.
+template <class V>
+auto host(const V& v) {
+  return Kokkos::create_mirror_view_and_copy(HostSpace(), v);
+}
+
+/// 27 small box8 blocks (5 mm) in 9 columns of 3, 12 mm apart, 0.5-14 mm above a square plate
+/// (50 mm, material 1) in z = 0 that moves by \p motion: they fall onto it and onto each other.
+inline void blocks_on_plate(Simulation& sim, const WallMotion& motion) {
+  const int shape = add_bed_shape(sim, "box8", 0.005);
+  std::vector<ParticleSpec> specs;
+  for (int k = 0; k < 27; ++k) {
+    ParticleSpec s;
+    s.shape = shape;
+    s.position = Vec3{-0.012 + 0.012 * (k % 3), -0.012 + 0.012 * ((k / 3) % 3), 0.004 + 0.007 * (k / 9)};
+    s.orientation = Quat::from_axis_angle(Vec3{0.3, 1, 0.2 * k}, 0.1 * k);
+    specs.push_back(s);
+  }
+  sim.add_particles(specs);
+  Wall plate;
+  plate.name = "plate";
+  plate.mesh = make_plane(Vec3{0, 0, 0}, Vec3{0, 0, 1}, 0.05, 0.05);
+  plate.motion = motion;
+  plate.material = 1;
+  sim.add_wall(plate);
 }
 
 /// Fills an open box with \p n particles of \p shape on a lattice of pitch 1.1 bounding

@@ -29,10 +29,7 @@ Kokkos::View<T*, MemorySpace> device_view(const std::vector<T>& v, const char* l
   return d;
 }
 
-template <class V>
-auto host(const V& v) {
-  return Kokkos::create_mirror_view_and_copy(HostSpace(), v);
-}
+using test::host;
 
 NeighborList make_list(const std::vector<int>& offsets, const std::vector<int>& neighbors) {
   NeighborList l;
@@ -114,8 +111,9 @@ TEST_CASE("remap_contact_history: lasting pairs keep their history, new and re-u
 
 TEST_CASE("contacts keep their springs across list rebuilds: a pile's run is the same with and without them",
           "[history][simulation]") {
-  // 27 blocks in 9 columns of 3 fall on a plate and come to rest on it and on each other: particle-particle and
-  // particle-wall contacts whose tangential springs carry load (friction 0.5). In run B a 28th
+  // 27 blocks (test::blocks_on_plate) fall on a plate and come to rest on it and on each other:
+  // particle-particle and particle-wall contacts whose tangential springs carry load (friction
+  // 0.5). In run B a 28th
   // block flies far away at 8 m/s, so its displacement triggers a full rebuild of both lists every
   // few steps; in run A it stands still. Nothing touches it, so if every lasting contact's history
   // (normal force, overlap, tangential spring, slip state, GJK tetrahedron) is carried across the
@@ -124,27 +122,12 @@ TEST_CASE("contacts keep their springs across list rebuilds: a pile's run is the
   const auto run = [](double tracer_speed, int& rebuilds) {
     SimulationSettings set;
     auto sim = std::make_unique<Simulation>(test::two_materials(1e7, 1e9, 0.3, 0.5, 0.5), set);
-    const int shape = test::add_bed_shape(*sim, "box8", 0.005);
-    std::vector<ParticleSpec> specs;
-    for (int k = 0; k < 27; ++k) {
-      ParticleSpec s;
-      s.shape = shape;
-      s.position = Vec3{-0.012 + 0.012 * (k % 3), -0.012 + 0.012 * ((k / 3) % 3), 0.004 + 0.007 * (k / 9)};
-      s.orientation = Quat::from_axis_angle(Vec3{0.3, 1, 0.2 * k}, 0.1 * k);
-      specs.push_back(s);
-    }
+    test::blocks_on_plate(*sim, WallMotion::fixed());
     ParticleSpec tracer;
-    tracer.shape = shape;
+    tracer.shape = 0;  // the blocks' shape
     tracer.position = Vec3{0.5, 0, 0.01};
     tracer.velocity = Vec3{0, tracer_speed, 0};
-    specs.push_back(tracer);
-    sim->add_particles(specs);
-    Wall plate;
-    plate.name = "plate";
-    plate.mesh = make_plane(Vec3{0, 0, 0}, Vec3{0, 0, 1}, 0.05, 0.05);
-    plate.motion = WallMotion::fixed();
-    plate.material = 1;
-    sim->add_wall(plate);
+    sim->add_particles({tracer});
     sim->prepare();
     sim->step(static_cast<int>(0.1 / sim->timestep()));
     rebuilds = sim->rebuilds();

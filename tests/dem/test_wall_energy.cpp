@@ -15,10 +15,8 @@ using namespace oredem;
 
 namespace {
 
-template <class V>
-auto host(const V& v) {
-  return Kokkos::create_mirror_view_and_copy(HostSpace(), v);
-}
+using test::blocks_on_plate;
+using test::host;
 
 /// Linear and angular momentum (about the world origin) of the live particles.
 void particle_momenta(const Simulation& sim, Vec3& p, Vec3& l) {
@@ -46,26 +44,6 @@ double particle_mass(const Simulation& sim) {
   double total = 0;
   for (int i = 0; i < sim.particles().num_slots(); ++i) total += alive(i) ? m(i) : 0.0;
   return total;
-}
-
-// 27 small blocks on a square plate (material 1) that turns about z through the origin.
-void blocks_on_plate(Simulation& sim, const WallMotion& motion) {
-  const int shape = test::add_bed_shape(sim, "box8", 0.005);
-  std::vector<ParticleSpec> specs;
-  for (int k = 0; k < 27; ++k) {
-    ParticleSpec s;
-    s.shape = shape;
-    s.position = Vec3{-0.012 + 0.012 * (k % 3), -0.012 + 0.012 * ((k / 3) % 3), 0.004 + 0.007 * (k / 9)};
-    s.orientation = Quat::from_axis_angle(Vec3{0.3, 1, 0.2 * k}, 0.1 * k);
-    specs.push_back(s);
-  }
-  sim.add_particles(specs);
-  Wall plate;
-  plate.name = "turntable";
-  plate.mesh = make_plane(Vec3{0, 0, 0}, Vec3{0, 0, 1}, 0.05, 0.05);
-  plate.motion = motion;
-  plate.material = 1;
-  sim.add_wall(plate);
 }
 
 }  // namespace
