@@ -69,7 +69,7 @@ TEST_CASE("a rotating wall: its work equals the particles' energy gain plus what
   // (potential energy) and in `absorbed` (the impacts). The issue's bar, 1% of the wall's work:
   // the accounting uses the step-averaged velocities that make each particle's received work its
   // kinetic energy change under symplectic Euler, so what is left is the rotation's O(dt^2) and
-  // round-off (about 1e-5 of the work here).
+  // round-off (2e-6 of the work here).
   CHECK(std::fabs(work - (gained + absorbed)) < 0.01 * work);
   // The reported power is the work's rate: a wall that turns at 20 rad/s under friction.
   const std::vector<WallReport> r = sim.wall_reports();
