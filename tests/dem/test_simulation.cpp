@@ -160,3 +160,93 @@ TEST_CASE("static and dynamic friction: a block sticks below atan(mu_s) and slid
   CHECK(slid > 0.01);
   CHECK(a == Approx(a_model).epsilon(0.02));
 }
+
+TEST_CASE("particle-particle collisions conserve linear and angular momentum", "[simulation]") {
+  SimulationSettings set;
+  set.gravity = Vec3{0, 0, 0};
+  Simulation sim(test::two_materials(5e8, 1e11, 0.3, 0.5, 0.5), set);
+  ConvexPolyhedron shape1 = generate_particle_shape(spec_particle_shape(1), 7);
+  ConvexPolyhedron shape3 = generate_particle_shape(spec_particle_shape(3), 11);
+  scale_to_sieve_size(shape1, 0.01);
+  scale_to_sieve_size(shape3, 0.008);
+  const int s1 = sim.shapes().add(shape1);
+  const int s2 = sim.shapes().add(shape3);
+  ParticleSpec a, b;
+  a.shape = s1;
+  a.material = 0;
+  a.position = Vec3{-0.012, 0.001, 0.0005};
+  a.velocity = Vec3{2.0, 0.1, 0};
+  a.angular_velocity = Vec3{0, 30, 10};
+  a.orientation = Quat::from_axis_angle(Vec3{1, 2, 3}, 0.7);
+  b.shape = s2;
+  b.material = 0;
+  b.position = Vec3{0.012, -0.001, 0};
+  b.velocity = Vec3{-1.5, 0, 0.2};
+  b.orientation = Quat::from_axis_angle(Vec3{3, -1, 1}, 1.9);
+  sim.add_particles({a, b});
+  sim.prepare();
+  auto totals = [&](Vec3& p, Vec3& l) {
+    auto x = host(sim.particles().position);
+    auto v = host(sim.particles().velocity);
+    auto w = host(sim.particles().angular_velocity);
+    auto q = host(sim.particles().orientation);
+    auto m = host(sim.particles().mass);
+    auto in = host(sim.particles().inertia);
+    p = Vec3{};
+    l = Vec3{};
+    for (int i = 0; i < 2; ++i) {
+      p += m(i) * v(i);
+      l += cross(x(i), m(i) * v(i)) + angular_momentum(q(i), in(i), w(i));
+    }
+  };
+  Vec3 p0, l0, p1, l1;
+  totals(p0, l0);
+  double max_force = 0;
+  const int steps = static_cast<int>(0.012 / sim.timestep());
+  for (int s = 0; s < steps; ++s) {
+    sim.step();
+    max_force = std::fmax(max_force, norm(host(sim.particles().force)(0)));
+  }
+  totals(p1, l1);
+  REQUIRE(max_force > 0);  // they did collide
+  // Equal and opposite forces at one point: momentum exact to round-off; angular momentum
+  // exact for the contact torques, with the O(dt) error of the symplectic Euler position update
+  // in r x p bounded by the collision's short duration.
+  CHECK(norm(p1 - p0) < 1e-12 * norm(p0) + 1e-15);
+  CHECK(norm(l1 - l0) < 1e-6 * norm(l0));
+}
+
+TEST_CASE("with eps = 1 and no friction a bouncing particle keeps its energy", "[simulation]") {
+  for (const char* kind : {"sphere", "box8"}) {
+    SimulationSettings set;
+    Simulation sim(test::two_materials(1e7, 1e9, 1.0, 0.0, 0.0), set);
+    const int shape = test::add_bed_shape(sim, kind, 0.005);
+    sim.add_fixed_wall(test::plate({0, 0, 0}, {0, 0, 1}, {1, 0, 0}, 0.05), 1);
+    ParticleSpec p;
+    p.shape = shape;
+    // Box8 lies flat (its body frame is its principal frame: the thin axis is body z).
+    p.position = Vec3{0.0002, -0.0001, 0.01};
+    sim.add_particles({p});
+    sim.prepare();
+    const EnergyReport e0 = sim.energies();
+    const double total0 = e0.translational + e0.rotational + e0.potential;
+    // About 10 bounces of a 10 mm drop (period 2 sqrt(2 h / g) = 0.09 s).
+    const int steps = static_cast<int>(0.9 / sim.timestep());
+    int bounces = 0;
+    double prev_vz = 0, worst = 0;
+    for (int s = 0; s < steps; s += 50) {
+      sim.step(50);
+      const double vz = Kokkos::create_mirror_view_and_copy(HostSpace(), sim.particles().velocity)(0).z;
+      if (prev_vz < 0 && vz > 0) ++bounces;
+      prev_vz = vz;
+      if (norm(Kokkos::create_mirror_view_and_copy(HostSpace(), sim.particles().force)(0)) == 0) {
+        const EnergyReport e = sim.energies();  // in flight: no elastic energy stored
+        worst = std::fmax(worst, std::fabs(e.translational + e.rotational + e.potential - total0) / total0);
+      }
+    }
+    INFO(kind << ": " << bounces << " bounces, worst relative energy change in flight " << worst);
+    CHECK(bounces >= 8);
+    // Symplectic Euler on an elastic spring: bounded energy error, O(dt) per contact.
+    CHECK(worst < 0.01);
+  }
+}
