@@ -44,10 +44,9 @@ std::string length(double m) { return format_quantity(m, Quantity::length, 4); }
 /// diameter: a sphere can overlap only spheres in its own cell and the 26 around it.
 class PlacedSpheres {
  public:
-  /// Rehashes for a new generator's spheres of diameter up to \p diameter: the cell must hold the
-  /// largest diameter of the spheres to test and of those placed (a pair's reach, r_a + r_b).
+  /// Makes the cell at least \p diameter (rehashing what is placed), before spheres of diameter
+  /// up to \p diameter are tested or added.
   void reserve_diameter(double diameter) {
-    diameter = std::max(diameter, largest_diameter_);
     if (diameter <= cell_) return;
     cell_ = diameter;
     cells_.clear();
@@ -68,11 +67,9 @@ class PlacedSpheres {
     return false;
   }
   void add(const Vec3& c, double r) {
-    largest_diameter_ = std::max(largest_diameter_, 2 * r);
-    if (2 * r > cell_ && cell_ > 0) reserve_diameter(2 * r);  // not for a generator's own particles (sized in advance)
     centres_.push_back(c);
     radii_.push_back(r);
-    if (cell_ > 0) cells_[key(cell_of(c))].push_back(static_cast<int>(centres_.size()) - 1);
+    cells_[key(cell_of(c))].push_back(static_cast<int>(centres_.size()) - 1);
   }
 
  private:
@@ -86,7 +83,7 @@ class PlacedSpheres {
     const auto part = [](long long v) { return static_cast<std::uint64_t>(v) & 0x1FFFFFULL; };
     return part(c[0]) | part(c[1]) << 21 | part(c[2]) << 42;
   }
-  double cell_ = 0, largest_diameter_ = 0;
+  double cell_ = 0;
   std::vector<Vec3> centres_;
   std::vector<double> radii_;
   std::unordered_map<std::uint64_t, std::vector<int>> cells_;
@@ -129,7 +126,10 @@ SceneCounts add_case_particles(const io::CaseDescription& c, Simulation& sim) {
     return id;
   };
 
-  PlacedSpheres placed;  // every generator's bounding spheres, for random placement
+  // Every generator's bounding spheres, kept when a random generator must place around them.
+  const bool any_random = std::any_of(c.particles.begin(), c.particles.end(),
+                                      [](const io::CaseLattice& L) { return L.random_placement; });
+  PlacedSpheres placed;
   std::vector<double> radius_per_size;  // bounding radius per unit sieve size of each case shape
   for (const io::CaseShape& s : c.shapes) radius_per_size.push_back(bounding_radius_per_size(s));
   for (std::size_t g = 0; g < c.particles.size(); ++g) {
@@ -142,6 +142,7 @@ SceneCounts add_case_particles(const io::CaseDescription& c, Simulation& sim) {
       throw L.spacing_at.error("the spacing " + length(L.spacing) + " is smaller than the largest bounding diameter " +
                                length(diameter) + " of this generator's particles: they would start overlapping");
     const double pitch = L.spacing > 0 ? L.spacing : 1.05 * diameter;
+    if (any_random) placed.reserve_diameter(diameter);  // every diameter so far: any pair's reach
 
     // Lattice sites.
     long long nx, ny, nz, count;
@@ -153,7 +154,6 @@ SceneCounts add_case_particles(const io::CaseDescription& c, Simulation& sim) {
           throw L.region_at.error("the region is too small for particles of bounding diameter " + length(diameter));
       count = *L.count;
       nx = ny = nz = 1;
-      placed.reserve_diameter(diameter);
     } else if (L.has_region) {
       const Vec3 extent = L.region_max - L.region_min;
       long long n[3];
@@ -229,7 +229,7 @@ SceneCounts add_case_particles(const io::CaseDescription& c, Simulation& sim) {
       } else {
         s.position = first + pitch * Vec3{double(ix), double(iy), double(iz)};
       }
-      placed.add(s.position, radius);
+      if (any_random) placed.add(s.position, radius);
       sphere_volume += 4.0 / 3.0 * M_PI * radius * radius * radius;
       // Not random: the shape as its prototype was given (body frame back to the input frame).
       s.orientation = L.random_orientation ? random : sim.shapes().frame_change(s.shape).rotation;

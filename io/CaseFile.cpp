@@ -398,12 +398,10 @@ CaseLattice read_lattice(const CaseNode& n, const CaseDescription& c) {
   const std::string type = n.enumeration("type", {"lattice", "random"});
   CaseLattice g;
   g.random_placement = type == "random";
-  if (g.random_placement)
-    n.check_keys({"type", "shape", "material", "size", "size_range", "region", "count", "velocity", "angular_velocity",
-                  "random_orientation"});
-  else
-    n.check_keys({"type", "shape", "material", "size", "size_range", "region", "count", "origin", "columns", "spacing",
-                  "velocity", "angular_velocity", "random_orientation"});
+  std::vector<std::string> keys{"type", "shape", "material", "size", "size_range", "region",
+                                "count", "velocity", "angular_velocity", "random_orientation"};
+  if (!g.random_placement) keys.insert(keys.end(), {"origin", "columns", "spacing"});  // lattice sites
+  n.check_keys(keys);
   g.at = location(n);
   const CaseNode shape = n.child("shape");
   if (shape.is_sequence()) {
