@@ -519,16 +519,18 @@ TEST_CASE("oredem run: random placement fills its region without overlaps, the s
   // region overlapping it; no gravity and no velocity, so after a few steps without contact the
   // checkpoint holds the placed centres. Every bounding sphere must lie in its generator's box and
   // meet no other particle's, and the seed must decide the placement.
-  const std::string text = replaced(replaced(replaced(replaced(kTiny, "duration: 0.01 s", "duration: 2e-5 s"), "output_interval: 0.0025 s", "output_interval: 1e-5 s"), "  seed: 5\n",
-                                             "  seed: 5\n  gravity: [0, 0, 0]\n"),
-                                    "    count: 12\n    velocity: [0, 0, -0.3 m/s]\n",
-                                    "    count: 12\n"
-                                    "  - type: random\n"
-                                    "    shape: [{ name: ore, fraction: 0.5 }, { name: ball, fraction: 0.5 }]\n"
-                                    "    material: ore\n"
-                                    "    size_range: [2 mm, 3 mm]\n"
-                                    "    region: { box: { min: [-11, -11, 1.5 mm], max: [11, 11, 19 mm] } }\n"
-                                    "    count: 120\n");
+  std::string text = replaced(kTiny, "duration: 0.01 s", "duration: 2e-5 s");
+  text = replaced(text, "output_interval: 0.0025 s", "output_interval: 1e-5 s");
+  text = replaced(text, "  seed: 5\n", "  seed: 5\n  gravity: [0, 0, 0]\n");
+  // The lattice keeps kTiny's region (the box below); the random generator fills the same box.
+  text = replaced(text, "    count: 12\n    velocity: [0, 0, -0.3 m/s]\n",
+                  "    count: 12\n"
+                  "  - type: random\n"
+                  "    shape: [{ name: ore, fraction: 0.5 }, { name: ball, fraction: 0.5 }]\n"
+                  "    material: ore\n"
+                  "    size_range: [2 mm, 3 mm]\n"
+                  "    region: { box: { min: [-11, -11, 1.5 mm], max: [11, 11, 19 mm] } }\n"
+                  "    count: 120\n");
   const fs::path d = work_dir("random");
   write_case(d / "a.yaml", text);
   write_case(d / "b.yaml", text);

@@ -84,6 +84,7 @@ inline std::vector<Triangle> open_box(double hx, double hy, double hz) {
 #include "core/ShapeGenerators.hpp"
 #include "core/TriangleMesh.hpp"
 #include "core/WallMotion.hpp"
+#include "kernels/RigidBody.hpp"
 #include "kernels/Simulation.hpp"
 
 namespace oredem::test {
@@ -101,6 +102,25 @@ inline int add_bed_shape(Simulation& sim, const std::string& kind, double size, 
 template <class V>
 auto host(const V& v) {
   return Kokkos::create_mirror_view_and_copy(HostSpace(), v);
+}
+
+/// Linear and angular momentum (about the world origin) of the live particles.
+inline void particle_momenta(const Simulation& sim, Vec3& p, Vec3& l) {
+  const ParticleStore& ps = sim.particles();
+  auto x = host(ps.position);
+  auto v = host(ps.velocity);
+  auto w = host(ps.angular_velocity);
+  auto q = host(ps.orientation);
+  auto m = host(ps.mass);
+  auto in = host(ps.inertia);
+  auto alive = host(ps.alive);
+  p = Vec3{};
+  l = Vec3{};
+  for (int i = 0; i < ps.num_slots(); ++i) {
+    if (!alive(i)) continue;
+    p += m(i) * v(i);
+    l += cross(x(i), m(i) * v(i)) + angular_momentum(q(i), in(i), w(i));
+  }
 }
 
 /// 27 small box8 blocks (5 mm) in 9 columns of 3, 12 mm apart, 0.5-14 mm above a square plate

@@ -185,29 +185,15 @@ TEST_CASE("particle-particle collisions conserve linear and angular momentum", "
   b.orientation = Quat::from_axis_angle(Vec3{3, -1, 1}, 1.9);
   sim.add_particles({a, b});
   sim.prepare();
-  auto totals = [&](Vec3& p, Vec3& l) {
-    auto x = host(sim.particles().position);
-    auto v = host(sim.particles().velocity);
-    auto w = host(sim.particles().angular_velocity);
-    auto q = host(sim.particles().orientation);
-    auto m = host(sim.particles().mass);
-    auto in = host(sim.particles().inertia);
-    p = Vec3{};
-    l = Vec3{};
-    for (int i = 0; i < 2; ++i) {
-      p += m(i) * v(i);
-      l += cross(x(i), m(i) * v(i)) + angular_momentum(q(i), in(i), w(i));
-    }
-  };
   Vec3 p0, l0, p1, l1;
-  totals(p0, l0);
+  test::particle_momenta(sim, p0, l0);
   double max_force = 0;
   const int steps = static_cast<int>(0.012 / sim.timestep());
   for (int s = 0; s < steps; ++s) {
     sim.step();
     max_force = std::fmax(max_force, norm(host(sim.particles().force)(0)));
   }
-  totals(p1, l1);
+  test::particle_momenta(sim, p1, l1);
   REQUIRE(max_force > 0);  // they did collide
   // Equal and opposite forces at one point: momentum exact to round-off; angular momentum
   // exact for the contact torques, with the O(dt) error of the symplectic Euler position update

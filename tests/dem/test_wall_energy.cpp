@@ -7,7 +7,6 @@
 
 #include "core/TriangleMesh.hpp"
 #include "core/WallMotion.hpp"
-#include "kernels/RigidBody.hpp"
 #include "kernels/Simulation.hpp"
 #include "tests/dem/Fixtures.hpp"
 
@@ -17,25 +16,7 @@ namespace {
 
 using test::blocks_on_plate;
 using test::host;
-
-/// Linear and angular momentum (about the world origin) of the live particles.
-void particle_momenta(const Simulation& sim, Vec3& p, Vec3& l) {
-  const ParticleStore& ps = sim.particles();
-  auto x = host(ps.position);
-  auto v = host(ps.velocity);
-  auto w = host(ps.angular_velocity);
-  auto q = host(ps.orientation);
-  auto m = host(ps.mass);
-  auto in = host(ps.inertia);
-  auto alive = host(ps.alive);
-  p = Vec3{};
-  l = Vec3{};
-  for (int i = 0; i < ps.num_slots(); ++i) {
-    if (!alive(i)) continue;
-    p += m(i) * v(i);
-    l += cross(x(i), m(i) * v(i)) + angular_momentum(q(i), in(i), w(i));
-  }
-}
+using test::particle_momenta;
 
 /// Total mass of the live particles, kg.
 double particle_mass(const Simulation& sim) {
