@@ -13,4 +13,7 @@ int model_command(int argc, char** argv);
 /// signal stopped the run (a checkpoint is written first).
 int run_command(int argc, char** argv);
 
+/// \brief `oredem report NAME`: a study printed as a table (cut-progeny).
+int report_command(int argc, char** argv);
+
 }  // namespace oredem::cli

@@ -694,7 +694,8 @@ void write_csv(const VerificationCase& c, const VerificationResult& r, const std
   const bool rigid = has_rigid_reference(c.type);
   out << (fragmentation ? "energy_J_per_kg,n_particles,t10,t4,t2,t10_model,t4_model,t2_model,t10_se,t4_se,t2_se"
                         : "energy_J_per_kg,n_particles,simulated,analytical,band_low,band_high")
-      << (rigid ? ",analytical_rigid,rigid_band_low,rigid_band_high" : "") << '\n';
+      << (rigid ? ",analytical_rigid,rigid_band_low,rigid_band_high,ratio_to_p0" : "")
+      << (fragmentation ? ",analytical" : "") << ",verdict\n";
   char buf[320];
   for (const VerificationRow& row : r.rows) {
     if (fragmentation)
@@ -706,10 +707,15 @@ void write_csv(const VerificationCase& c, const VerificationResult& r, const std
                     row.analytical, row.band_low, row.band_high);
     out << buf;
     if (rigid) {
-      std::snprintf(buf, sizeof buf, ",%.10g,%.10g,%.10g", row.analytical_rigid, row.rigid_band_low, row.rigid_band_high);
+      std::snprintf(buf, sizeof buf, ",%.10g,%.10g,%.10g,%.10g", row.analytical_rigid, row.rigid_band_low,
+                    row.rigid_band_high, ratio_to_p0(row));
       out << buf;
     }
-    out << '\n';
+    if (fragmentation) {
+      std::snprintf(buf, sizeof buf, ",%.10g", row.analytical);
+      out << buf;
+    }
+    out << ',' << verdict_name(row_verdict(c.type, row)) << '\n';
   }
   if (!out) throw std::runtime_error("verification: error writing " + path);
 }
@@ -771,6 +777,29 @@ void write_particles_csv(const VerificationCase& c, const VerificationResult& r,
   }
 }
 
+/// The run as a whole (quantity,value rows): what scripts/verify puts beside each case's table.
+void write_summary_csv(const VerificationCase& c, const VerificationResult& r, const std::string& path) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error("verification: cannot write " + path);
+  int failed = 0, reported = 0;
+  for (const VerificationRow& row : r.rows) {
+    const Verdict v = row_verdict(c.type, row);
+    failed += v == Verdict::fail;
+    reported += v == Verdict::reported;
+  }
+  char buf[512];
+  std::snprintf(buf, sizeof buf,
+                "quantity,value\ncase,%s\ntype,%s\nmaterial,%s\nthreads,%d\nrows,%zu\nrows_failed,%d\n"
+                "rows_reported,%d\nsteps,%lld\nsimulated_time_s,%.6g\nwall_time_s,%.6g\nbreakage_events,%lld\n"
+                "breakage_host_time_s,%.6g\nbreakage_host_share_percent,%.4g\n",
+                c.name.c_str(), type_name(c.type), c.materials.materials[c.material].name.c_str(),
+                Kokkos::DefaultExecutionSpace().concurrency(), r.rows.size(), failed, reported, r.steps,
+                r.simulated_time, r.wall_seconds, r.breakage_events, r.breakage_host_seconds,
+                percent_of(r.breakage_host_seconds, r.wall_seconds));
+  out << buf;
+  if (!out) throw std::runtime_error("verification: error writing " + path);
+}
+
 void print_table(const VerificationCase& c, const VerificationResult& r) {
   const bool fragmentation = c.type == VerificationType::drop_weight_fragmentation;
   const bool repeated = c.type == VerificationType::repeated_impacts;
@@ -782,24 +811,29 @@ void print_table(const VerificationCase& c, const VerificationResult& r) {
               percent_of(r.breakage_host_seconds, r.wall_seconds));
   if (fragmentation) {
     // Simulated +- its standard error (over the broken originals), then the model.
-    std::printf("  %10s %5s %6s %14s %8s %14s %8s %14s %8s\n", "E J/kg", "n", "broken", "t10 +- se", "t10_mod",
-                "t4 +- se", "t4_mod", "t2 +- se", "t2_mod");
+    // Verdict: t4 and t2 within 25% of the model where P0 >= 0.5 (E >= E50) and the model's t2 > 5%.
+    std::printf("  %10s %5s %6s %6s %14s %8s %14s %8s %14s %8s  %s\n", "E J/kg", "n", "broken", "P0", "t10 +- se",
+                "t10_mod", "t4 +- se", "t4_mod", "t2 +- se", "t2_mod", "verdict");
     for (const VerificationRow& row : r.rows)
-      std::printf("  %10.4g %5d %6d %7.3f +-%5.2f %8.3f %7.3f +-%5.2f %8.3f %7.3f +-%5.2f %8.3f%s\n", row.energy,
-                  row.n_particles, row.broken, row.t10, row.t10_se, row.t10_model, row.t4, row.t4_se, row.t4_model,
-                  row.t2, row.t2_se, row.t2_model, row.uncut ? "  (some uncut)" : "");
+      std::printf("  %10.4g %5d %6d %6.3f %7.3f +-%5.2f %8.3f %7.3f +-%5.2f %8.3f %7.3f +-%5.2f %8.3f  %s%s\n",
+                  row.energy, row.n_particles, row.broken, row.analytical, row.t10, row.t10_se, row.t10_model, row.t4,
+                  row.t4_se, row.t4_model, row.t2, row.t2_se, row.t2_model, verdict_name(row_verdict(c.type, row)),
+                  row.uncut ? "  (some uncut)" : "");
   } else {
     const bool rigid = has_rigid_reference(c.type);
-    std::printf("  %10s %5s %5s %6s %9s %10s %16s%s\n", repeated ? "drop" : "E J/kg", "n", "broken", "sim", "analytical",
-                "", "99% band", rigid ? "   rigid-body share of E: analytical, band" : "");
+    // The verdict is against the decided reference: the rigid-body share's for impacts, P0(E) for
+    // the drop weight; impacts show P0(E) beside it, with simulated / P0(E).
+    std::printf("  %10s %5s %5s %6s %9s %10s %16s%s  %s\n", repeated ? "drop" : "E J/kg", "n", "broken", "sim",
+                rigid ? "P0(E)" : "analytical", "", "99% band", rigid ? "  sim/P0   rigid-body share of E: analytical, band" : "",
+                "verdict");
     for (const VerificationRow& row : r.rows) {
       std::printf("  %10.4g %5d %5d %6.3f %9.3f %10s [%.3f, %.3f]", repeated ? double(row.drop) : row.energy,
                   row.n_particles, row.broken, row.simulated, row.analytical, row.in_band() ? "in band" : "OUT",
                   row.band_low, row.band_high);
       if (rigid)
-        std::printf("   %9.3f %10s [%.3f, %.3f]", row.analytical_rigid, row.in_rigid_band() ? "in band" : "OUT",
-                    row.rigid_band_low, row.rigid_band_high);
-      std::printf("\n");
+        std::printf("  %6.3f   %9.3f %10s [%.3f, %.3f]", ratio_to_p0(row), row.analytical_rigid,
+                    row.in_rigid_band() ? "in band" : "OUT", row.rigid_band_low, row.rigid_band_high);
+      std::printf("  %s\n", verdict_name(row_verdict(c.type, row)));
     }
   }
 }
@@ -925,6 +959,7 @@ VerificationResult run_verification(const VerificationCase& c, const Verificatio
   write_csv(c, r, r.csv);
   write_particles_csv(c, r, (fs::path(dir) / "particles.csv").string());
   write_curve_csv(c, r, (fs::path(dir) / "verification_curve.csv").string());
+  write_summary_csv(c, r, (fs::path(dir) / "summary.csv").string());
   print_table(c, r);
   std::printf("  wrote %s\n", r.csv.c_str());
   if (o.plot) {

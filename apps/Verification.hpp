@@ -60,9 +60,13 @@
 ///
 /// Output in DIR: verification.csv, one row per energy (per drop for repeated impacts):
 ///   probabilities and repeated impacts: energy_J_per_kg,n_particles,simulated,analytical,band_low,band_high
-///     (single and repeated impacts then also analytical_rigid,rigid_band_low,rigid_band_high:
-///     the reference of rigid particles at the share of E each stores, VerificationRow)
-///   fragmentation: energy_J_per_kg,n_particles,t10,t4,t2,t10_model,t4_model,t2_model,t10_se,t4_se,t2_se
+///     (single and repeated impacts then also analytical_rigid,rigid_band_low,rigid_band_high,
+///     ratio_to_p0: the reference of rigid particles at the share of E each stores, VerificationRow,
+///     and simulated / P0(E))
+///   fragmentation: energy_J_per_kg,n_particles,t10,t4,t2,t10_model,t4_model,t2_model,t10_se,t4_se,t2_se,
+///     analytical (P0(E), whether E >= E50)
+///   and last, verdict: pass, fail or reported (row_verdict); summary.csv (steps, wall time,
+///   breakage host time and its share, rows failed);
 /// and particles.csv, one row per original: id, energy, size, mass, initial fracture energy, peak
 /// E_cs of its first stressing event, broken (0/1) (single impact: and its rigid_share). (band: the 99% exact binomial band about the analytical value, Bonferroni-widened for the
 /// number of rows), and verification.png drawn by io/plot/plot_verification.py.
@@ -148,6 +152,31 @@ struct VerificationRow {
   /// Single and repeated impacts: whether `broken` lies in the band about `analytical_rigid`.
   bool in_rigid_band() const { return broken_within(rigid_band_low, rigid_band_high); }
 };
+
+/// \brief How a row stands against the reference the DEM is verified against (spec
+/// BREAKAGE_MODEL.md section 5).
+enum class Verdict {
+  pass,      ///< within its band (or, for fragmentation, within 25% of the model)
+  fail,      ///< outside it
+  reported,  ///< reported, not barred: fragmentation below E50, or where the model's t2 is at most 5%
+};
+
+/// \brief "pass", "fail", "reported".
+const char* verdict_name(Verdict v);
+
+/// \brief The row's verdict against the decided reference of its case type:
+/// - single and repeated impacts: the band about the rigid-body reference (analytical_rigid);
+/// - drop weight: the band about P0(E);
+/// - fragmentation: barred where at least half the particles are expected to break (the row's
+///   analytical P0 >= 0.5, i.e. E >= E50 at their sizes) and the model's t2 exceeds 5%; there t4
+///   and t2 must both lie within 25% of the model (3.23), (3.26). Other rows are reported.
+Verdict row_verdict(VerificationType t, const VerificationRow& row);
+
+/// \brief Simulated over P0(E) at the impact energy (single and repeated impacts: how far the
+/// stored-energy share puts the DEM below the full-energy curve); NaN where P0 is 0.
+inline double ratio_to_p0(const VerificationRow& row) {
+  return row.analytical > 0 ? row.simulated / row.analytical : std::nan("");
+}
 
 /// \brief What became of one original (the last drop's event for repeated impacts).
 struct ParticleOutcome {

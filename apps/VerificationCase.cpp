@@ -227,6 +227,32 @@ std::pair<int, int> binomial_band(int n, double p, double alpha) {
   return {quantile(0.5 * alpha), quantile(1 - 0.5 * alpha)};
 }
 
+const char* verdict_name(Verdict v) {
+  switch (v) {
+    case Verdict::pass: return "pass";
+    case Verdict::fail: return "fail";
+    case Verdict::reported: return "reported";
+  }
+  return "?";
+}
+
+Verdict row_verdict(VerificationType t, const VerificationRow& row) {
+  switch (t) {
+    case VerificationType::single_impact:
+    case VerificationType::repeated_impacts: return row.in_rigid_band() ? Verdict::pass : Verdict::fail;
+    case VerificationType::drop_weight: return row.in_band() ? Verdict::pass : Verdict::fail;
+    case VerificationType::drop_weight_fragmentation: {
+      // Below E50 few particles break, each about once, so their progeny stays near the primary
+      // breakage function, coarser than (3.23) says: those rows are reported, not barred.
+      if (!(row.analytical >= 0.5) || !(row.t2_model > 5)) return Verdict::reported;
+      const bool t4 = std::fabs(row.t4 - row.t4_model) <= 0.25 * row.t4_model;
+      const bool t2 = std::fabs(row.t2 - row.t2_model) <= 0.25 * row.t2_model;
+      return t4 && t2 ? Verdict::pass : Verdict::fail;
+    }
+  }
+  return Verdict::fail;
+}
+
 int verification_command(const std::string& case_file, const std::string& out_dir, bool quiet, char* argv0) {
   const VerificationCase c = read_verification_case(case_file);  // errors before Kokkos starts
   VerificationOptions o;

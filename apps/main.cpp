@@ -15,6 +15,7 @@ constexpr const char* kUsage =
     "commands:\n"
     "  model   the analytical breakage model of one material and size (CSV + PNG)\n"
     "  run     a DEM run of a case file (frames for ParaView, series.csv, checkpoints)\n"
+    "  report  studies printed as tables (cut-progeny: the fragmenter's progeny per shape and ore)\n"
     "run `oredem <command> --help` for its options\n";
 
 }  // namespace
@@ -28,7 +29,8 @@ int main(int argc, char* argv[]) {
   try {
     if (command == "model") return oredem::cli::model_command(argc, argv);
     if (command == "run") return oredem::cli::run_command(argc, argv);
-    std::fprintf(stderr, "oredem: unknown command '%s' (commands: model, run)\n", command.c_str());
+    if (command == "report") return oredem::cli::report_command(argc, argv);
+    std::fprintf(stderr, "oredem: unknown command '%s' (commands: model, run, report)\n", command.c_str());
     return 2;
   } catch (const std::exception& e) {
     // Every bad input ends here as one line: CliError, case-file errors (file:line: key ...),

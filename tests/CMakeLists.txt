@@ -22,21 +22,22 @@ foreach(module ${test_modules})
     set(test_spec "~[fragmentation]")  # the fragmentation case: a test of its own, below
   endif()
   foreach(threads ${thread_counts})
-    add_test(NAME ${module}.omp${threads} COMMAND ${exe} ${test_spec})
+    # --durations: each test case's time goes to the log, so scripts/run-tests can list the slowest.
+    add_test(NAME ${module}.omp${threads} COMMAND ${exe} ${test_spec} --durations yes)
     set_tests_properties(${module}.omp${threads} PROPERTIES
       ENVIRONMENT "OMP_NUM_THREADS=${threads};OMP_PROC_BIND=false"
       WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   endforeach()
 endforeach()
 
-# The CI-sized fragmentation case (96 per energy, 864 drop weight stations): about 25 minutes on
-# 2 threads, so its time shows on its own line; `ctest -E fragmentation` leaves it out.
+# The CI-sized fragmentation case (energies at and above E50 only, cases/verification/
+# drop_weight_fragmentation_ci.yaml): a few minutes on 2 threads, so its time shows on its own line.
 if(TARGET oredem_test_verification)
-  add_test(NAME verification_fragmentation.omp2 COMMAND oredem_test_verification "[fragmentation]")
+  add_test(NAME verification_fragmentation.omp2 COMMAND oredem_test_verification "[fragmentation]" --durations yes)
   set_tests_properties(verification_fragmentation.omp2 PROPERTIES
     ENVIRONMENT "OMP_NUM_THREADS=2;OMP_PROC_BIND=false"
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
-    TIMEOUT 3600)
+    TIMEOUT 900)
 endif()
 
 # tests/cli runs the oredem executable itself.

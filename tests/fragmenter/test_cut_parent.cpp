@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include "breakage/CutParent.hpp"
+#include "breakage/CutProgenyCheck.hpp"
 #include "breakage/fragmenter/Fragmenter.hpp"
 #include "core/MassProperties.hpp"
 #include "core/ShapeGenerators.hpp"
@@ -14,10 +15,8 @@
 #include <array>
 #include <cstdlib>
 #include <string>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <ctime>
 #include <random>
 #include <vector>
 
@@ -34,12 +33,6 @@ ConvexPolyhedron shape1(double d, std::uint64_t seed, int number = 1) {
   const MassProperties m = mass_properties(p);
   p.transform(Quat{}, -m.centroid);
   return p;
-}
-
-double thread_cpu_ms() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
 }
 
 breakage::TavaresParameters copper() { return breakage::test::ore_parameters(0); }
@@ -169,187 +162,14 @@ TEST_CASE("cut_parent refuses to cut when the truncation reaches the parent size
   CHECK(r.fines.empty());
 }
 
-// Informational: wall and thread CPU time per cut (the machine is shared, so the CPU time is the
-// steadier figure), and the typical numbers of fragments and fines.
-TEST_CASE("cut_parent timing and fragment counts", "[cut_parent][timing]") {
-  const double d = 0.01;
-  const auto p = copper();
-  double wall20 = 0, cpu20 = 0;
-  int n20 = 0;
-  for (double ratio : {10.0, 15.0, 22.0}) {
-    const double x_min = d / ratio;
-    int n = 0, fragments = 0, fines = 0, seeds = 0;
-    double wall = 0, cpu = 0;
-    for (std::uint64_t s = 0; s < 100; ++s) {
-      const ConvexPolyhedron parent = shape1(d, 1000 + s);
-      const auto t0 = std::chrono::steady_clock::now();
-      const double c0 = thread_cpu_ms();
-      const CutResult r = breakage::cut_parent(parent, d, p, x_min, s);
-      const double c = thread_cpu_ms() - c0;
-      const double t = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-      wall += t;
-      cpu += c;
-      if (!r.cut) continue;
-      ++n;
-      fragments += static_cast<int>(r.fragments.size());
-      fines += static_cast<int>(r.fines.size());
-      seeds += static_cast<int>(r.requested_sizes.size());
-      const std::size_t cells = r.fragments.size() + r.fines.size();
-      if (cells >= 18 && cells <= 22) {
-        wall20 += t;
-        cpu20 += c;
-        ++n20;
-      }
-    }
-    std::printf("cut_parent x_min = d/%g: %d of 100 cut, per cut %.1f seeds, %.1f fragments + %.1f fines, "
-                "%.3f ms wall, %.3f ms CPU\n",
-                ratio, n, double(seeds) / std::max(n, 1), double(fragments) / std::max(n, 1),
-                double(fines) / std::max(n, 1), wall / 100, cpu / 100);
-  }
-  std::printf("cut_parent: cuts of 18-22 cells (%d): %.3f ms wall, %.3f ms CPU each\n", n20,
-              wall20 / std::max(n20, 1), cpu20 / std::max(n20, 1));
-}
-
 namespace {
 
-// Mass-weighted cumulative passing (percent) of fragments + fines of many breakages at the
-// t-series sizes d/n above the truncation, and the requested (truncated) progeny there.
-struct PsdComparison {
-  std::vector<double> ratio, requested, measured;
-  int cuts = 0, hull_fallbacks = 0, invalid = 0;
-  double fragments = 0, fines = 0;
-};
-
-PsdComparison compare_psd(double d, double x_min, const breakage::CutOptions& options, int breakages,
-                          std::uint64_t seed0, int shape = 1, int ore = 0) {
-  const auto p = breakage::test::ore_parameters(ore);
-  const double trunc = std::max(x_min, p.min_breakage_ratio * d);
-  const auto progeny =
-      breakage::truncate_progeny(breakage::make_progeny_distribution(p, d, breakage::primary_t10(p)), trunc);
-  PsdComparison c;
-  for (int k = 1; k < breakage::ProgenyDistribution::kNumPoints; ++k) {
-    const double n = breakage::progeny_size_ratio(k);
-    if (d / n <= trunc * (1 + 1e-12)) break;
-    c.ratio.push_back(n);
-    c.requested.push_back(progeny.cumulative_passing(d / n));
-  }
-  std::vector<double> passing(c.ratio.size(), 0.0);
-  double total = 0;
-  for (int b = 0; b < breakages; ++b) {
-    const ConvexPolyhedron parent = shape1(d, seed0 + b, shape);
-    const CutResult r = breakage::cut_parent(parent, d, p, x_min, seed0 + 7919 * b, options);
-    if (!r.cut) continue;
-    ++c.cuts;
-    c.hull_fallbacks += r.hull_fallbacks;
-    for (const CutPiece& f : r.fragments) c.invalid += f.polyhedron.check().empty() ? 0 : 1;
-    c.fragments += r.fragments.size();
-    c.fines += r.fines.size();
-    for (const CutPiece* piece : all_pieces(r)) {
-      total += piece->volume;
-      for (std::size_t k = 0; k < c.ratio.size(); ++k)
-        if (piece->sieve_size < d / c.ratio[k]) passing[k] += piece->volume;
-    }
-  }
-  for (double& x : passing) x *= 100.0 / total;
-  c.measured = passing;
-  c.fragments /= std::max(c.cuts, 1);
-  c.fines /= std::max(c.cuts, 1);
-  return c;
-}
-
-void print_psd(const char* label, const PsdComparison& c) {
-  std::printf("%s: %d cuts, %.1f fragments + %.1f fines per cut, %d convex_hull fallbacks\n   d/n:", label, c.cuts,
-              c.fragments, c.fines, c.hull_fallbacks);
-  for (double n : c.ratio) std::printf(" %7g", n);
-  std::printf("\n   req:");
-  for (double x : c.requested) std::printf(" %7.2f", x);
-  std::printf("\n   got:");
-  for (double x : c.measured) std::printf(" %7.2f", x);
-  std::printf("\n");
+breakage::CutProgenyComparison compare_psd(double d, double x_min, const breakage::CutOptions& options, int breakages,
+                                           std::uint64_t seed0) {
+  return breakage::compare_cut_progeny(copper(), 1, d, x_min, breakages, seed0, options);
 }
 
 }  // namespace
-
-// The scan the calibration constants of CutParent.cpp were chosen from (hidden: run it by name).
-TEST_CASE("cut_parent calibration scan", "[.][cut_parent_calibration]") {
-  const double d = 0.01;
-  const char* env = std::getenv("OREDEM_CUT_SCAN");  // "rs,gamma,vf;rs,gamma,vf;..." (vf relative to the parent's V/d^3) or default grid
-  std::vector<std::array<double, 3>> grid;
-  if (env) {
-    std::string s(env);
-    std::size_t pos = 0;
-    while (pos < s.size()) {
-      std::array<double, 3> g{};
-      if (std::sscanf(s.c_str() + pos, "%lf,%lf,%lf", &g[0], &g[1], &g[2]) != 3) break;
-      grid.push_back(g);
-      pos = s.find(';', pos);
-      if (pos == std::string::npos) break;
-      ++pos;
-    }
-  } else {
-    for (double rs : {0.4, 0.5})
-      for (double ga : {1.0, 1.3, 1.6})
-        for (double vf : {0.75, 1.0, 1.25}) grid.push_back({rs, ga, vf});
-  }
-  const char* tries_env = std::getenv("OREDEM_CUT_SCAN_TRIES");
-  const char* seed_env = std::getenv("OREDEM_CUT_SCAN_SEED");
-  const std::uint64_t sample_seed = seed_env ? std::strtoull(seed_env, nullptr, 10) : 1;
-  for (const auto& g : grid) {
-    breakage::CutOptions o;
-    o.radius_scale = g[0];
-    o.radius_exponent = g[1];
-    o.volume_factor = g[2];
-    if (tries_env) o.max_tries = std::atoi(tries_env);
-    double worst = 0;
-    for (double ratio : {10.0, 22.0}) {
-      const PsdComparison c = compare_psd(d, d / ratio, o, 200, sample_seed);
-      char label[128];
-      std::snprintf(label, sizeof label, "rs %.2f gamma %.2f vf %.2f x_min d/%g", g[0], g[1], g[2], ratio);
-      print_psd(label, c);
-      for (std::size_t k = 0; k < c.ratio.size(); ++k) worst = std::max(worst, std::abs(c.measured[k] - c.requested[k]));
-    }
-    std::printf("==> rs %.2f gamma %.2f vf %.2f: worst %.2f pp\n", g[0], g[1], g[2], worst);
-  }
-}
-
-// Diagnostics for the calibration: per class of requested size s/d, how the cell owned by a
-// seed compares with what it was asked for (hidden: run it by name).
-TEST_CASE("cut_parent calibration diagnostics", "[.][cut_parent_diagnostics]") {
-  const double d = 0.01;
-  const auto p = copper();
-  const double edges[] = {1.2, 1.0 / 0.83, 1.5, 2, 3, 4, 6, 10, 15, 22};
-  for (double rs : {0.3, 0.5, 0.7}) {
-    breakage::CutOptions o;
-    o.radius_scale = rs;
-    const int nb = 9;
-    std::vector<double> seeds(nb), owned(nb), sieve_ratio(nb), vol_ratio(nb), shape(nb);
-    double vp = 0;
-    for (int b = 0; b < 100; ++b) {
-      const ConvexPolyhedron parent = shape1(d, 1 + b);
-      vp += mass_properties(parent).volume / (d * d * d) / 100;
-      const CutResult r = breakage::cut_parent(parent, d, p, d / 22, 1 + 7919 * b, o);
-      auto bin = [&](double s) {
-        for (int k = 0; k < nb; ++k)
-          if (s > d / edges[k + 1]) return k;
-        return nb - 1;
-      };
-      for (double s : r.requested_sizes) seeds[bin(s)] += 1;
-      for (const CutPiece* c : all_pieces(r)) {
-        const double s = r.requested_sizes[c->seed];
-        const int k = bin(s);
-        owned[k] += 1;
-        sieve_ratio[k] += c->sieve_size / s;
-        vol_ratio[k] += c->volume / (s * s * s);
-        shape[k] += c->volume / std::pow(c->sieve_size, 3);
-      }
-    }
-    std::printf("radius_scale %.2f: parent volume / d^3 = %.4f\n", rs, vp);
-    for (int k = 0; k < nb; ++k)
-      std::printf("  s in d/[%5.2f, %5.2f]: %5.0f seeds, %5.0f cells, sieve/s %.3f, volume/s^3 %.3f, volume/sieve^3 %.3f\n",
-                  edges[k + 1], edges[k], seeds[k], owned[k], sieve_ratio[k] / owned[k], vol_ratio[k] / owned[k],
-                  shape[k] / owned[k]);
-  }
-}
 
 // The verification settings: single impact (x_min = d/10) and drop weight (x_min = d/22, r_b =
 // 0.05 truncates at d/20). The samples (parent shapes and cut seeds from 20000) are not those the
@@ -357,10 +177,7 @@ TEST_CASE("cut_parent calibration diagnostics", "[.][cut_parent_diagnostics]") {
 TEST_CASE("cut_parent: 100 primary breakages follow the truncated progeny within 10 pp", "[cut_parent][psd]") {
   const double d = 0.01;
   for (double ratio : {10.0, 22.0}) {
-    const PsdComparison c = compare_psd(d, d / ratio, breakage::CutOptions{}, 100, 20000);
-    char label[64];
-    std::snprintf(label, sizeof label, "x_min = d/%g", ratio);
-    print_psd(label, c);
+    const breakage::CutProgenyComparison c = compare_psd(d, d / ratio, breakage::CutOptions{}, 100, 20000);
     CHECK(c.cuts == 100);
     CHECK(c.invalid == 0);
     // 10 pp is the brief's tolerance. The sampling error of 100 breakages is largest at d/1.2,
@@ -380,10 +197,7 @@ TEST_CASE("cut_parent: the progeny comparison fails for uncalibrated seed radii"
   // cells take the gaps) make the cut far too fine.
   breakage::CutOptions o;
   o.radius_scale = 0.4;
-  const PsdComparison c = compare_psd(0.01, 0.001, o, 50, 20000);
-  double worst = 0;
-  for (std::size_t k = 0; k < c.ratio.size(); ++k) worst = std::max(worst, std::abs(c.measured[k] - c.requested[k]));
-  CHECK(worst > 10.0);
+  CHECK(compare_psd(0.01, 0.001, o, 50, 20000).worst() > 10.0);
 }
 
 TEST_CASE("cut_parent is reproducible from its seed", "[cut_parent]") {
@@ -542,22 +356,7 @@ TEST_CASE("cut_parent: many parents of all four spec shapes, far from the origin
       fragments += static_cast<int>(r.fragments.size());
       fallbacks += r.hull_fallbacks;
     }
-  std::printf("cut_parent robustness: %d cuts, %d fragments, %d convex_hull fallbacks\n", cuts, fragments, fallbacks);
-}
-
-// How the calibration (made on shape #1, copper ore) carries over to shapes #2-#4 and to the
-// other ores (hidden, informational).
-TEST_CASE("cut_parent progeny for the other spec shapes", "[.][cut_parent_shapes]") {
-  for (int shape = 2; shape <= 4; ++shape)
-    for (double ratio : {10.0, 22.0}) {
-      char label[64];
-      std::snprintf(label, sizeof label, "shape #%d, x_min = d/%g", shape, ratio);
-      print_psd(label, compare_psd(0.01, 0.01 / ratio, breakage::CutOptions{}, 100, 20000, shape));
-    }
-  for (int ore = 1; ore < breakage::test::kNumOres; ++ore)
-    for (double ratio : {10.0, 22.0}) {
-      char label[64];
-      std::snprintf(label, sizeof label, "shape #1, %s, x_min = d/%g", breakage::test::kOreNames[ore], ratio);
-      print_psd(label, compare_psd(0.01, 0.01 / ratio, breakage::CutOptions{}, 100, 20000, 1, ore));
-    }
+  // The convex-hull fallback is a rescue for cells whose faces do not close: rare, never the rule.
+  CHECK(cuts == 100);
+  CHECK(fallbacks * 20 <= fragments);
 }

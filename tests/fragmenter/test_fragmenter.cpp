@@ -4,7 +4,6 @@
 #include "breakage/fragmenter/Fragmenter.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -296,27 +295,4 @@ TEST_CASE("fragment: reproducible for a seed", "[fragmenter]") {
   bool differs = c.size() != a.size();
   for (std::size_t i = 0; !differs && i < a.size(); ++i) differs = a[i].vertices != c[i].vertices;
   CHECK(differs);
-}
-
-TEST_CASE("fragment: timing per breakage of a 25-vertex parent (printed, not asserted)", "[fragmenter][timing]") {
-  const auto parent = prism_with_apex();
-  for (int count : {20, 100}) {
-    const auto sizes = sizes_for(parent, count, 5);
-    const int reps = count == 20 ? 200 : 40;
-    std::size_t cells = 0;
-    const auto t0 = std::chrono::steady_clock::now();
-    for (int r = 0; r < reps; ++r) cells += fr::fragment(parent, sizes, 1000 + r).size();
-    const double ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() / reps;
-    const auto t1 = std::chrono::steady_clock::now();
-    std::vector<double> radii(sizes.size());
-    for (std::size_t i = 0; i < sizes.size(); ++i) radii[i] = 0.5 * sizes[i];
-    for (int r = 0; r < reps; ++r) cells += fr::pack_seed_spheres(parent, radii, 1000 + r).size() > 0 ? 0 : 1;
-    const double ms_pack =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t1).count() / reps;
-    std::printf("fragmenter: %d seeds, %.1f cells on average: %.3f ms per breakage "
-                "(seed packing %.3f ms, triangulation and clipping the rest)\n",
-                count, static_cast<double>(cells) / reps, ms, ms_pack);
-    CHECK(cells > 0);
-  }
 }

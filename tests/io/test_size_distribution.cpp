@@ -308,7 +308,7 @@ TEST_CASE("size distribution: bad input is refused with std::invalid_argument", 
   CHECK_NOTHROW(check_sieve_series(kSieves));
 }
 
-TEST_CASE("size distribution: PNG plot (needs python3 + matplotlib)", "[io][size_distribution]") {
+TEST_CASE("size distribution: PNG plot (python3 + matplotlib)", "[io][size_distribution]") {
   // The script found is the one of this source tree (or of $OREDEM_DATA_DIR).
   if (!std::getenv("OREDEM_DATA_DIR"))
     CHECK(std::filesystem::equivalent(plot_psd_script(), std::string(OREDEM_SOURCE_DIR) + "/io/plot/plot_psd.py"));
@@ -318,10 +318,9 @@ TEST_CASE("size distribution: PNG plot (needs python3 + matplotlib)", "[io][size
   // A missing script is a warning and false, never an exception.
   CHECK_FALSE(plot_size_distribution(csv, dir / "none.png", "", dir / "no_such_script.py", true));
   CHECK_FALSE(std::filesystem::exists(dir / "none.png"));
-  if (!matplotlib_available()) {
-    WARN("python3 with matplotlib not found: the PNG check is skipped");
-    return;
-  }
+  // scripts/setup installs python3-matplotlib: without it, plots are missing for every user.
+  INFO("python3 with matplotlib not found: an install bug (scripts/setup installs python3-matplotlib)");
+  REQUIRE(matplotlib_available());
   REQUIRE(plot_size_distribution(csv, png, "hand-made records", "", true));
   REQUIRE(std::filesystem::exists(png));
   std::ifstream in(png, std::ios::binary);

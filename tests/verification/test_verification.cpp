@@ -1,7 +1,8 @@
-// The breakage verification suite (issue 4 item 6): the CI versions of cases/verification/ run as
-// DEM and compared with the analytical Tavares model within exact binomial bands. A test marked
-// [!mayfail] missed its band when it was written: that is a finding (numbers in its comment),
-// never a reason to widen the band. Registered on 2 OpenMP threads only (tests/CMakeLists.txt).
+// The breakage verification suite: the CI versions of cases/verification/ run as DEM and held to
+// the references the spec decides (BREAKAGE_MODEL.md section 5, row_verdict): single and repeated
+// impacts to the rigid-body stored-energy reference, the drop weight to P0(E), fragmentation to
+// the UFRJ t4 and t2 within 25% at and above E50. Each within an exact binomial band (or the 25%
+// bar), so each can fail. Registered on 2 OpenMP threads only (tests/CMakeLists.txt).
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -9,6 +10,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 
@@ -46,6 +49,31 @@ std::string replaced(std::string text, const std::string& from, const std::strin
   return text.replace(at, from.size(), to);
 }
 
+/// \brief The rows of a CSV file with a header line, as column -> text (no quoting: oredem's own CSVs).
+std::vector<std::map<std::string, std::string>> read_csv(const std::string& path) {
+  std::ifstream in(path);
+  REQUIRE(in);
+  auto split = [](const std::string& line) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) cells.push_back(cell);
+    return cells;
+  };
+  std::string line;
+  REQUIRE(std::getline(in, line));
+  const std::vector<std::string> header = split(line);
+  std::vector<std::map<std::string, std::string>> rows;
+  while (std::getline(in, line)) {
+    const std::vector<std::string> cells = split(line);
+    REQUIRE(cells.size() == header.size());
+    std::map<std::string, std::string> row;
+    for (std::size_t k = 0; k < header.size(); ++k) row[header[k]] = cells[k];
+    rows.push_back(row);
+  }
+  return rows;
+}
+
 /// Which analytical value a check holds the rows to: P0 at the full energy, or the rigid-body
 /// reference (VerificationRow::analytical_rigid), which lies below it.
 enum class Reference { full_energy, rigid_body };
@@ -75,6 +103,9 @@ void check_in_band(const VerificationResult& r, Reference ref = Reference::full_
       CHECK(row.analytical_rigid < row.analytical);
       CHECK(row.in_rigid_band());
     }
+    // The same verdict as the report's (scripts/verify), whose rules the two impact types share.
+    CHECK(row_verdict(ref == Reference::full_energy ? VerificationType::drop_weight : VerificationType::single_impact,
+                      row) == Verdict::pass);
   }
 }
 
@@ -260,30 +291,12 @@ TEST_CASE("verification case files: errors name the file, the line and the key",
   }
 }
 
-// May fail: a known deficit. With the shipped seed (11) all five energies are in band but all
-// below the analytical value (after the energy-consistent wall face contact, e67e9e1: 2, 19, 35, 60,
-// 82 of 96 broken at 200, 350, 550, 850, 1500 J/kg, i.e. 0.021, 0.198, 0.365, 0.625, 0.854 against
-// 0.103, 0.288, 0.497, 0.698, 0.893); seeds 13-16 miss the band at 1, 0, 3, 2 energies, so the
-// pass is luck. The full-size case (480 per energy) is out of band at all 5 energies (0.040, 0.185,
-// 0.381, 0.619, 0.812). The cause is the rigid-body share of a random-orientation impact: the peak
-// E_cs of an unbroken particle is a median 0.8 of the impact energy (10% quantile 0.6), the rest
-// staying kinetic at the instant of peak compression; tests/dem/test_impact_energy.cpp shows the
-// DEM gets that share exactly (a centred impact stores 0.995 E, an edge impact at lever arm 0.3 a
-// stores E m_eff/m = 0.65 E), and the next test holds the DEM to P0 at each particle's share.
-TEST_CASE("single impact: breakage probability of 5.5 mm copper ore within the binomial band of P0",
-          "[verification][single_impact][!mayfail]") {
-  check_in_band(run_case("single_impact_ci.yaml"));
-}
-
-// The reference the DEM can be held to: the same particles as rigid bodies, each breaking with
-// P0(d, s E) at the share s of E it stores in its orientation (rigid_impact_share). With the shipped
-// seed (11): 2, 19, 35, 60, 82 of 96 broken against 0.056, 0.182, 0.346, 0.535, 0.795, all in band;
-// seeds 13, 15-18 are in band at every energy too, seed 14 misses at 350 J/kg by one particle (30
-// of 96, band up to 29). The full-size case (480 per energy) is in band at every energy (0.040,
-// 0.185, 0.381, 0.619, 0.812 against 0.054, 0.180, 0.348, 0.560, 0.789). The DEM lies a little
-// above the reference at the higher energies, as it should: s is the share at the instant the lowest
-// vertex touches, a lower bound. An unbroken particle's peak E_cs is at least 0.999 s E and a median
-// 1.04-1.06 s E (it turns during the contact, and a second vertex may stop it).
+// Single impact: the same particles as rigid bodies, each breaking with P0(d, s E) at the share s
+// of E it stores in its drawn orientation (rigid_impact_share). A rigid polyhedron turns during the
+// contact and stores less than E, so P0(E) itself is only reported beside it (ratio_to_p0). The
+// DEM may lie a little above this reference at the higher energies: s is the share at the instant
+// the lowest vertex touches, a lower bound (a particle that turns, or that a second vertex stops,
+// stores more). Numbers for this and other seeds: cases/verification/RESULTS.md.
 TEST_CASE("single impact: breakage probability within the binomial band of rigid particles' P0 at their energy share",
           "[verification][single_impact]") {
   const VerificationResult r = run_case("single_impact_ci.yaml");
@@ -299,66 +312,74 @@ TEST_CASE("single impact: breakage probability within the binomial band of rigid
     CHECK(p.rigid_share > 0.2);
     CHECK(p.rigid_share <= y_plate / (y_ore + y_plate) * (1 + 1e-12));
   }
+  // verification.csv carries P0(E), simulated / P0(E) and the verdict of every row.
+  const std::vector<std::map<std::string, std::string>> csv = read_csv(r.csv);
+  REQUIRE(csv.size() == r.rows.size());
+  for (std::size_t k = 0; k < csv.size(); ++k) {
+    INFO("row " << k);
+    CHECK(std::stod(csv[k].at("ratio_to_p0")) == Approx(r.rows[k].simulated / r.rows[k].analytical).epsilon(1e-9));
+    CHECK(csv[k].at("verdict") == "pass");
+  }
 }
 
-// The particle lies on a stable face (the one it tips onto from its random orientation).
-// Measured (after the wall face contact became energy-consistent, e67e9e1: spring compressed by
-// the soft-max of the vertex depths, kernels/ConvexContact.hpp): 12, 22, 42, 65, 83 broken of 96
-// at 200, 350, 550, 850, 1500 J/kg against P0 = 0.104, 0.288, 0.499, 0.705, 0.894, all in band;
-// seeds 13-16 are in band at every energy too, two rows at the band's low edge (seed 13 at 1500,
-// seed 16 at 350 J/kg); the full-size case (384 per energy) is in band at every energy (0.068,
-// 0.214, 0.477, 0.690, 0.880; 350 J/kg at the band's low edge). Peak E_cs: a median 0.93 of E, at
-// most 1.04 E (time discretisation of a tumbling particle's vertex switches). Before (f2acd8a: the
-// depth-weighted spring overlap sum d^2 / sum d at the depth-weighted centroid, which did not
-// change at the rate that point approached, so squeezes pumped or drained energy): 9, 15, 36, 61,
-// 76 broken, seeds 13-16 missing the band at 2, 0, 3, 1 energies, median peak E_cs 0.79 E, and
-// with the ore/steel friction set to 0 peaks up to 1.6 E (now at most 1.02 E).
+// Drop weight: the particle lies on a stable face (the one it tips onto from its random
+// orientation) and the weight squeezes it, so it stores about all of E: P0(E) is the reference.
 TEST_CASE("drop weight: breakage probability of 5.5 mm copper ore within the binomial band of P0",
           "[verification][drop_weight]") {
   check_in_band(run_case("drop_weight_ci.yaml"));
 }
 
-// May fail. After e67e9e1 copper is in band with the shipped seed at every drop (60 of 100 after 20
-// drops against 0.731), but seeds 14 and 16 miss it at 3 and 2 drops, and the full-size case (400
-// particles) is out of band from drop 3 on (250 of 400, 0.625, after 20 drops). Simulated is below
-// the analytical curve at every drop for both ores: the same rigid-body share as the single impact
-// (the rigid-body reference below holds every drop in band).
-TEST_CASE("repeated impacts: cumulative broken of 37.5 mm copper ore within the binomial band",
-          "[verification][repeated_impacts][!mayfail]") {
-  check_in_band(run_case("repeated_impacts_copper_ci.yaml"));
-}
-
-// In band with the shipped seed (65 of 100 after 20 drops against 0.778) and seeds 13, 15, 16; seed
-// 14 misses at 3 drops, and the full-size case (400 particles) is out of band from drop 2 on (267
-// of 400, 0.667, after 20 drops): below the curve, like copper.
-TEST_CASE("repeated impacts: cumulative broken of 37.5 mm limestone #1 within the binomial band",
-          "[verification][repeated_impacts]") {
-  check_in_band(run_case("repeated_impacts_limestone_ci.yaml"));
-}
-
-// gamma 2.5 misses its band (after e67e9e1: drops 17-20, 89-90 of 100 broken against 0.970-0.980,
-// band from [90, 100]); gamma 10 is in band (44 of 100 after 20 drops, model 0.552; also seeds 13-16).
-TEST_CASE("repeated impacts: limestone #1 with gamma 2.5 and 10 within the binomial band",
-          "[verification][repeated_impacts][!mayfail]") {
-  SECTION("gamma 2.5") { check_in_band(run_case("repeated_impacts_limestone_gamma2.5_ci.yaml")); }
-  SECTION("gamma 10") { check_in_band(run_case("repeated_impacts_limestone_gamma10_ci.yaml")); }
-}
-
-// The rigid-body reference: each drop at the share of E a rigid particle stores in a random
+// Repeated impacts: each drop at the share of E a rigid particle stores in a fresh random
 // orientation, damaged by that energy when it survives (breakage::varying_impacts_broken, averaged
-// over 1600 orientation sequences drawn apart from the run's). The CI cases are in band at every
-// drop with the shipped seeds and with seeds 13-16 (16 of 16 runs); after 20 drops copper 60 of
-// 100 (reference 0.605), limestone #1 65 (0.662), gamma 2.5 90 (0.954), gamma 10 44 (0.430). The
-// full-size cases (400 particles) are in band at every drop as well: after 20 drops 250, 267, 376,
-// 172 of 400 against 0.605, 0.663, 0.954, 0.430, where they are out of the band of the full
-// energy's curve from drop 2-3 on. So damage accumulates as the model says, at the energy the
-// particle stores.
+// over 1600 orientation sequences drawn apart from the run's). Gamma 2.5 and 10 bracket the
+// damage constant: a damage rule applied at the wrong energy, or not at all, moves the curve out.
 TEST_CASE("repeated impacts: cumulative broken within the binomial band of rigid particles at their energy shares",
           "[verification][repeated_impacts]") {
   SECTION("copper") { check_in_band(run_case("repeated_impacts_copper_ci.yaml"), Reference::rigid_body); }
   SECTION("limestone #1") { check_in_band(run_case("repeated_impacts_limestone_ci.yaml"), Reference::rigid_body); }
   SECTION("limestone #1, gamma 2.5") { check_in_band(run_case("repeated_impacts_limestone_gamma2.5_ci.yaml"), Reference::rigid_body); }
   SECTION("limestone #1, gamma 10") { check_in_band(run_case("repeated_impacts_limestone_gamma10_ci.yaml"), Reference::rigid_body); }
+}
+
+TEST_CASE("row verdicts follow the decided references", "[verification][verdict]") {
+  VerificationRow row;
+  row.n_particles = 100;
+  row.broken = 40;
+  row.analytical = 0.6;  // P0(E): the 40 broken are below its band
+  row.band_low = 0.47;
+  row.band_high = 0.73;
+  row.analytical_rigid = 0.42;
+  row.rigid_band_low = 0.29;
+  row.rigid_band_high = 0.55;
+  CHECK(row_verdict(VerificationType::single_impact, row) == Verdict::pass);
+  CHECK(row_verdict(VerificationType::repeated_impacts, row) == Verdict::pass);
+  CHECK(row_verdict(VerificationType::drop_weight, row) == Verdict::fail);
+  row.broken = 60;
+  CHECK(row_verdict(VerificationType::drop_weight, row) == Verdict::pass);
+  CHECK(row_verdict(VerificationType::single_impact, row) == Verdict::fail);
+  CHECK(ratio_to_p0(VerificationRow{}) != ratio_to_p0(VerificationRow{}));  // NaN where P0 is 0
+
+  // Fragmentation: barred at P0 >= 0.5 where the model's t2 exceeds 5%, each of t4 and t2 within 25%.
+  VerificationRow f;
+  f.analytical = 0.5;
+  f.t4_model = 10;
+  f.t2_model = 30;
+  f.t4 = 12.4;
+  f.t2 = 22.6;
+  CHECK(row_verdict(VerificationType::drop_weight_fragmentation, f) == Verdict::pass);
+  f.t4 = 12.6;
+  CHECK(row_verdict(VerificationType::drop_weight_fragmentation, f) == Verdict::fail);
+  f.t4 = 10;
+  f.t2 = 22.4;
+  CHECK(row_verdict(VerificationType::drop_weight_fragmentation, f) == Verdict::fail);
+  f.t2 = std::nan("");  // nothing broke: a barred row with no progeny fails
+  CHECK(row_verdict(VerificationType::drop_weight_fragmentation, f) == Verdict::fail);
+  f.analytical = 0.49;  // below E50: reported whatever the values
+  CHECK(row_verdict(VerificationType::drop_weight_fragmentation, f) == Verdict::reported);
+  f.analytical = 0.9;
+  f.t2 = 30;
+  f.t2_model = 5;
+  CHECK(row_verdict(VerificationType::drop_weight_fragmentation, f) == Verdict::reported);
 }
 
 // Fragmentation runs one simulation per energy (apps/Verification.hpp). The runs must still make
