@@ -9,8 +9,28 @@
 /// that a particle has broken once its E_cum reaches a value is (3.39). The probability that a
 /// particle that survived up to E_cum breaks in the event that brings it to E_cum' is therefore
 /// the conditional one, 1 - exp(-S (d/d_ref) (E_cum' - E_cum)).
+///
+/// In the DEM (AbT10Model::on_step, run by kernels/BreakageTrigger.hpp) the model decides at the
+/// END of each stressing event (E_cs rose above min_specific_energy and fell below it again):
+/// E_cum' = E_cum + max(0, peak - E_min(d)) from the event's peak E_cs, then the particle breaks
+/// with the conditional probability above, drawn from a uniform that depends only on the run's
+/// breakage seed, the particle's id and its E_cum before the event (event_uniform: E_cum grows at
+/// every event that can break the particle, so each such event gets its own draw, the same on
+/// any thread count). E_cum' is stored whether it breaks or not, and the progeny of a breakage is
+/// t10 of (3.40) at E_cum' with t_n of (3.26) (its own alpha_n, beta_n). Deciding at the event's
+/// end is the model's own reading: (3.39)-(3.40) are functions of the energy of whole events, and
+/// (3.40) is the fineness of the event's whole product (the fragments of an ended event are not
+/// re-broken by it). The cost: a particle under a load that never falls below
+/// min_specific_energy (a packed, loaded bed) does not break until the load falls; choose
+/// min_specific_energy above the quasi-static load, as for the Tavares damage (spec section 9).
+/// The state lives in the particle store's `fracture_energy` slot (the model's state slot).
 
+#include <cstdint>
+#include <cstring>
+
+#include "breakage/FractureEnergy.hpp"
 #include "breakage/Parameters.hpp"
+#include "breakage/Progeny.hpp"
 #include "core/Math.hpp"
 
 namespace oredem::breakage {
@@ -33,6 +53,20 @@ KOKKOS_INLINE_FUNCTION double ab_t10_breakage_probability(const AbT10Parameters&
 /// \brief t10 = M [1 - exp(-S (d/d_ref) E_cum)] (percent), eq. (3.40).
 KOKKOS_INLINE_FUNCTION double ab_t10_t10(const AbT10Parameters& p, double e_cum, double d) {
   return p.M * ab_t10_breakage_probability(p, e_cum, d);
+}
+
+/// \brief The uniform in (0, 1) of the Ab-t10 draw at the end of an event of particle \p key.id
+/// whose E_cum before the event is \p e_cum: counter_uniform of the id under a seed mixed
+/// (SplitMix64) from the run's seed and the bits of E_cum, so it is reproducible from the seed and
+/// independent of threads and order.
+KOKKOS_INLINE_FUNCTION double event_uniform(const ParticleDrawKey& key, double e_cum) {
+  std::uint64_t bits = 0;
+  std::memcpy(&bits, &e_cum, sizeof bits);
+  std::uint64_t z = bits + 0xA0761D6478BD642Full;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  z = z ^ (z >> 31);
+  return counter_uniform(key.seed ^ z, key.id);
 }
 
 /// \brief The Ab-t10 model behind the common breakage-model interface (state = E_cum, J/kg).
@@ -67,6 +101,38 @@ struct AbT10Model {
   KOKKOS_INLINE_FUNCTION double state_after_event(double state, double d, double ek) const {
     return ab_t10_accumulate(params, state, ek, d);
   }
+
+  /// \brief The DEM trigger (breakage/TavaresModel.hpp lists the interface; the file comment says
+  /// why the decision is at the end of an event): the event's peak is followed while it lasts; at
+  /// its end E_cum' is stored and the particle breaks when event_uniform < the conditional
+  /// probability. An event whose peak stays below E_min(d) adds nothing and draws nothing.
+  KOKKOS_INLINE_FUNCTION bool on_step(double ecs, double d, const ParticleDrawKey& key, double& state,
+                                      double& event_peak, int& in_event) const {
+    const double threshold = params.min_specific_energy;
+    if (in_event) {
+      if (ecs < threshold) {
+        in_event = 0;  // event_peak keeps the ended event's peak
+        const double e_cum = state;
+        state = state_after_event(e_cum, d, event_peak);
+        if (state > e_cum) return breaks(e_cum, d, event_peak, event_uniform(key, e_cum));
+      } else if (ecs > event_peak) {
+        event_peak = ecs;
+      }
+    } else if (ecs > threshold) {
+      in_event = 1;
+      event_peak = ecs;
+    }
+    return false;
+  }
+
+  /// \brief The progeny of a particle that broke with E_cum' = \p state: t10 of (3.40) at it, t_n
+  /// of (3.26) with the model's own alpha_n, beta_n.
+  KOKKOS_INLINE_FUNCTION ProgenyDistribution progeny(double state, double d) const {
+    return make_progeny_distribution(params, d, ab_t10_t10(params, state, d));
+  }
+
+  /// \brief r_b.
+  KOKKOS_INLINE_FUNCTION double min_breakage_ratio() const { return params.min_breakage_ratio; }
 };
 
 }  // namespace oredem::breakage

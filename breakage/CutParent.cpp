@@ -375,11 +375,16 @@ CutResult cut_parent(const ConvexPolyhedron& parent, double parent_size, const T
 
 CutResult cut_parent(const ConvexPolyhedron& parent, double parent_size, const TavaresParameters& p, double min_size,
                      std::uint64_t seed, const CutOptions& options) {
+  return cut_parent(parent, parent_size, make_progeny_distribution(p, parent_size, primary_t10(p)),
+                    p.min_breakage_ratio, min_size, seed, options);
+}
+
+CutResult cut_parent(const ConvexPolyhedron& parent, double parent_size, const ProgenyDistribution& full_progeny,
+                     double min_breakage_ratio, double min_size, std::uint64_t seed, const CutOptions& options) {
   CutResult result;
-  result.truncation_size = std::max(min_size, p.min_breakage_ratio * parent_size);
+  result.truncation_size = std::max(min_size, min_breakage_ratio * parent_size);
   if (!(result.truncation_size < parent_size) || parent.num_faces() < 4) return result;
-  const TruncatedProgenyDistribution progeny =
-      truncate_progeny(make_progeny_distribution(p, parent_size, primary_t10(p)), result.truncation_size);
+  const TruncatedProgenyDistribution progeny = truncate_progeny(full_progeny, result.truncation_size);
   const double parent_volume = polyhedron_volume(parent);
   if (!(parent_volume > 0)) return result;
 

@@ -1,7 +1,8 @@
 #pragma once
 /// \file
 /// \brief Cutting one broken particle into fragments (spec shared/spec/BREAKAGE_MODEL.md
-/// sections 3-4), on the host: the primary progeny (3.44 + 3.26) truncated at
+/// sections 3-4), on the host: the progeny of the breakage (Tavares: the primary progeny,
+/// 3.44 + 3.26; any model: its `progeny`, breakage/BreakageModels.hpp) truncated at
 /// max(x_min, r_b d) and renormalized, fragment sizes drawn from it to fill the parent's volume,
 /// seed spheres packed inside the parent, the Laguerre (power) cells of the seeds clipped to the
 /// parent (breakage/fragmenter), each cell's volume, centroid and square-hole sieve size. Cells
@@ -72,6 +73,14 @@ CutResult cut_parent(const ConvexPolyhedron& parent, double parent_size, const T
 /// \brief The same with explicit tuning (calibration, tests).
 CutResult cut_parent(const ConvexPolyhedron& parent, double parent_size, const TavaresParameters& p, double min_size,
                      std::uint64_t seed, const CutOptions& options);
+/// \brief The same for any breakage model: \p progeny is the untruncated progeny distribution of
+/// this breakage (a model's `progeny(state, d)`, breakage/BreakageModels.hpp), cut at
+/// max(\p min_size, \p min_breakage_ratio * parent_size) and renormalized. The Tavares overloads
+/// above are this with make_progeny_distribution(p, parent_size, primary_t10(p)) and
+/// p.min_breakage_ratio.
+CutResult cut_parent(const ConvexPolyhedron& parent, double parent_size, const ProgenyDistribution& progeny,
+                     double min_breakage_ratio, double min_size, std::uint64_t seed,
+                     const CutOptions& options = CutOptions{});
 
 /// \brief Fragment sizes (m) drawn from \p progeny to fill \p parent_volume (m3): size classes
 /// between consecutive points of the distribution (from the truncation size up to the parent's

@@ -4,6 +4,8 @@
 /// trivially copyable structs so they can be captured by device kernels. SI units: sizes in
 /// metres, specific energies in J/kg, percentages in percent (0-100).
 
+#include <cstdint>
+
 #include <Kokkos_Core.hpp>
 
 namespace oredem::breakage {
@@ -36,15 +38,30 @@ struct TavaresParameters {
   double min_breakage_ratio = 0.05;  ///< r_b: smallest primary fragment as a fraction of the parent size
 };
 
-/// \brief Parameters of the Ab-t10 model, eqs. (3.39)-(3.42).
+/// \brief Parameters of the Ab-t10 model, eqs. (3.39)-(3.42), with its own progeny description
+/// (tn of (3.26) from its t10 of (3.40)) and its own practical parameters: a material of this
+/// model reads and writes only these, never its TavaresParameters.
 struct AbT10Parameters {
   double M = 0;          ///< maximum t10, percent
   double S = 0;          ///< kg/J: breakage rate per cumulative specific energy at d = d_ref
   double d_ref = 0;      ///< reference size, m
   double e_min_ref = 0;  ///< threshold specific energy at d_ref, J/kg
+  double alpha[kNumTn] = {};  ///< incomplete-beta alpha_n for n = tn_ratio(k), (3.26)
+  double beta[kNumTn] = {};   ///< incomplete-beta beta_n for n = tn_ratio(k), (3.26)
+  double min_specific_energy = 0.1;  ///< J/kg: a stressing event starts above it and ends below it
+  double min_breakage_ratio = 0.05;  ///< r_b: smallest primary fragment as a fraction of the parent size
 };
 
-/// \brief Which breakage model a material follows.
+/// \brief What a model's device trigger may draw its random numbers from (counter-based, so the
+/// draws do not depend on threads or order): the run's breakage seed and the particle's id.
+struct ParticleDrawKey {
+  std::uint64_t seed = 0;  ///< SimulationSettings::breakage_seed
+  std::uint64_t id = 0;    ///< the particle's id (ParticleStore::id)
+};
+
+/// \brief Which breakage model a material follows. The models themselves (their trigger, damage
+/// rule and progeny) and the one switch that maps a kind to its model are in
+/// breakage/BreakageModels.hpp: a new model starts there.
 enum class BreakageModelKind : int {
   unbreakable = 0,  ///< steel, media, drop weights
   tavares = 1,

@@ -2,7 +2,9 @@
 /// \file
 /// \brief The progeny (primary breakage function) of the Tavares model, callable on host and
 /// device: t10 by (3.43), (3.44) and the UFRJ form (3.23)/(3.25), t_n(t10) by (3.26), and the
-/// cumulative size distribution of the fragments of one parent built from them.
+/// cumulative size distribution of the fragments of one parent built from them. t_n(t10) and the
+/// distribution take any model's parameters that carry alpha_n, beta_n (Ab-t10 too, with its
+/// t10 of (3.40)).
 ///
 /// The distribution is given at 9 sizes, d and d/n for n = 1.2, 1.5, 2, 4, 10, 25, 50, 75, with
 /// passing 100 at d and t_n at d/n (non-increasing with decreasing size is enforced by taking the
@@ -55,7 +57,10 @@ KOKKOS_INLINE_FUNCTION double ufrj_t10(const TavaresParameters& p, double ek, do
 }
 
 /// \brief t_n (percent) for the k-th ratio n = tn_ratio(k), eq. (3.26): 100 I_{t10/100}(alpha_n, beta_n).
-KOKKOS_INLINE_FUNCTION double tn_from_t10(const TavaresParameters& p, int k, double t10) {
+/// \p p is the parameters of any model with a progeny description (members alpha[kNumTn] and
+/// beta[kNumTn]: TavaresParameters, AbT10Parameters).
+template <class ProgenyParameters>
+KOKKOS_INLINE_FUNCTION double tn_from_t10(const ProgenyParameters& p, int k, double t10) {
   return 100.0 * incomplete_beta(p.alpha[k], p.beta[k], t10 / 100.0);
 }
 
@@ -88,8 +93,10 @@ KOKKOS_INLINE_FUNCTION constexpr double progeny_size_ratio(int k) {
 }
 
 /// \brief The progeny distribution of a parent of size d (m) broken with fineness t10 (percent):
-/// t_n from (3.26), (d/10, t10) included, running minimum enforced, tail exponent set.
-KOKKOS_INLINE_FUNCTION ProgenyDistribution make_progeny_distribution(const TavaresParameters& p, double d,
+/// t_n from (3.26), (d/10, t10) included, running minimum enforced, tail exponent set. \p p: as
+/// for tn_from_t10 (any model's parameters with alpha and beta).
+template <class ProgenyParameters>
+KOKKOS_INLINE_FUNCTION ProgenyDistribution make_progeny_distribution(const ProgenyParameters& p, double d,
                                                                      double t10) {
   ProgenyDistribution dist;
   t10 = math::min(math::max(t10, 0.0), 100.0);

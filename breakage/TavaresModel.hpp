@@ -12,10 +12,20 @@
 ///   breaks(state, d, ek, u)             the draw: u < breakage_probability (or deterministic)
 ///   t10(state, d, ek)                   t10 (percent) of a breakage in that event
 ///   state_after_event(state, d, ek)     the state after an event that did not break it
+/// and, for the DEM (kernels/BreakageTrigger.hpp, kernels/SimulationBreakage.cpp):
+///   on_step(ecs, d, key, state, event_peak, in_event)  the model's device trigger, once a step per
+///                                       particle with its specific strain energy ecs: keeps the
+///                                       event bookkeeping (an event starts when ecs rises above
+///                                       the model's min_specific_energy, ends when it falls below),
+///                                       updates \p state (its damage rule), returns true when the
+///                                       particle breaks on this step
+///   progeny(state, d)                   the progeny distribution of a particle that broke in \p state
+///   min_breakage_ratio()                r_b: the primary progeny is cut at r_b d
 /// For Tavares the state is the particle's current fracture energy E (J/kg): it breaks when
 /// ek >= E, deterministically, with t10 from (3.43) (= (3.44) at ek = E); a non-breaking event
-/// damages it by (3.19)-(3.20). The minimum specific energy (an event threshold) is applied by
-/// the caller that detects events, not here.
+/// damages it by (3.19)-(3.20). In the DEM it breaks on the step E_cs reaches E, with the
+/// primary progeny (3.44); the damage is applied at the end of an event without breakage.
+/// The list of models is breakage/BreakageModels.hpp.
 
 #include "breakage/Damage.hpp"
 #include "breakage/FractureEnergy.hpp"
@@ -57,6 +67,41 @@ struct TavaresModel {
   KOKKOS_INLINE_FUNCTION double state_after_event(double state, double /*d*/, double ek) const {
     return fracture_energy_after_event(state, ek, params.gamma);
   }
+
+  /// \brief The DEM trigger (interface above): breaks on the step E_cs >= E (a breakage, never a
+  /// damage, spec section 2); at the end of an event without breakage, damage (3.19)-(3.20) from
+  /// the event's peak. \p key is unused (nothing is drawn after the particle's creation).
+  KOKKOS_INLINE_FUNCTION bool on_step(double ecs, double /*d*/, const ParticleDrawKey& /*key*/, double& state,
+                                      double& event_peak, int& in_event) const {
+    const double threshold = params.min_specific_energy;
+    const double energy = state;
+    if (ecs >= energy) {
+      if (!in_event || ecs > event_peak) event_peak = ecs;
+      in_event = 0;
+      return true;
+    }
+    if (in_event) {
+      if (ecs < threshold) {
+        state = fracture_energy_after_event(energy, event_peak, params.gamma);
+        in_event = 0;  // event_peak keeps the ended event's peak
+      } else if (ecs > event_peak) {
+        event_peak = ecs;
+      }
+    } else if (ecs > threshold) {
+      in_event = 1;
+      event_peak = ecs;
+    }
+    return false;
+  }
+
+  /// \brief The primary progeny (3.44) + (3.26) at size d: every primary breakage has the same
+  /// normalized progeny (spec section 3), whatever \p state.
+  KOKKOS_INLINE_FUNCTION ProgenyDistribution progeny(double /*state*/, double d) const {
+    return make_progeny_distribution(params, d, primary_t10(params));
+  }
+
+  /// \brief r_b.
+  KOKKOS_INLINE_FUNCTION double min_breakage_ratio() const { return params.min_breakage_ratio; }
 };
 
 }  // namespace oredem::breakage

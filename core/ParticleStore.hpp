@@ -27,7 +27,7 @@ struct ParticleInit {
   std::int64_t origin = -1;  ///< id of the original particle this one descends from (-1: itself)
   int group = 0;  ///< class of the original particle (the case's particle group; fragments inherit it)
   /// Breakage state (optional; the defaults make a particle that never breaks).
-  double fracture_energy = std::numeric_limits<double>::infinity();  ///< specific fracture energy, J/kg (+inf: unbreakable)
+  double fracture_energy = std::numeric_limits<double>::infinity();  ///< the model's state: fracture energy (Tavares) or E_cum (Ab-t10), J/kg (+inf: unbreakable)
   int unbreakable_at_size = 0;         ///< 1: never queued for breakage (cannot be cut at its size)
 };
 
@@ -45,8 +45,10 @@ class ParticleStore {
   View<int> group;
   View<std::int64_t> id, origin;
   /// Breakage state (spec BREAKAGE_MODEL.md sections 1-3), kept by kernels/BreakageTrigger.hpp:
-  /// fracture_energy: current specific fracture energy E, J/kg, after the damage of past events
-  /// (+inf for unbreakable materials); event_peak: the largest E_cs of the current stressing event
+  /// fracture_energy: the breakage model's state slot (breakage/BreakageModels.hpp): Tavares, the
+  /// current specific fracture energy E, J/kg, after the damage of past events; Ab-t10, the
+  /// cumulative specific energy E_cum, J/kg (0 at creation); +inf for unbreakable materials. The
+  /// name stays for the checkpoints and outputs that carry it. event_peak: the largest E_cs of the current stressing event
   /// (of the last one once it ended), J/kg; strain_energy: E_cs of the last step, J/kg.
   View<double> fracture_energy, event_peak, strain_energy;
   /// in_event: 1 while a stressing event lasts; broken: 1 once E_cs reached E (the particle was

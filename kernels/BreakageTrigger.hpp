@@ -4,19 +4,22 @@
 /// after the contact forces: per particle, its specific strain energy
 ///     E_cs,i = ( sum over its contacts c of F_n,c^2 / (2 K_c,i) ) / m_i,   K_c,i = Y_i d_i
 /// summed in the fixed order of its full particle row, then its wall row (no atomics:
-/// bit-reproducible); stressing events (start when E_cs rises above the material's
-/// min_specific_energy, end when it falls below it), damage (3.19)-(3.20) from the event's peak
-/// at the end of an event without breakage, and breakage when E_cs >= E.
+/// bit-reproducible); then the material's breakage model's own trigger (its `on_step`, chosen by
+/// breakage::visit_breakage_model, breakage/BreakageModels.hpp): stressing events (start when E_cs
+/// rises above the model's min_specific_energy, end when it falls below it), the model's damage
+/// rule and its breakage decision. Tavares: damage (3.19)-(3.20) from the event's peak at the end
+/// of an event without breakage, breakage on the step E_cs >= E. Ab-t10: at the end of each event,
+/// E_cum accumulates (3.41) and the particle breaks with the conditional probability of (3.39),
+/// drawn from (breakage seed, id, E_cum) (breakage/AbT10.hpp).
 ///
-/// Only Tavares materials break; unbreakable (and, for now, Ab-t10) materials, particles flagged
-/// unbreakable_at_size and particles smaller than the run's breakage_min_size neither break nor
-/// take damage (their E_cs is still computed). A particle that breaks is flagged `broken` and
-/// marked in `queued` for this step; BreakageQueueFill turns the marks into the list of slots,
-/// in slot order (deterministic).
+/// Unbreakable materials, particles flagged unbreakable_at_size and particles smaller than the
+/// run's breakage_min_size neither break nor take damage (their E_cs is still computed). A
+/// particle that breaks is flagged `broken` and marked in `queued` for this step;
+/// BreakageQueueFill turns the marks into the list of slots, in slot order (deterministic).
 
 #include <Kokkos_Core.hpp>
 
-#include "breakage/Damage.hpp"
+#include "breakage/BreakageModels.hpp"
 #include "core/Material.hpp"
 #include "core/Types.hpp"
 #include "kernels/ContactLaw.hpp"
@@ -43,6 +46,8 @@ struct BreakageTrigger {
   Kokkos::View<const int*, MemorySpace> unbreakable_at_size;
   Kokkos::View<int*, MemorySpace> queued;  ///< 1: broke on this step
   double min_size = 0;                     ///< m: smaller particles never break
+  Kokkos::View<const std::int64_t*, MemorySpace> id;  ///< particle ids, for the models' draws
+  std::uint64_t seed = 0;                             ///< the run's breakage seed
 
   KOKKOS_INLINE_FUNCTION void operator()(const int i) const {
     queued(i) = 0;
@@ -69,29 +74,20 @@ struct BreakageTrigger {
     }
     const double ecs = e / (2.0 * k_own) / mass(i);
     strain_energy(i) = ecs;
-    if (mat.model != breakage::BreakageModelKind::tavares || broken(i) || unbreakable_at_size(i) ||
-        size(i) < min_size)
-      return;
-    const double threshold = mat.tavares.min_specific_energy;
-    const double energy = fracture_energy(i);
-    if (ecs >= energy) {
-      // A breakage, never a damage (spec section 2).
+    if (!breakage::is_breakable(mat.model) || broken(i) || unbreakable_at_size(i) || size(i) < min_size) return;
+    const breakage::ParticleDrawKey key{seed, static_cast<std::uint64_t>(id(i))};
+    double state = fracture_energy(i), peak = event_peak(i);
+    int event = in_event(i);
+    bool breaks = false;
+    breakage::visit_breakage_model(mat, [&](const auto& model) {
+      breaks = model.on_step(ecs, size(i), key, state, peak, event);
+    });
+    fracture_energy(i) = state;
+    event_peak(i) = peak;
+    in_event(i) = event;
+    if (breaks) {
       broken(i) = 1;
       queued(i) = 1;
-      if (!in_event(i) || ecs > event_peak(i)) event_peak(i) = ecs;
-      in_event(i) = 0;
-      return;
-    }
-    if (in_event(i)) {
-      if (ecs < threshold) {
-        fracture_energy(i) = breakage::fracture_energy_after_event(energy, event_peak(i), mat.tavares.gamma);
-        in_event(i) = 0;  // event_peak keeps the ended event's peak
-      } else if (ecs > event_peak(i)) {
-        event_peak(i) = ecs;
-      }
-    } else if (ecs > threshold) {
-      in_event(i) = 1;
-      event_peak(i) = ecs;
     }
   }
 };

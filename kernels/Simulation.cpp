@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "breakage/BreakageModels.hpp"
 #include "breakage/FractureEnergy.hpp"
 #include "core/Timestep.hpp"
 #include "kernels/BreakageTrigger.hpp"
@@ -54,7 +55,7 @@ std::vector<int> Simulation::add_particles(const std::vector<ParticleSpec>& spec
     if (s.material < 0 || s.material >= static_cast<int>(library_.materials.size()))
       throw std::invalid_argument("add_particles: no material with index " + std::to_string(s.material));
     const double rho = library_.materials[s.material].props.density;
-    if (library_.materials[s.material].props.model == breakage::BreakageModelKind::tavares) breakable_present_ = true;
+    if (breakage::is_breakable(library_.materials[s.material].props.model)) breakable_present_ = true;
     ParticleInit p;
     p.position = s.position;
     p.velocity = s.velocity;
@@ -67,12 +68,12 @@ std::vector<int> Simulation::add_particles(const std::vector<ParticleSpec>& spec
     p.group = s.group;
     p.material = s.material;
     const MaterialProperties& mat = library_.materials[s.material].props;
-    if (mat.model == breakage::BreakageModelKind::tavares) {
-      // Its own draw for its size and material, keyed by the id insert() will give it.
-      const std::uint64_t id = static_cast<std::uint64_t>(particles_.next_id()) + batch.size();
-      p.fracture_energy =
-          breakage::fracture_energy_quantile(mat.tavares, breakage::counter_uniform(settings_.breakage_seed, id), p.size);
-    }
+    // Its model's initial state (Tavares: its own fracture energy for its size, Ab-t10: E_cum = 0),
+    // from a draw keyed by the id insert() will give it.
+    const std::uint64_t id = static_cast<std::uint64_t>(particles_.next_id()) + batch.size();
+    breakage::visit_breakage_model(mat, [&](const auto& model) {
+      p.fracture_energy = model.initial_state(p.size, breakage::counter_uniform(settings_.breakage_seed, id));
+    });
     batch.push_back(p);
   }
   return particles_.insert(batch);
@@ -221,7 +222,7 @@ void Simulation::prepare() {
   }
   breakable_present_ = false;
   for (int m : particle_materials_)
-    if (library_.materials[m].props.model == breakage::BreakageModelKind::tavares) breakable_present_ = true;
+    if (breakage::is_breakable(library_.materials[m].props.model)) breakable_present_ = true;
   if (n > 0) {
     dt_ = settings_.timestep > 0 ? settings_.timestep : rule_timestep();
     if (!(dt_ > 0) || !std::isfinite(dt_)) throw std::invalid_argument("cannot derive a timestep: no contact type present");
@@ -523,7 +524,7 @@ void Simulation::trigger_breakage() {
                           pw_.history,
                           particles_.fracture_energy, particles_.event_peak, particles_.strain_energy,
                           particles_.in_event, particles_.broken, particles_.unbreakable_at_size, queued_,
-                          settings_.breakage_min_size};
+                          settings_.breakage_min_size, particles_.id, settings_.breakage_seed};
   Kokkos::parallel_for("oredem::breakage_trigger", Policy(0, n), trigger);
   int count = 0;
   auto queued = queued_;

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "breakage/BreakageModels.hpp"
 #include "breakage/CutParent.hpp"
 #include "breakage/FractureEnergy.hpp"
 #include "core/MassProperties.hpp"
@@ -24,6 +25,7 @@ struct BrokenParent {
   Vec3 x, v, w;
   Quat q;
   double mass, size, strain_energy;
+  double state;  ///< its model's state as it broke (fracture_energy slot; Ab-t10: E_cum', for the t10)
   int slot, shape, material, group;
   std::int64_t id, origin;
 };
@@ -107,6 +109,7 @@ void Simulation::replace_broken() {
     auto x = particles_.position, v = particles_.velocity, w = particles_.angular_velocity;
     auto q = particles_.orientation;
     auto mass = particles_.mass, size = particles_.size, ecs = particles_.strain_energy;
+    auto state = particles_.fracture_energy;
     auto shape = particles_.shape, material = particles_.material, group = particles_.group;
     auto id = particles_.id, origin = particles_.origin;
     Kokkos::parallel_for(
@@ -120,6 +123,7 @@ void Simulation::replace_broken() {
           p.mass = mass(i);
           p.size = size(i);
           p.strain_energy = ecs(i);
+          p.state = state(i);
           p.slot = i;
           p.shape = shape(i);
           p.material = material(i);
@@ -153,8 +157,11 @@ void Simulation::replace_broken() {
       const BrokenParent& p = parents(k);
       if (body[k].num_faces() == 0) return;
       try {
-        cuts[k] = breakage::cut_parent(body[k], p.size, library_.materials.at(p.material).props.tavares,
-                                       settings_.breakage_min_size, cut_seed(settings_.breakage_seed, p.id));
+        // The progeny of its model (Tavares: the primary one, (3.44); Ab-t10: t10 (3.40) at E_cum').
+        breakage::visit_breakage_model(library_.materials.at(p.material).props, [&](const auto& model) {
+          cuts[k] = breakage::cut_parent(body[k], p.size, model.progeny(p.state, p.size), model.min_breakage_ratio(),
+                                         settings_.breakage_min_size, cut_seed(settings_.breakage_seed, p.id));
+        });
       } catch (...) {
         failed[k] = std::current_exception();
       }
@@ -213,10 +220,12 @@ void Simulation::replace_broken() {
       f.material = p.material;
       f.origin = p.origin;
       f.group = p.group;
-      // Its own fracture energy for its own size, keyed by the id insert() will give it.
+      // Its model's initial state for its own size (Tavares: its own fracture energy; Ab-t10:
+      // E_cum = 0), keyed by the id insert() will give it.
       const std::uint64_t id = static_cast<std::uint64_t>(first_id) + batch.size();
-      f.fracture_energy =
-          breakage::fracture_energy_quantile(mat.tavares, breakage::counter_uniform(settings_.breakage_seed, id), f.size);
+      breakage::visit_breakage_model(mat, [&](const auto& model) {
+        f.fracture_energy = model.initial_state(f.size, breakage::counter_uniform(settings_.breakage_seed, id));
+      });
       auto key = std::make_pair(f.material, f.size);
       auto it = lightest.find(key);
       if (it == lightest.end() || f.mass < it->second) lightest[key] = f.mass;
