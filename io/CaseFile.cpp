@@ -503,7 +503,7 @@ CaseDescription read_case(const CaseReader& reader, const std::string& base_dir)
   if (!(c.settings.minimum_size > 0)) {
     for (const CaseLattice& g : c.particles) {
       const Material& m = c.materials.materials[g.material];
-      if (m.props.model == breakage::BreakageModelKind::tavares)
+      if (m.props.model != breakage::BreakageModelKind::unbreakable)
         throw c.settings.minimum_size_at.error("settings.minimum_size is required: material '" + m.name +
                                                "' breaks (give the smallest fragment size the run resolves, e.g. "
                                                "minimum_size: 0.5 mm; smaller cells become tracked fines)");

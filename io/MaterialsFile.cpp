@@ -14,7 +14,9 @@ const Choices<BreakageModelKind> kModels{
     {"unbreakable", BreakageModelKind::unbreakable},
 };
 
-void read_tn(const CaseNode& tn, breakage::TavaresParameters& p) {
+/// The t_n description of either model (\p p: TavaresParameters or AbT10Parameters).
+template <class ProgenyParameters>
+void read_tn(const CaseNode& tn, ProgenyParameters& p) {
   tn.check_keys(tn_keys());
   for (int k = 0; k < kNumTn; ++k) {
     const CaseNode ab = tn.child(tn_keys()[static_cast<std::size_t>(k)]);
@@ -24,8 +26,10 @@ void read_tn(const CaseNode& tn, breakage::TavaresParameters& p) {
   }
 }
 
-/// The practical parameters of spec sections 3 and 9, shared by both models.
-void read_practical(const CaseNode& b, breakage::TavaresParameters& p) {
+/// The practical parameters of spec sections 3 and 9, which both models have (each in its own
+/// parameters: \p p is TavaresParameters or AbT10Parameters).
+template <class ModelParameters>
+void read_practical(const CaseNode& b, ModelParameters& p) {
   p.min_specific_energy = b.quantity_or("min_specific_energy", Quantity::specific_energy, 0.1, Bound::positive);
   if (const auto r = b.optional_child("min_breakage_ratio")) {
     p.min_breakage_ratio = r->as_quantity(Quantity::dimensionless, Bound::positive);
@@ -65,8 +69,8 @@ void read_ab_t10(const CaseNode& b, MaterialProperties& m) {
   m.ab_t10.S = b.quantity("S", Quantity::inverse_specific_energy, Bound::positive);
   m.ab_t10.d_ref = b.quantity("d_ref", Quantity::length, Bound::positive);
   m.ab_t10.e_min_ref = b.quantity("e_min_ref", Quantity::specific_energy, Bound::non_negative);
-  if (const auto tn = b.optional_child("tn")) read_tn(tn->expect_map(), m.tavares);
-  read_practical(b, m.tavares);
+  read_tn(b.map("tn"), m.ab_t10);  // its progeny: t_n from its t10 by (3.26)
+  read_practical(b, m.ab_t10);
 }
 
 void read_breakage(const CaseNode& b, MaterialProperties& m) {

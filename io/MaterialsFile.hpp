@@ -33,10 +33,20 @@
 ///         tangential_stiffness_ratio: 1      # optional, default 1, > 0
 ///         restitution: 0.3                   # in (0, 1]
 ///
-/// An Ab-t10 material has `model: ab_t10` with M (percent, in (0, 100]), S (kg/J, > 0), d_ref
-/// (length, > 0) and e_min_ref (J/kg, >= 0); it may also give tn, min_specific_energy and
-/// min_breakage_ratio (stored in the material's TavaresParameters, the progeny description both
-/// models share). Dimensional values need their units. Unknown keys are errors.
+/// An Ab-t10 material (spec section 6, breakage/AbT10.hpp) has `model: ab_t10` with
+///
+///         breakage:
+///           model: ab_t10
+///           M: 50 %                          # maximum t10, in (0, 100]
+///           S: 0.02 kg/J                     # > 0: breakage rate per cumulative J/kg at d_ref (3.39)
+///           d_ref: 10 mm                     # > 0: reference size
+///           e_min_ref: 2 J/kg                # >= 0: threshold E_min at d_ref, E_min = e_min_ref d_ref / d (3.42)
+///           tn: { t1.2: [0.51, 11.95], ... } # required: its progeny's t_n from its t10 (3.26)
+///           min_specific_energy: 0.1 J/kg    # optional, as for tavares (its stressing events)
+///           min_breakage_ratio: 0.05         # optional, as for tavares
+///
+/// all stored in the material's AbT10Parameters (its TavaresParameters stay unset and unread).
+/// Dimensional values need their units. Unknown keys are errors.
 
 #include <string>
 #include <utility>

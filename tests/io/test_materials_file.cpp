@@ -224,8 +224,11 @@ TEST_CASE("materials: optional forms, Ab-t10 and defaults", "[io][materials]") {
   CHECK(jk.ab_t10.S == 0.0123);
   CHECK(jk.ab_t10.d_ref == 0.01);
   CHECK(jk.ab_t10.e_min_ref == 0.5);
-  CHECK(jk.tavares.min_specific_energy == 0.2);
-  CHECK(jk.tavares.min_breakage_ratio == 0.04);
+  CHECK(jk.ab_t10.min_specific_energy == 0.2);  // its own parameters, not the Tavares ones
+  CHECK(jk.ab_t10.min_breakage_ratio == 0.04);
+  CHECK(jk.ab_t10.alpha[3] == 1.08);
+  CHECK(jk.ab_t10.beta[6] == 0.30);
+  CHECK(jk.tavares.alpha[3] == 0.0);  // left unset
   CHECK(lib.materials[2].props.model == BreakageModelKind::unbreakable);
   const auto& p = oredem::io::pair_properties(lib, "ball", "ore");
   CHECK(p.dynamic_friction == 0.4);

@@ -24,6 +24,8 @@ materials:
       S: 0.0123 kg/J
       d_ref: 10 mm
       e_min_ref: 0.5 J/kg
+      tn: { t1.2: [0.51, 11.95], t1.5: [1.07, 13.87], t2: [1.01, 8.09], t4: [1.08, 3.03],
+            t25: [1.01, 0.53], t50: [1.03, 0.36], t75: [1.03, 0.30] }
       min_specific_energy: 0.2 J/kg
       min_breakage_ratio: 4 %
   ball:
