@@ -18,6 +18,7 @@
 
 #include <Kokkos_Core.hpp>
 
+#include "breakage/BreakageModels.hpp"
 #include "breakage/FractureEnergy.hpp"
 #include "breakage/Population.hpp"
 #include "breakage/Progeny.hpp"
@@ -135,6 +136,36 @@ void set_banded(double p, int n, int rows, double& value, double& low, double& h
 /// Whether a case's rows carry the rigid-body reference (VerificationRow::analytical_rigid).
 bool has_rigid_reference(VerificationType t) {
   return t == VerificationType::single_impact || t == VerificationType::repeated_impacts;
+}
+
+// The analytical references by the ore's breakage model (breakage/BreakageModels.hpp): Tavares or
+// Ab-t10 alike (the verification case refuses an unbreakable ore).
+
+/// The fraction of fresh particles of size \p d (m) broken by one event of peak \p e (J/kg):
+/// Tavares P0(e) of (3.7), Ab-t10 (3.39) at E_cum = max(0, e - E_min(d)).
+double fresh_broken(const MaterialProperties& ore, double d, double e) {
+  double p = 0;
+  breakage::visit_breakage_model(ore, [&](const auto& model) { p = model.fresh_breakage_probability(d, e); });
+  return p;
+}
+
+/// The cumulative fraction broken after 1..n impacts at \p ek (breakage::repeated_impact_broken of
+/// the ore's model); false when a root was not found.
+bool repeated_broken(const MaterialProperties& ore, double d, double ek, int n, double* cumulative) {
+  bool ok = false;
+  breakage::visit_breakage_model(ore, [&](const auto& model) {
+    ok = breakage::repeated_impact_broken(model, d, ek, n, cumulative);
+  });
+  return ok;
+}
+
+/// The same for impact energies \p ek[0..n-1] that vary (breakage::varying_impacts_broken).
+bool varying_broken(const MaterialProperties& ore, double d, const double* ek, int n, double* cumulative) {
+  bool ok = false;
+  breakage::visit_breakage_model(ore, [&](const auto& model) {
+    ok = breakage::varying_impacts_broken(model, d, ek, n, cumulative);
+  });
+  return ok;
 }
 
 class Driver {
@@ -482,7 +513,7 @@ void Driver::harvest_stations(Simulation& sim, const HostParticles& h, const std
 }
 
 void Driver::probability_rows(VerificationResult& r) const {
-  const breakage::TavaresParameters& tp = c_.materials.materials[c_.material].props.tavares;
+  const MaterialProperties& ore = c_.materials.materials[c_.material].props;
   const int k = static_cast<int>(c_.energies.size());
   const bool single = c_.type == VerificationType::single_impact;
   for (int e = 0; e < k; ++e) {
@@ -493,8 +524,8 @@ void Driver::probability_rows(VerificationResult& r) const {
       if (p.energy != e) continue;
       ++row.n_particles;
       row.broken += p.broken;
-      p_sum += breakage::single_impact_fraction_broken(tp, p.size, row.energy);
-      if (single) rigid_sum += breakage::single_impact_fraction_broken(tp, p.size, p.rigid_share * row.energy);
+      p_sum += fresh_broken(ore, p.size, row.energy);
+      if (single) rigid_sum += fresh_broken(ore, p.size, p.rigid_share * row.energy);
     }
     row.simulated = double(row.broken) / row.n_particles;
     set_banded(p_sum / row.n_particles, row.n_particles, k, row.analytical, row.band_low, row.band_high);
@@ -587,13 +618,12 @@ void Driver::place_for_drop(Simulation& sim) {
 
 void Driver::repeated_impacts(Simulation& sim, VerificationResult& r) {
   const MaterialProperties& ore = c_.materials.materials[c_.material].props;
-  const breakage::TavaresModel model{ore.tavares};
   const int n = static_cast<int>(originals_.size());
   const double ek = c_.energies[0];
   // Analytical: the mean over the particles of the exact cumulative fraction broken.
   std::vector<double> analytical(c_.drops, 0.0), curve(c_.drops);
   for (const Original& p : originals_) {
-    if (!breakage::repeated_impact_broken(model, p.size, ek, c_.drops, curve.data()))
+    if (!repeated_broken(ore, p.size, ek, c_.drops, curve.data()))
       std::fprintf(stderr, "oredem: verification %s: warning: the analytical repeated-impact curve did not converge\n",
                    c_.name.c_str());
     for (int i = 0; i < c_.drops; ++i) analytical[i] += curve[i] / n;
@@ -625,7 +655,7 @@ void Driver::repeated_impacts(Simulation& sim, VerificationResult& r) {
             for (double& e : energies)
               e = ek * rigid_impact_share(body_[p.shape], random_rotation(orientations), p.mass, inertia(p.slot),
                                           ore.young_modulus, steel.young_modulus);
-            if (!breakage::varying_impacts_broken(model, p.size, energies.data(), drops, cum.data())) converged[i] = 0;
+            if (!varying_broken(ore, p.size, energies.data(), drops, cum.data())) converged[i] = 0;
             for (int d = 0; d < drops; ++d) per_particle[static_cast<std::size_t>(i) * drops + d] += cum[d] / sequences;
           }
         });
@@ -717,7 +747,8 @@ void write_csv(const VerificationCase& c, const VerificationResult& r, const std
 /// The analytical curve at 61 log-spaced energies over the case's range (x 1/1.5 .. x 1.5), averaged
 /// over the actual particles, for the plot: verification_curve.csv.
 void write_curve_csv(const VerificationCase& c, const VerificationResult& r, const std::string& path) {
-  const breakage::TavaresParameters& tp = c.materials.materials[c.material].props.tavares;
+  const MaterialProperties& ore = c.materials.materials[c.material].props;
+  const breakage::TavaresParameters& tp = ore.tavares;  // fragmentation only (a Tavares ore)
   const bool fragmentation = c.type == VerificationType::drop_weight_fragmentation;
   if (c.type == VerificationType::repeated_impacts || r.particles.empty()) return;
   std::ofstream out(path);
@@ -731,9 +762,10 @@ void write_curve_csv(const VerificationCase& c, const VerificationResult& r, con
     const double e = lo * std::pow(hi / lo, k / 60.0);
     double p_sum = 0, w_sum = 0, t[3] = {0, 0, 0}, rigid_sum = 0;
     for (const ParticleOutcome& p : r.particles) {
-      const double p0 = breakage::single_impact_fraction_broken(tp, p.size, e);
+      const double p0 = fresh_broken(ore, p.size, e);
       p_sum += p0;
-      if (single) rigid_sum += breakage::single_impact_fraction_broken(tp, p.size, p.rigid_share * e);
+      if (single) rigid_sum += fresh_broken(ore, p.size, p.rigid_share * e);
+      if (!fragmentation) continue;
       const double t10 = breakage::ufrj_t10(tp, e, p.size), w = p0 * p.mass;
       w_sum += w;
       t[0] += w * t10;

@@ -11,7 +11,7 @@
 ///     materials_file: ../materials.yaml   # or embedded materials: (+ pairs:)
 ///     verification:
 ///       type: single_impact       # single_impact | drop_weight | drop_weight_fragmentation | repeated_impacts
-///       material: copper_ore      # the ore (any breakable material of the library)
+///       material: copper_ore      # the ore: a Tavares material, or an Ab-t10 one (below)
 ///       size_range: [4.75 mm, 6.3 mm]     # or size: 37.5 mm; uniform, binned in <= 64 classes
 ///       shape: { preset: 1, seed: 7 }     # generated shape #1..#4 of the spec (default preset 1, seed 7)
 ///       energies: [150, 300, 550, 1000, 2000 J/kg]  # specific impact energies (repeated_impacts: one)
@@ -28,6 +28,16 @@
 ///       loading_steps: 15         # N_load of the timestep rule
 ///       stations_per_run: 96      # fragmentation only: stations of one energy per simulation (default 96)
 ///       output: out/verification/single_impact  # optional; default out/<case name>; --out wins
+///
+/// Ab-t10 ores (model: ab_t10, e.g. cases/materials_ab_t10.yaml) have the single_impact and
+/// repeated_impacts types (not gamma; not the drop weight types: a station ends when its weight
+/// turns back, before the particle's event ends, which is when Ab-t10 decides): their analytical curves are those of (3.39) through the same
+/// breakage/BreakageModels.hpp visit: single impact the mean of 1 - exp(-S (d/d_ref) max(0, s E -
+/// E_min(d))) over the particles (s = 1 for `analytical`, s = rigid_share for `analytical_rigid`),
+/// repeated impacts (3.39) at E_cum = sum of max(0, s_k E - E_min) (repeated_impact_broken and
+/// varying_impacts_broken for AbT10Model). The trigger decides at the end of the event (see
+/// breakage/AbT10.hpp), so an Ab-t10 original counts as broken when its first event ends; its
+/// `fracture_energy` in particles.csv is its initial state, E_cum = 0.
 ///
 /// What is measured: an original counts as broken when the breakage trigger fired on it (E_cs
 /// reached its fracture energy) during its first stressing event; what happens after that first

@@ -80,10 +80,19 @@ VerificationCase read_case(const CaseReader& reader, const std::string& base_dir
   const CaseNode mat = v.child("material");
   c.material = io::material_index(c.materials, mat);
   MaterialProperties& ore = c.materials.materials[c.material].props;
-  if (ore.model != breakage::BreakageModelKind::tavares)
-    mat.fail("material '" + c.materials.materials[c.material].name +
-             "' does not follow the Tavares model: the verification compares with its analytical curves");
-  if (const auto g = v.optional_child("gamma")) ore.tavares.gamma = g->as_number(Bound::positive);
+  // Tavares: every type. Ab-t10: single and repeated impacts, against its (3.39). Not the drop
+  // weight: a station is over when its weight turns back, at the peak of the compression, before
+  // the particle's event has ended and so before Ab-t10 decides (breakage/AbT10.hpp); nor
+  // fragmentation, whose reference is the Tavares UFRJ progeny (3.23).
+  const bool ab_t10 = ore.model == breakage::BreakageModelKind::ab_t10;
+  if (ore.model != breakage::BreakageModelKind::tavares && !(ab_t10 && !drop_weight))
+    mat.fail("material '" + c.materials.materials[c.material].name + "' does not follow the Tavares model" +
+             (ab_t10 ? " (an Ab-t10 material has single_impact and repeated_impacts cases)" : "") +
+             ": the verification compares with its analytical curves");
+  if (const auto g = v.optional_child("gamma")) {
+    if (ab_t10) g->fail("gamma is the Tavares damage constant: an Ab-t10 material has none");
+    ore.tavares.gamma = g->as_number(Bound::positive);
+  }
 
   const auto plate = v.optional_child("plate_material");
   c.plate_material = plate ? io::material_index(c.materials, *plate) : c.materials.find("steel");

@@ -122,4 +122,18 @@ KOKKOS_INLINE_FUNCTION bool repeated_impact_broken(const AbT10Model& model, doub
   return true;
 }
 
+/// \brief Cumulative fraction broken after 1..n impacts of particles of size d (m) whose impact
+/// energies vary from impact to impact, \p ek[0..n-1] (J/kg), Ab-t10: E_cum after impact k is the
+/// sum over j <= k of max(0, ek[j] - E_min) (3.41), and the fraction broken is P(E_cum) of (3.39)
+/// (the conditional probabilities of the impacts compose to it). Always true.
+KOKKOS_INLINE_FUNCTION bool varying_impacts_broken(const AbT10Model& model, double d, const double* ek, int n,
+                                                   double* cumulative_broken) {
+  double e_cum = 0.0;
+  for (int k = 0; k < n; ++k) {
+    e_cum = ab_t10_accumulate(model.params, e_cum, ek[k], d);
+    cumulative_broken[k] = ab_t10_breakage_probability(model.params, e_cum, d);
+  }
+  return true;
+}
+
 }  // namespace oredem::breakage

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "apps/Verification.hpp"
+#include "breakage/AbT10.hpp"
 #include "breakage/FractureEnergy.hpp"
 #include "core/ShapeGenerators.hpp"
 #include "io/CaseReader.hpp"
@@ -542,4 +543,78 @@ TEST_CASE("drop weight fragmentation: t4 and t2 rise with energy and follow the 
       CHECK(std::fabs(row.t2 - row.t2_model) <= 0.25 * row.t2_model);
     }
   }
+}
+
+// The Ab-t10 model (spec section 6, breakage/AbT10.hpp; material cases/materials_ab_t10.yaml): the
+// DEM decides at the end of each stressing event, with the conditional probability of (3.39) at the
+// peak E_cs, so the fraction broken follows (3.39) at the energy each particle stores. Held, like
+// the Tavares cases, to the rigid-body reference: each particle at the share of E it stores in its
+// orientation (single impact), each drop at the share of a fresh random orientation (repeated
+// impacts, breakage::varying_impacts_broken for Ab-t10: E_cum = sum of max(0, s_k E - E_min)).
+// Measured numbers: README.md, "Verification".
+TEST_CASE("Ab-t10 single impact: breakage probability within the binomial band of rigid particles at their energy share",
+          "[verification][single_impact][ab_t10]") {
+  const VerificationResult r = run_case("single_impact_ab_t10_ci.yaml");
+  REQUIRE(r.rows.size() == 5);
+  check_in_band(r, Reference::rigid_body);
+  for (std::size_t k = 1; k < r.rows.size(); ++k) {
+    CHECK(r.rows[k].analytical_rigid > r.rows[k - 1].analytical_rigid);
+    CHECK(r.rows[k].analytical > r.rows[k - 1].analytical);
+  }
+  // The reference spans the probabilities, so that a wrong trigger would show.
+  CHECK(r.rows.front().analytical_rigid < 0.25);
+  CHECK(r.rows.back().analytical_rigid > 0.75);
+  // An Ab-t10 original starts at E_cum = 0 (the state slot that holds a Tavares fracture energy).
+  for (const ParticleOutcome& p : r.particles) CHECK(p.fracture_energy == 0.0);
+  // The tightest reference: (3.39) at the peak E_cs each original actually stored in its event
+  // (the trigger decides from that peak at the event's end), in the same 99% band, per energy.
+  const VerificationCase c = read_verification_case(case_path("single_impact_ab_t10_ci.yaml"));
+  const breakage::AbT10Model model{c.materials.materials[c.material].props.ab_t10};
+  for (std::size_t e = 0; e < r.rows.size(); ++e) {
+    int n = 0, broken = 0;
+    double p_sum = 0;
+    for (const ParticleOutcome& p : r.particles) {
+      if (p.energy_index != static_cast<int>(e)) continue;
+      ++n;
+      broken += p.broken;
+      p_sum += model.fresh_breakage_probability(p.size, p.peak);
+    }
+    const auto band = binomial_band(n, p_sum / n, 0.01 / r.rows.size());
+    INFO("E " << r.rows[e].energy << " J/kg: " << broken << " of " << n << " broken, (3.39) at the stored peaks "
+              << p_sum / n << ", band [" << band.first << ", " << band.second << "]");
+    CHECK(n == r.rows[e].n_particles);
+    CHECK(broken >= band.first);
+    CHECK(broken <= band.second);
+  }
+}
+
+TEST_CASE("Ab-t10 repeated impacts: cumulative broken within the binomial band of rigid particles at their energy shares",
+          "[verification][repeated_impacts][ab_t10]") {
+  const VerificationResult r = run_case("repeated_impacts_ab_t10_ci.yaml");
+  REQUIRE(r.rows.size() == 10);
+  check_in_band(r, Reference::rigid_body);
+  CHECK(r.rows.front().analytical_rigid < 0.35);
+  CHECK(r.rows.back().analytical_rigid > 0.75);
+}
+
+TEST_CASE("Ab-t10 verification cases: the drop weight types and gamma are refused", "[verification][case][ab_t10]") {
+  const std::string base =
+      "materials_file: ../materials_ab_t10.yaml\n"
+      "verification:\n"
+      "  type: single_impact\n"
+      "  material: ab_t10_ore\n"
+      "  size: 5 mm\n"
+      "  energies: [100 J/kg]\n"
+      "  particles_per_energy: 4\n"
+      "  min_size: 0.5 mm\n";
+  const std::string dir = std::string(OREDEM_SOURCE_DIR) + "/cases/verification";
+  CHECK(read_verification_string(base, "ok.yaml", dir).materials.materials[0].props.model ==
+        breakage::BreakageModelKind::ab_t10);
+  CHECK_THROWS_WITH(read_verification_string(replaced(base, "single_impact", "drop_weight_fragmentation"), "f.yaml", dir),
+                    Catch::Contains("does not follow the Tavares model"));
+  CHECK_THROWS_WITH(read_verification_string(replaced(base, "single_impact", "drop_weight") + "  weight_mass_ratio: 100\n",
+                                             "d.yaml", dir),
+                    Catch::Contains("single_impact and repeated_impacts"));
+  CHECK_THROWS_WITH(read_verification_string(base + "  gamma: 5\n", "g.yaml", dir),
+                    Catch::Contains("an Ab-t10 material has none"));
 }
