@@ -19,8 +19,9 @@
 ///       seed: 42                    # optional, default 1, integer >= 0: orientations, sizes, shape mix
 ///       skin: auto                  # auto (0.2 x the smallest particle size) or e.g. 0.5 mm
 ///       minimum_size: 0.5 mm        # minimum global size x_min (required when a particle material
-///                                   # breaks): smaller particles never break, smaller fragment
-///                                   # cells leave the DEM as tracked fines
+///                                   # breaks, by model tavares or ab_t10, io/MaterialsFile.hpp):
+///                                   # smaller particles never break, smaller fragment cells leave
+///                                   # the DEM as tracked fines
 ///     shapes:                       # required, named; sizes are set by the particle generators
 ///       ore:    { type: generated, preset: 1, seed: 7 }   # spec shapes #1..#4, or instead of preset
 ///               # vertical_aspect_ratio, horizontal_aspect_ratio, corners, superquadric_degree

@@ -551,7 +551,18 @@ TEST_CASE("drop weight fragmentation: t4 and t2 rise with energy and follow the 
 // the Tavares cases, to the rigid-body reference: each particle at the share of E it stores in its
 // orientation (single impact), each drop at the share of a fresh random orientation (repeated
 // impacts, breakage::varying_impacts_broken for Ab-t10: E_cum = sum of max(0, s_k E - E_min)).
-// Measured numbers: README.md, "Verification".
+// Measured with the shipped seeds (2 threads): single impact 14, 32, 57, 72, 87 of 96 broken at
+// 200-1500 J/kg against the rigid-body 0.125, 0.318, 0.494, 0.666, 0.882 and (3.39) at the stored
+// peaks 0.143, 0.345, 0.533, 0.710, 0.912, all in band; seeds 13-16 in both bands at every energy
+// (within 1.8 sigma of the stored-peak reference). Repeated impacts 23, 41, 55, 66, 73, 79, 86, 87,
+// 90, 91 of 100 against the rigid-body 0.216 ... 0.909, all in band (the full energy's band is missed
+// from drop 5 on, below it, like Tavares); seeds 13-15 in band at every drop, seed 16 above it at
+// drop 3 (73 of 100 against 0.511). The DEM sits above the rigid-body reference (full size, 480 per
+// energy: 0.152, 0.383, 0.560, 0.727, 0.904 against 0.121, 0.315, 0.496, 0.690, 0.877, 350 J/kg one
+// particle above the band): the share at first touch is a lower bound of what a particle stores, and
+// the E_min offset of (3.41) makes P more sensitive to it than P0 is; against (3.39) at the stored
+// peaks the full size is within 1.8 sigma at every energy. Full-size repeated impacts (400): in the
+// rigid-body band at every drop (378 broken after 10 drops against 0.910).
 TEST_CASE("Ab-t10 single impact: breakage probability within the binomial band of rigid particles at their energy share",
           "[verification][single_impact][ab_t10]") {
   const VerificationResult r = run_case("single_impact_ab_t10_ci.yaml");
