@@ -350,6 +350,9 @@ TEST_CASE("materials: every validation error", "[io][materials]") {
                      "the tavares model needs its parameters");
     check_text_error(with("breakage: unbreakable", "breakage: {model: unbreakable, e_inf: 3 J/kg}"), "breakage: {",
                      "materials.steel.breakage.e_inf", "unknown key 'e_inf'");
+    // An Ab-t10 material needs its progeny's t_n (3.26).
+    check_text_error(with("breakage: unbreakable", "breakage: {model: ab_t10, M: 50 %, S: 0.01 kg/J, d_ref: 1 mm, e_min_ref: 0 J/kg}"),
+                     "breakage: {", "materials.steel.breakage.tn", "missing required key");
     check_text_error(with("breakage: unbreakable", "breakage: {model: ab_t10, M: 50 %, S: 0.01, d_ref: 1 mm, e_min_ref: 0 J/kg}"),
                      "breakage: {", "materials.steel.breakage.S", "an inverse specific energy needs a unit");
   }
