@@ -23,7 +23,9 @@
 /// re-broken by it). The cost: a particle under a load that never falls below
 /// min_specific_energy (a packed, loaded bed) does not break until the load falls; choose
 /// min_specific_energy above the quasi-static load, as for the Tavares damage (spec section 9).
-/// The state lives in the particle store's `fracture_energy` slot (the model's state slot).
+/// The state lives in the particle store's `fracture_energy` slot (the model's state slot). A
+/// particle the fragmenter cannot cut keeps its E_cum' and is marked unbreakable at its size, as
+/// for Tavares (spec section 3).
 
 #include <cstdint>
 #include <cstring>
