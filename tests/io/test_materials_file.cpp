@@ -224,8 +224,11 @@ TEST_CASE("materials: optional forms, Ab-t10 and defaults", "[io][materials]") {
   CHECK(jk.ab_t10.S == 0.0123);
   CHECK(jk.ab_t10.d_ref == 0.01);
   CHECK(jk.ab_t10.e_min_ref == 0.5);
-  CHECK(jk.tavares.min_specific_energy == 0.2);
-  CHECK(jk.tavares.min_breakage_ratio == 0.04);
+  CHECK(jk.ab_t10.min_specific_energy == 0.2);  // its own parameters, not the Tavares ones
+  CHECK(jk.ab_t10.min_breakage_ratio == 0.04);
+  CHECK(jk.ab_t10.alpha[3] == 1.08);
+  CHECK(jk.ab_t10.beta[6] == 0.30);
+  CHECK(jk.tavares.alpha[3] == 0.0);  // left unset
   CHECK(lib.materials[2].props.model == BreakageModelKind::unbreakable);
   const auto& p = oredem::io::pair_properties(lib, "ball", "ore");
   CHECK(p.dynamic_friction == 0.4);
@@ -347,6 +350,9 @@ TEST_CASE("materials: every validation error", "[io][materials]") {
                      "the tavares model needs its parameters");
     check_text_error(with("breakage: unbreakable", "breakage: {model: unbreakable, e_inf: 3 J/kg}"), "breakage: {",
                      "materials.steel.breakage.e_inf", "unknown key 'e_inf'");
+    // An Ab-t10 material needs its progeny's t_n (3.26).
+    check_text_error(with("breakage: unbreakable", "breakage: {model: ab_t10, M: 50 %, S: 0.01 kg/J, d_ref: 1 mm, e_min_ref: 0 J/kg}"),
+                     "breakage: {", "materials.steel.breakage.tn", "missing required key");
     check_text_error(with("breakage: unbreakable", "breakage: {model: ab_t10, M: 50 %, S: 0.01, d_ref: 1 mm, e_min_ref: 0 J/kg}"),
                      "breakage: {", "materials.steel.breakage.S", "an inverse specific energy needs a unit");
   }
