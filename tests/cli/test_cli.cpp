@@ -287,6 +287,31 @@ TEST_CASE("oredem model: bad arguments give one line and exit code 2", "[cli]") 
   check_one_line_error(d, "model --material copper_ore --size 5.5mm --out m --colour red", "unknown option '--colour'");
 }
 
+TEST_CASE("oredem report cut-progeny: a table per shape and x_min, one-line errors", "[cli][report]") {
+  const fs::path d = work_dir("report");
+  check_one_line_error(d, "report frobnicate", "unknown report 'frobnicate'");
+  check_one_line_error(d, "report cut-progeny --material steel", "does not follow the Tavares model");
+  check_one_line_error(d, "report cut-progeny --shape 5", "--shape");
+  check_one_line_error(d, "report cut-progeny --options 0.6,1", "--options");
+  check_one_line_error(d, "report cut-progeny --x-min-ratio ten", "--x-min-ratio");
+  // One shape and two x_min ratios: two rows, each with the requested and the measured percent
+  // passing at the same sizes.
+  const std::string cmd = "cd '" + d.string() + "' && '" + std::string(OREDEM_EXE) +
+                          "' report cut-progeny --material copper_ore --shape 1 --x-min-ratio 10,22 --breakages 3 > table.txt";
+  REQUIRE(std::system(cmd.c_str()) == 0);
+  std::istringstream table(read_text(d / "table.txt"));
+  std::string line;
+  int rows = 0, req = 0, got = 0;
+  while (std::getline(table, line)) {
+    rows += line.rfind("copper_ore, shape #1, x_min = d/", 0) == 0 && line.find("3 cuts") != std::string::npos;
+    req += line.rfind("   req:", 0) == 0;
+    got += line.rfind("   got:", 0) == 0;
+  }
+  CHECK(rows == 2);
+  CHECK(req == 2);
+  CHECK(got == 2);
+}
+
 TEST_CASE("oredem run: a tiny case writes frames, series and a checkpoint", "[cli]") {
   const fs::path d = work_dir("tiny");
   write_case(d / "tiny.yaml", kTiny);
