@@ -31,7 +31,7 @@ constexpr const char* kModelUsage =
     "                       (default: the energy that breaks 10% of fresh particles)\n"
     "  --impacts N          number of repeated impacts (default 20)\n"
     "  --materials FILE     your own materials file\n"
-    "  --min-size X         minimum global size x_min of the progeny (default: none, only r_b d)\n"
+    "  --min-size X         minimum global size x_min: prints the share of the primary progeny below it\n"
     "  --no-plot            write the CSV files only\n";
 
 void write_rows(const std::filesystem::path& path, const std::string& header, const std::vector<std::vector<double>>& rows) {
@@ -113,10 +113,11 @@ int model_command(int argc, char** argv) {
   for (int i = 0; i < impacts; ++i) rep_rows.push_back({static_cast<double>(i + 1), broken[i]});
   write_rows(out_dir / "repeated_impacts.csv", "impact,cumulative_broken", rep_rows);
 
-  // Primary progeny (3.44 + 3.26), truncated at max(x_min, r_b d) and renormalised.
+  // Primary progeny (3.44 + 3.26), truncated at r_b d and renormalised, as breakage/CutParent
+  // asks of a cut; x_min only says which part of it the DEM keeps as tracked fines.
   const double t10_primary = breakage::primary_t10(p);
   const breakage::ProgenyDistribution full = breakage::make_progeny_distribution(p, d, t10_primary);
-  const double trunc = std::fmax(x_min, p.min_breakage_ratio * d);
+  const double trunc = p.min_breakage_ratio * d;
   const breakage::TruncatedProgenyDistribution primary = breakage::truncate_progeny(full, trunc);
   std::vector<std::vector<double>> prog_rows;
   for (int k = 0; k < breakage::ProgenyDistribution::kNumPoints; ++k) {
@@ -132,8 +133,10 @@ int model_command(int argc, char** argv) {
   std::printf("  P0 = 0.1%% / 50%% / 99.9%% at       %10.4g / %.4g / %.4g J/kg   (3.7)\n", e_lo,
               breakage::fracture_energy_quantile(p, 0.5, d), e_hi);
   std::printf("  primary t10 = A(1 - exp(-b'))    %10.4g %%   (3.44)\n", t10_primary);
-  std::printf("  primary progeny truncated at     %10.4g mm  (max(x_min, r_b d), r_b = %g)\n", trunc * 1e3,
-              p.min_breakage_ratio);
+  std::printf("  primary progeny truncated at     %10.4g mm  (r_b d, r_b = %g)\n", trunc * 1e3, p.min_breakage_ratio);
+  if (x_min > 0)
+    std::printf("  of it below x_min = %.4g mm      %10.4g %%   (tracked fines in a DEM run)\n", x_min * 1e3,
+                primary.cumulative_passing(x_min));
   std::printf("  repeated impacts at %.4g J/kg (P0 = %.4f):\n   ", ek, breakage::fracture_energy_cdf(p, ek, d));
   for (int i = 0; i < impacts; ++i) std::printf(" %d:%.3f", i + 1, broken[i]);
   std::printf("\n  wrote %s/{breakage_probability,t_values,repeated_impacts,primary_progeny}.csv\n", out_dir.c_str());

@@ -382,8 +382,11 @@ CutResult cut_parent(const ConvexPolyhedron& parent, double parent_size, const T
 CutResult cut_parent(const ConvexPolyhedron& parent, double parent_size, const ProgenyDistribution& full_progeny,
                      double min_breakage_ratio, double min_size, std::uint64_t seed, const CutOptions& options) {
   CutResult result;
-  result.truncation_size = std::max(min_size, min_breakage_ratio * parent_size);
-  if (!(result.truncation_size < parent_size) || parent.num_faces() < 4) return result;
+  // Truncated at r_b d alone: a truncation at x_min as well would take the progeny between r_b d
+  // and x_min away and renormalise, making every breakage coarser as x_min grows (a 22% lower
+  // primary t4 at x_min = d/10 than at d/22), where those cells belong in the tracked fines.
+  result.truncation_size = min_breakage_ratio * parent_size;
+  if (!(result.truncation_size < parent_size) || !(min_size < parent_size) || parent.num_faces() < 4) return result;
   const TruncatedProgenyDistribution progeny = truncate_progeny(full_progeny, result.truncation_size);
   const double parent_volume = polyhedron_volume(parent);
   if (!(parent_volume > 0)) return result;

@@ -41,7 +41,7 @@ struct CutResult {
   std::vector<CutPiece> fines;          ///< sieve size < x_min (or a flat sliver): tracked fines; their
                                         ///< polyhedron is left empty
   std::vector<double> requested_sizes;  ///< the fragment sizes drawn from the progeny, m
-  double truncation_size = 0;           ///< max(x_min, r_b d), m
+  double truncation_size = 0;           ///< r_b d, m: the smallest primary fragment requested
   int hull_fallbacks = 0;               ///< cells made valid only by convex_hull of their vertices
 };
 
@@ -65,9 +65,11 @@ struct CutOptions {
 /// \brief Cuts \p parent (a convex polyhedron; best given with its centroid at the origin) of
 /// square-hole sieve size \p parent_size (m) by the primary progeny of material \p p, with the
 /// minimum global size \p min_size (m). Reproducible from \p seed. Volumes of fragments plus fines
-/// sum to the parent's to round-off. cut is false (and both lists empty) when the truncated
-/// progeny leaves nothing to cut (truncation size at or above the parent size) or the
-/// tessellation gives fewer than two cells.
+/// sum to the parent's to round-off. The progeny is truncated at r_b d only (spec section 3):
+/// x_min decides which cells the DEM keeps, not what the breakage makes, so requested sizes
+/// between r_b d and x_min become tracked fines and the progeny does not change with x_min. cut
+/// is false (and both lists empty) when nothing could be kept (x_min at or above the parent
+/// size, or r_b d at or above it) or the tessellation gives fewer than two cells.
 CutResult cut_parent(const ConvexPolyhedron& parent, double parent_size, const TavaresParameters& p, double min_size,
                      std::uint64_t seed);
 /// \brief The same with explicit tuning (calibration, tests).
@@ -75,7 +77,7 @@ CutResult cut_parent(const ConvexPolyhedron& parent, double parent_size, const T
                      std::uint64_t seed, const CutOptions& options);
 /// \brief The same for any breakage model: \p progeny is the untruncated progeny distribution of
 /// this breakage (a model's `progeny(state, d)`, breakage/BreakageModels.hpp), cut at
-/// max(\p min_size, \p min_breakage_ratio * parent_size) and renormalized. The Tavares overloads
+/// \p min_breakage_ratio * parent_size and renormalized. The Tavares overloads
 /// above are this with make_progeny_distribution(p, parent_size, primary_t10(p)) and
 /// p.min_breakage_ratio.
 CutResult cut_parent(const ConvexPolyhedron& parent, double parent_size, const ProgenyDistribution& progeny,

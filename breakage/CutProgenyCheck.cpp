@@ -18,7 +18,7 @@ double CutProgenyComparison::worst() const {
 
 CutProgenyComparison compare_cut_progeny(const TavaresParameters& p, int shape_preset, double d, double x_min,
                                          int breakages, std::uint64_t seed0, const CutOptions& options) {
-  const double trunc = std::max(x_min, p.min_breakage_ratio * d);
+  const double trunc = p.min_breakage_ratio * d;  // as cut_parent: x_min only sorts cells into fines
   const TruncatedProgenyDistribution progeny = truncate_progeny(make_progeny_distribution(p, d, primary_t10(p)), trunc);
   CutProgenyComparison c;
   for (int k = 1; k < ProgenyDistribution::kNumPoints; ++k) {

@@ -122,8 +122,9 @@ TEST_CASE("cut_parent partitions the parent into convex fragments and fines", "[
       INFO("seed " << s << " x_min " << x_min << ": " << r.fragments.size() << " fragments, " << r.fines.size()
                    << " fines");
       check_partition(parent, r, 1000 + s);
-      CHECK(r.truncation_size == Approx(std::max(x_min, 0.05 * d)));
-      // The minimum breakage ratio: no requested primary fragment below max(x_min, r_b d).
+      CHECK(r.truncation_size == Approx(0.05 * d));
+      // The minimum breakage ratio: no requested primary fragment below r_b d (those below
+      // x_min become fines).
       REQUIRE_FALSE(r.requested_sizes.empty());
       for (double size : r.requested_sizes) {
         CHECK(size >= r.truncation_size * (1 - 1e-12));
@@ -153,7 +154,7 @@ TEST_CASE("cut_parent partitions the parent into convex fragments and fines", "[
   }
 }
 
-TEST_CASE("cut_parent refuses to cut when the truncation reaches the parent size", "[cut_parent]") {
+TEST_CASE("cut_parent refuses to cut when x_min reaches the parent size", "[cut_parent]") {
   const double d = 0.01;
   const ConvexPolyhedron parent = shape1(d, 7);
   const CutResult r = breakage::cut_parent(parent, d, copper(), d, 1);
