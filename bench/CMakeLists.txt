@@ -29,6 +29,13 @@ if(TARGET oredem-bench AND OREDEM_ENABLE_TESTS)
         FAIL_REGULAR_EXPRESSION "Failed to match any benchmarks;ERROR OCCURRED")
     endforeach()
   endforeach()
+  # The smallest burst of breakages, BM_BreakageBurst/10000/1, with a short relaxation of its bed
+  # (20 steps instead of 100): a few seconds.
+  add_test(NAME bench.breakage_burst_short COMMAND oredem-bench "--benchmark_filter=BM_BreakageBurst/10000/1/")
+  set_tests_properties(bench.breakage_burst_short PROPERTIES
+    ENVIRONMENT "OMP_NUM_THREADS=2;OMP_PROC_BIND=false;OREDEM_BURST_RELAX_STEPS=20"
+    LABELS bench TIMEOUT 600
+    FAIL_REGULAR_EXPRESSION "Failed to match any benchmarks;ERROR OCCURRED")
   add_test(NAME bench.neighbor_short COMMAND oredem-bench "--benchmark_filter=BM_NeighborBuild" --benchmark_min_time=0.01)
   set_tests_properties(bench.neighbor_short PROPERTIES
     ENVIRONMENT "OMP_NUM_THREADS=2;OMP_PROC_BIND=false" LABELS bench TIMEOUT 600)

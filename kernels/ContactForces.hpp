@@ -17,6 +17,7 @@
 #include "core/ShapeStore.hpp"
 #include "core/Types.hpp"
 #include "kernels/ContactLaw.hpp"
+#include "kernels/GrowingBuffer.hpp"
 #include "kernels/NarrowPhase.hpp"
 #include "kernels/NeighborList.hpp"
 #include "kernels/SeparationBound.hpp"
@@ -69,6 +70,47 @@ struct PairArrays {
           Kokkos::view_alloc(Kokkos::WithoutInitializing, std::string("oredem::pair_history")), history.extent(0));
     std::swap(previous_history, history);
   }
+};
+
+/// \brief Grow-only storage behind one PairArrays (kernels/GrowingBuffer.hpp): a list build or
+/// patch points the arrays at the first n entries of buffers that are reallocated only when n
+/// exceeds their capacity, so a patch after a breakage does not reallocate the per-pair arrays.
+/// The history has two buffers used in turn: the remap after a list update reads the old
+/// history while it writes the new, and the wall kernel reads the previous step's.
+class PairStorage {
+ public:
+  /// \brief As PairArrays::resize, into this storage: \p pairs gets \p n pairs; force and point
+  /// not initialised; touching and history zero unless \p history_written (the caller writes
+  /// every pair's). The new history is in the buffer that does not hold the current one (which
+  /// stays readable for a remap).
+  void resize(PairArrays& pairs, int n, bool history_written = false) {
+    pairs.force = force_.view(n, "oredem::pair_force");
+    pairs.point = point_.view(n, "oredem::pair_point");
+    pairs.touching = touching_.view(n, "oredem::pair_touching");
+    pairs.history = history_.other(pairs.history, n, "oredem::pair_history");
+    pairs.previous_history = Kokkos::View<ContactHistory*, MemorySpace>();
+    if (!history_written) {
+      Kokkos::deep_copy(pairs.touching, static_cast<unsigned char>(0));
+      Kokkos::deep_copy(pairs.history, ContactHistory{});
+    }
+  }
+  /// \brief As PairArrays::swap_history, into this storage: `previous_history` becomes the
+  /// current history, `history` the first entries of the other buffer.
+  void swap_history(PairArrays& pairs) {
+    const int n = static_cast<int>(pairs.history.extent(0));
+    const Kokkos::View<ContactHistory*, MemorySpace> current = pairs.history;
+    pairs.history = history_.other(current, n, "oredem::pair_history");
+    pairs.previous_history = current;
+  }
+  /// \brief Allocations made so far (every array).
+  int allocations() const {
+    return force_.allocations() + point_.allocations() + touching_.allocations() + history_.allocations();
+  }
+
+ private:
+  GrowingBuffer<Vec3> force_, point_;
+  GrowingBuffer<unsigned char> touching_;
+  PingPongBuffer<ContactHistory> history_;
 };
 
 inline void PairArrays::mark_touching_from_history() const {

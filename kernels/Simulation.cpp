@@ -249,7 +249,8 @@ double Simulation::rule_skin() const {
 void Simulation::build_lists(const std::vector<int>& changed) {
   Kokkos::Profiling::pushRegion("oredem::build_lists");
   const int n = particles_.num_slots();
-  radius_ = Kokkos::View<double*, MemorySpace>(Kokkos::view_alloc(Kokkos::WithoutInitializing, std::string("oredem::bounding_radius")), n);
+  // Grow-only storage (kernels/GrowingBuffer.hpp): a list update whose arrays fit reallocates none.
+  radius_ = radius_buffer_.view(n, "oredem::bounding_radius");
   {
     auto radius = radius_;
     auto alive = particles_.alive;
@@ -292,16 +293,17 @@ void Simulation::build_lists(const std::vector<int>& changed) {
   const NeighborList& pp = broad_.particlePairs();
   const NeighborList& pw = broad_.particleTriangles();
 
-  pp_row_ = Kokkos::View<int*, MemorySpace>(Kokkos::view_alloc(Kokkos::WithoutInitializing, std::string("oredem::pp_row")), pp.numPairs());
-  pw_row_ = Kokkos::View<int*, MemorySpace>(Kokkos::view_alloc(Kokkos::WithoutInitializing, std::string("oredem::pw_row")), pw.numPairs());
+  pp_row_ = pp_row_buffer_.view(pp.numPairs(), "oredem::pp_row");
+  pw_row_ = pw_row_buffer_.view(pw.numPairs(), "oredem::pw_row");
   fill_pair_rows(pp, pp_row_);
   fill_pair_rows(pw, pw_row_);
-  pp_keys_ = Kokkos::View<ContactKey*, MemorySpace>(Kokkos::view_alloc(Kokkos::WithoutInitializing, std::string("oredem::pp_keys")), pp.numPairs());
-  pw_keys_ = Kokkos::View<ContactKey*, MemorySpace>(Kokkos::view_alloc(Kokkos::WithoutInitializing, std::string("oredem::pw_keys")), pw.numPairs());
+  // The keys and the history in the buffers the old ones are not in (the remap reads those).
+  pp_keys_ = pp_key_buffers_.other(pp_keys_, pp.numPairs(), "oredem::pp_keys");
+  pw_keys_ = pw_key_buffers_.other(pw_keys_, pw.numPairs(), "oredem::pw_keys");
   fill_contact_keys(pp, pp_row_, particles_.id, true, pp_keys_);
   fill_contact_keys(pw, pw_row_, particles_.id, false, pw_keys_);
-  pp_.resize(pp.numPairs(), lists_built_);  // remapped below: every pair's history written
-  pw_.resize(pw.numPairs(), lists_built_);
+  pp_storage_.resize(pp_, pp.numPairs(), lists_built_);  // remapped below: every pair's history written
+  pw_storage_.resize(pw_, pw.numPairs(), lists_built_);
   if (lists_built_) {
     // After a patch, the rows it kept take their history by position (no key search).
     remap_contact_history(old_pp, old_pp_keys, old_pp_arrays.history, pp, pp_row_, pp_keys_, pp_.history, pp_.touching,
@@ -318,11 +320,12 @@ void Simulation::build_lists(const std::vector<int>& changed) {
     for (int s = 0; s < shapes_.num_shapes() && !polyhedra; ++s) polyhedra = shapes.kind(s) != ShapeKind::sphere;
   }
   if (polyhedra && n > 0) {
-    const auto raw = [](const char* label) { return Kokkos::view_alloc(Kokkos::WithoutInitializing, std::string(label)); };
-    pp_horizon_ = Kokkos::View<std::int64_t*, MemorySpace>("oredem::pp_separation_horizon", pp.numPairs());
-    path_ = Kokkos::View<std::int64_t*, MemorySpace>("oredem::path", n);
-    pose_x_ = Kokkos::View<Vec3*, MemorySpace>(raw("oredem::previous_position"), n);
-    pose_q_ = Kokkos::View<Quat*, MemorySpace>(raw("oredem::previous_orientation"), n);
+    pp_horizon_ = horizon_buffer_.view(pp.numPairs(), "oredem::pp_separation_horizon");
+    path_ = path_buffer_.view(n, "oredem::path");
+    Kokkos::deep_copy(pp_horizon_, std::int64_t(0));
+    Kokkos::deep_copy(path_, std::int64_t(0));
+    pose_x_ = pose_x_buffer_.view(n, "oredem::previous_position");
+    pose_q_ = pose_q_buffer_.view(n, "oredem::previous_orientation");
     Kokkos::deep_copy(pose_x_, Kokkos::subview(particles_.position, slots));
     Kokkos::deep_copy(pose_q_, Kokkos::subview(particles_.orientation, slots));
   } else {
@@ -395,7 +398,7 @@ void Simulation::compute_forces() {
 
   WallContactInput<DeviceWallAccessor> walls{walls_.triangles(), walls_.triangle_wall(), sharp_edges_, wall_material_,
                                              walls_.accessor()};
-  pw_.swap_history();  // the wall kernel reads the previous step's history, writes this step's
+  pw_storage_.swap_history(pw_);  // the wall kernel reads the previous step's history, writes this step's
   ParticleWallForces<DeviceWallAccessor> wall_forces{state, shapes, materials_, pair_table_, broad_.particleTriangles(),
                                                      pw_row_, walls, pw_, dt_};
   Kokkos::parallel_for("oredem::particle_wall_forces", Policy(0, broad_.particleTriangles().numPairs()), wall_forces);
@@ -536,7 +539,14 @@ void Simulation::trigger_breakage() {
 
 void Simulation::remove_particles(const std::vector<int>& slots) {
   particles_.remove(slots);
-  if (lists_built_) build_lists();
+  if (lists_built_) build_lists(slots);  // patched (or rebuilt where the broad phase refuses a patch)
+}
+
+int Simulation::list_array_allocations() const {
+  return pp_storage_.allocations() + pw_storage_.allocations() + pp_key_buffers_.allocations() +
+         pw_key_buffers_.allocations() + pp_row_buffer_.allocations() + pw_row_buffer_.allocations() +
+         horizon_buffer_.allocations() + path_buffer_.allocations() + pose_x_buffer_.allocations() +
+         pose_q_buffer_.allocations() + radius_buffer_.allocations();
 }
 
 std::vector<int> Simulation::breakage_queue() const {

@@ -22,6 +22,7 @@
 #include "core/Types.hpp"
 #include "kernels/ContactForces.hpp"
 #include "kernels/ContactHistory.hpp"
+#include "kernels/GrowingBuffer.hpp"
 #include "kernels/NeighborList.hpp"
 
 namespace oredem {
@@ -180,6 +181,15 @@ class Simulation {
   /// \brief Wall-clock seconds replace_broken() spent bringing the lists up to date (patch or
   /// build, pair rows, keys and history remap included), since the start of this process.
   double list_update_seconds() const { return list_update_seconds_; }
+  /// \brief Allocations made so far by the grow-only storage of the per-pair and per-slot arrays
+  /// of the lists (kernels/GrowingBuffer.hpp): a list update whose arrays fit makes none.
+  int list_array_allocations() const;
+  /// \brief The broad phase (its lists), for tests and benchmarks.
+  const BroadPhase& broad_phase() const { return broad_; }
+  /// \brief Per-pair arrays of the particle-particle pairs (the broad phase's half list) and of
+  /// the particle-triangle pairs (its particle-triangle list), for tests.
+  const PairArrays& particle_pair_arrays() const { return pp_; }
+  const PairArrays& wall_pair_arrays() const { return pw_; }
 
   /// \brief The slots the particles that broke on the last step (E_cs >= E) had, ascending (host
   /// copy). With replace_broken they have been replaced by their fragments at the end of that step
@@ -192,7 +202,8 @@ class Simulation {
   const std::vector<BreakageRecord>& breakage_log() const { return breakage_log_; }
   /// \brief The tracked fines so far, in order (host data).
   const std::vector<FinesRecord>& fines() const { return fines_; }
-  /// \brief Removes the particles in \p slots (one batch) and rebuilds the lists.
+  /// \brief Removes the particles in \p slots (one batch) and patches them out of the lists
+  /// (BroadPhase::patch; a full build where the broad phase refuses the patch).
   void remove_particles(const std::vector<int>& slots);
   /// \brief Total mass of the tracked fines so far, kg.
   double fines_mass() const;
@@ -267,6 +278,14 @@ class Simulation {
   Kokkos::View<int*, MemorySpace> pp_row_, pw_row_;
   Kokkos::View<ContactKey*, MemorySpace> pp_keys_, pw_keys_;
   PairArrays pp_, pw_;
+  // Grow-only storage of the arrays above and below (build_lists takes their first entries).
+  PairStorage pp_storage_, pw_storage_;
+  PingPongBuffer<ContactKey> pp_key_buffers_, pw_key_buffers_;
+  GrowingBuffer<int> pp_row_buffer_, pw_row_buffer_;
+  GrowingBuffer<std::int64_t> horizon_buffer_, path_buffer_;
+  GrowingBuffer<Vec3> pose_x_buffer_;
+  GrowingBuffer<Quat> pose_q_buffer_;
+  GrowingBuffer<double> radius_buffer_;
   /// Separation bounds (kernels/SeparationBound.hpp): per particle-particle pair its horizon (0:
   /// none); per slot the path since the last list update and the pose at the last force pass (or
   /// list update). Empty when separation_bounds is off or no shape is a polyhedron.
