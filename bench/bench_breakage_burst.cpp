@@ -26,6 +26,8 @@
 //                           is 2 ms per 20-fragment breakage
 //   step_ms_plain           a step with nothing breaking
 //   step_ms_with_burst      the step with the burst of k breakages
+//   host_ms_per_breakage_without_lists   the host time less the list update, per parent cut
+//                           (gather, copy, cuts, shape and particle upload)
 //   list_ms_per_burst       of the host time, the list update (patch or build, pair rows, keys,
 //                           history remap: Simulation::list_update_seconds) per burst step
 //   patches, rebuilds       list patches and full builds made by the burst steps
@@ -199,6 +201,7 @@ void breakage_burst(benchmark::State& state, int n, int k) {
   if (bursts == 0) return;
   state.counters["host_ms_per_breakage"] = broken ? 1e3 * host_seconds / broken : 0.0;
   state.counters["host_ms_per_20_cells"] = cells ? 1e3 * host_seconds / cells * 20 : 0.0;
+  state.counters["host_ms_per_breakage_without_lists"] = broken ? 1e3 * (host_seconds - list_seconds) / broken : 0.0;
   state.counters["step_ms_plain"] = 1e3 * plain_seconds / plain_steps;
   state.counters["step_ms_with_burst"] = 1e3 * burst_seconds / bursts;
   state.counters["list_ms_per_burst"] = 1e3 * list_seconds / bursts;
