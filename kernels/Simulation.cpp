@@ -629,6 +629,21 @@ void assign_history(const std::vector<ContactKey>& keys, const std::vector<Conta
 
 }  // namespace detail
 
+void Simulation::touching_contacts(bool walls, std::vector<ContactKey>& keys,
+                                   std::vector<ContactHistory>& history) const {
+  const PairArrays& pairs = walls ? pw_ : pp_;
+  auto k = Kokkos::create_mirror_view_and_copy(HostSpace(), walls ? pw_keys_ : pp_keys_);
+  auto h = Kokkos::create_mirror_view_and_copy(HostSpace(), pairs.history);
+  auto t = Kokkos::create_mirror_view_and_copy(HostSpace(), pairs.touching);
+  keys.clear();
+  history.clear();
+  for (std::size_t p = 0; p < k.extent(0) && p < h.extent(0); ++p) {
+    if (!t(p) && !(h(p).overlap > 0) && !(h(p).normal_force > 0)) continue;
+    keys.push_back(k(p));
+    history.push_back(h(p));
+  }
+}
+
 SimulationSnapshot Simulation::snapshot() const {
   SimulationSnapshot s;
   s.time = time_;

@@ -210,6 +210,13 @@ class Simulation {
   /// \brief Energies, summed on the device.
   EnergyReport energies() const;
 
+  /// \brief Host copies of the contacts that carry a force or an overlap after the last step, keyed
+  /// by identity (ContactKey: the particles' ids; a wall contact: particle id, triangle), with
+  /// their histories: particle-particle (\p walls false) or particle-wall contacts. For diagnostics
+  /// (the drop weight's energy ledger, apps/Verification.hpp): it copies the list's whole pair
+  /// arrays to the host (no copy on a host backend), not a thing for every step of a production run.
+  void touching_contacts(bool walls, std::vector<ContactKey>& keys, std::vector<ContactHistory>& history) const;
+
   /// \brief The state a checkpoint needs besides particles, shapes and walls (host copies).
   SimulationSnapshot snapshot() const;
   /// \brief Continues from a snapshot: call after the particles, shapes and walls of the
