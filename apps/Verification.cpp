@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <random>
 #include <set>
 #include <stdexcept>
@@ -28,6 +29,7 @@
 #include "core/TriangleMesh.hpp"
 #include "core/WallMotion.hpp"
 #include "io/Plot.hpp"
+#include "kernels/RigidBody.hpp"
 #include "kernels/Simulation.hpp"
 
 namespace oredem::verification {
@@ -40,6 +42,7 @@ using Clock = std::chrono::steady_clock;
 constexpr double kGravity = 9.81;
 constexpr int kMaxSizeClasses = 64;
 constexpr int kPrismSides = 24;
+constexpr double kGuidedInertiaFactor = 1e12;  ///< a guided drop weight's moments of inertia over its own
 constexpr double kSpentEnergyFraction = 0.05;  ///< fragmentation: a weight with less energy left is done
 
 double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
@@ -100,6 +103,234 @@ struct HostParticles {
   }
 };
 
+/// \brief The drop weight's energy ledger of every station (DropWeightLedger), kept from host
+/// copies of the bodies and of the contacts' histories (Simulation::snapshot) on every step.
+/// Only the drop_weight driver asks for it: it costs a host pass over the contacts per step.
+class LedgerTracker {
+ public:
+  struct LastContact {
+    std::int64_t a = -1, b = -1;
+    double force = 0, overlap = 0;
+  };
+  struct Station {
+    int particle = 0, weight = 0;  ///< slots
+    std::int64_t particle_id = 0, weight_id = 0;
+    DropWeightLedger* ledger = nullptr;
+    bool started = false;    ///< the step before first touch has been seen (prev_* hold it)
+    bool stopped = false;    ///< peak bookkeeping over (the station's weight turned back)
+    double prev_weight_ke = 0, prev_particle_ke = 0, prev_potential = 0;
+    double touch_time = 0, potential_touch = 0, absorbed = 0, normal_work = 0, peak_energy = -1;
+    Quat q_particle_touch, q_weight_touch;
+    bool in_contact = false;  ///< the weight touched the particle on the last step
+    /// Its contacts (ids; a wall contact keyed by (particle id, -1): its triangle may change on a
+    /// flat wall while it goes on) with F_n and s_n: on the last step, and on this one.
+    std::vector<LastContact> last, now;
+  };
+
+  LedgerTracker(const VerificationCase& c, double dt) : dt_(dt) {
+    const MaterialLibrary& lib = c.materials;
+    y_ore_ = lib.materials[c.material].props.young_modulus;
+    y_steel_ = lib.materials[c.plate_material].props.young_modulus;
+    auto ratio = [&](int a, int b) {
+      for (const MaterialPair& pr : lib.pairs)
+        if ((pr.first == lib.materials[a].name && pr.second == lib.materials[b].name) ||
+            (pr.second == lib.materials[a].name && pr.first == lib.materials[b].name))
+          return pr.props.tangential_stiffness_ratio;
+      return 1.0;
+    };
+    rk_ore_steel_ = ratio(c.material, c.plate_material);
+    rk_steel_steel_ = ratio(c.plate_material, c.plate_material);
+  }
+
+  void add(int particle, int weight, std::int64_t particle_id, std::int64_t weight_id, DropWeightLedger* ledger) {
+    Station s;
+    s.particle = particle;
+    s.weight = weight;
+    s.particle_id = particle_id;
+    s.weight_id = weight_id;
+    s.ledger = ledger;
+    *ledger = DropWeightLedger{};
+    stations_.push_back(s);
+    // Ids of one run are dense (the originals, then their weights).
+    std::int64_t lo = first_id_, hi = first_id_ + static_cast<std::int64_t>(role_.size());
+    if (role_.empty()) lo = hi = particle_id;
+    const std::int64_t new_lo = std::min({lo, particle_id, weight_id}), new_hi = std::max({hi, particle_id + 1, weight_id + 1});
+    std::vector<Role> grown(new_hi - new_lo);
+    for (std::int64_t i = lo; i < hi; ++i) grown[i - new_lo] = role_[i - lo];
+    grown[particle_id - new_lo] = Role{static_cast<int>(stations_.size()) - 1, 0};
+    grown[weight_id - new_lo] = Role{static_cast<int>(stations_.size()) - 1, 1};
+    role_.swap(grown);
+    first_id_ = new_lo;
+  }
+  Station& station(int k) { return stations_[k]; }
+  int size() const { return static_cast<int>(stations_.size()); }
+
+  /// \brief One step's bookkeeping, after the step (\p strain_energy: the trigger's E_cs per slot).
+  void update(const Simulation& sim, const Kokkos::View<double*, Kokkos::HostSpace>& strain_energy);
+
+ private:
+  struct Energies {
+    double stored = 0, top = 0, bottom = 0, steel = 0, tangential = 0, normal_work = 0;
+    int contacts = 0;
+    bool weight_touches = false;
+  };
+  double dt_ = 0, y_ore_ = 0, y_steel_ = 0, rk_ore_steel_ = 1, rk_steel_steel_ = 1;
+  struct Role {
+    int station = -1, weight = 0;
+  };
+  std::vector<Station> stations_;
+  std::int64_t first_id_ = 0;
+  std::vector<Role> role_;  ///< per id - first_id_: its station and whether it is the weight
+  Role role(std::int64_t id) const {
+    const std::int64_t k = id - first_id_;
+    return k >= 0 && k < static_cast<std::int64_t>(role_.size()) ? role_[k] : Role{};
+  }
+  std::vector<ContactKey> pp_keys_, pw_keys_;
+  std::vector<ContactHistory> pp_history_, pw_history_;
+  std::vector<Vec3> v_prev_, w_prev_;
+};
+
+void LedgerTracker::update(const Simulation& sim, const Kokkos::View<double*, Kokkos::HostSpace>& strain_energy) {
+  const ParticleStore& ps = sim.particles();
+  auto x = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), ps.position);
+  auto v = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), ps.velocity);
+  auto w = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), ps.angular_velocity);
+  auto q = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), ps.orientation);
+  auto inertia = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), ps.inertia);
+  auto mass = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), ps.mass);
+  auto size = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), ps.size);
+  auto force = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), ps.force);
+  auto torque = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), ps.torque);
+  const bool first = v_prev_.empty();
+  sim.touching_contacts(false, pp_keys_, pp_history_);
+  sim.touching_contacts(true, pw_keys_, pw_history_);
+  std::vector<Energies> e(stations_.size());
+  for (Station& st : stations_) st.now.clear();
+  auto contact = [&](std::int64_t a, std::int64_t b, int k, const ContactHistory& h, double k_i, double k_j,
+                     double rk, bool ore_side, int where) {
+    const double kc = k_i * k_j / (k_i + k_j), fn = h.normal_force;
+    if (!(fn > 0) && !(h.overlap > 0)) return;
+    Energies& s = e[k];
+    if (ore_side) {
+      s.stored += fn * fn / (2 * k_i);
+      (where == 0 ? s.top : s.bottom) += fn * fn / (2 * k_i);
+      s.steel += fn * fn / (2 * k_j);
+      s.contacts += fn > 0;
+    } else {
+      s.steel += fn * fn / (2 * kc);  // steel on steel: the weight on the anvil
+    }
+    s.tangential += norm2(h.tangential_force) / (2 * rk * kc);
+    if (where == 0 && fn > 0) s.weight_touches = true;
+    double f0 = 0, s0 = 0;
+    for (const LastContact& l : stations_[k].last)
+      if (l.a == a && l.b == b) {
+        f0 = l.force;
+        s0 = l.overlap;
+      }
+    s.normal_work += 0.5 * (fn + f0) * (h.overlap - s0);
+    stations_[k].now.push_back(LastContact{a, b, fn, h.overlap});
+  };
+  for (std::size_t c = 0; c < pp_keys_.size(); ++c) {
+    const ContactKey& key = pp_keys_[c];
+    const Role a = role(key.a), b = role(key.b);
+    if (a.station < 0 || a.station != b.station) continue;
+    const Station& st = stations_[a.station];
+    contact(key.a, key.b, a.station, pp_history_[c], y_ore_ * size(st.particle), y_steel_ * size(st.weight),
+            rk_ore_steel_, true, 0);
+  }
+  for (std::size_t c = 0; c < pw_keys_.size(); ++c) {
+    const ContactKey& key = pw_keys_[c];
+    const Role a = role(key.a);
+    if (a.station < 0) continue;
+    const Station& st = stations_[a.station];
+    const bool ore = a.weight == 0;
+    const double d = size(ore ? st.particle : st.weight);
+    contact(key.a, -1, a.station, pw_history_[c], (ore ? y_ore_ : y_steel_) * d, y_steel_ * d,
+            ore ? rk_ore_steel_ : rk_steel_steel_, ore, 1);
+  }
+  // A contact that ended since the last step: its force went to zero at about its last overlap.
+  for (Station& st : stations_) st.last.swap(st.now);
+
+  const int n = ps.num_slots();
+  if (first) {
+    v_prev_.assign(n, Vec3{});
+    w_prev_.assign(n, Vec3{});
+  }
+  for (std::size_t k = 0; k < stations_.size(); ++k) {
+    Station& st = stations_[k];
+    DropWeightLedger& L = *st.ledger;
+    const int ip = st.particle, iw = st.weight;
+    const double g = kGravity;
+    const double ke_pt = 0.5 * mass(ip) * norm2(v(ip)), ke_pr = rotational_energy(q(ip), inertia(ip), w(ip));
+    const double ke_wt = 0.5 * mass(iw) * norm2(v(iw)), ke_wr = rotational_energy(q(iw), inertia(iw), w(iw));
+    const double potential = g * (mass(ip) * x(ip).z + mass(iw) * x(iw).z);
+    if (!L.touched && st.started && e[k].weight_touches) {
+      L.touched = true;
+      L.weight_ke_touch = st.prev_weight_ke;
+      L.particle_ke_touch = st.prev_particle_ke;
+      st.potential_touch = st.prev_potential;
+      st.q_particle_touch = q(ip);
+      st.q_weight_touch = q(iw);
+      st.touch_time = sim.time() - sim.timestep();  // the start of the step of first contact
+    }
+    if (L.touched) {
+      // The contact work of this step on the two bodies (symplectic Euler: exactly their
+      // kinetic energy change but for gravity's).
+      double work = 0;
+      for (const int i : {ip, iw})
+        work += (dot(force(i), 0.5 * (v_prev_[i] + v(i))) + dot(torque(i), 0.5 * (w_prev_[i] + w(i)))) * dt_;
+      st.absorbed -= work;
+      st.normal_work += e[k].normal_work;
+      if (!st.stopped && strain_energy(ip) > st.peak_energy) {
+        st.peak_energy = strain_energy(ip);
+        L.stored = strain_energy(ip) * mass(ip);
+        L.stored_contacts = e[k].stored;
+        L.stored_top = e[k].top;
+        L.stored_bottom = e[k].bottom;
+        L.steel = e[k].steel;
+        L.tangential_spring = e[k].tangential;
+        L.particle_translational = ke_pt;
+        L.particle_rotational = ke_pr;
+        L.weight_translational = ke_wt;
+        L.weight_lateral = 0.5 * mass(iw) * (v(iw).x * v(iw).x + v(iw).y * v(iw).y);
+        L.weight_rotational = ke_wr;
+        L.gravity_work = st.potential_touch - potential;
+        L.absorbed = st.absorbed;
+        L.normal_work = st.normal_work;
+        L.normal_dissipation = st.normal_work - (e[k].stored + e[k].steel);
+        L.friction = st.absorbed - st.normal_work - e[k].tangential;
+        L.residual = L.weight_ke_touch + L.particle_ke_touch + L.gravity_work -
+                     (ke_pt + ke_pr + ke_wt + ke_wr + st.absorbed);
+        auto turn = [](const Quat& a, const Quat& b) {
+          const Quat d = a * conj(b);
+          return 2 * std::acos(std::min(1.0, std::fabs(d.w)));
+        };
+        L.particle_turn = turn(q(ip), st.q_particle_touch);
+        L.weight_turn = turn(q(iw), st.q_weight_touch);
+        L.contacts = e[k].contacts;
+        L.peak_time = sim.time() - st.touch_time;
+      }
+      if (st.in_contact && !e[k].weight_touches && !L.rebounded) {
+        L.rebounded = true;
+        L.rebound = ke_wt + ke_wr;
+      }
+    }
+    st.in_contact = e[k].weight_touches;
+    st.started = true;
+    st.prev_weight_ke = ke_wt + ke_wr;
+    st.prev_particle_ke = ke_pt + ke_pr;
+    st.prev_potential = potential;
+  }
+  if (static_cast<int>(v_prev_.size()) < n) {
+    v_prev_.resize(n);
+    w_prev_.resize(n);
+  }
+  for (int i = 0; i < n; ++i) {
+    v_prev_[i] = v(i);
+    w_prev_[i] = w(i);
+  }
+}
+
 /// One original particle and where its first contact stands.
 struct Original {
   int slot = 0;
@@ -119,6 +350,7 @@ struct Original {
   // fragmentation: the progeny sieved when its station finished
   bool harvested = false;
   double progeny_mass = 0, progeny_passing[3] = {0, 0, 0};  ///< kg; passing d/10, d/4, d/2
+  DropWeightLedger ledger;  ///< drop_weight: where its weight's energy went
   /// Broken, and it has progeny to sieve (not a parent the fragmenter could not cut).
   bool sieved() const { return broken && progeny_mass > 0; }
 };
@@ -182,6 +414,8 @@ class Driver {
   void run_first_contacts(Simulation& sim, const char* what);
   /// Drop weight fragmentation: steps until every weight has been stopped by its particle.
   void run_until_weights_stop(Simulation& sim, int poll_steps, bool harvest);
+  /// Drop weight, `weight: guided`: takes the weights' sideways velocity off (the guide's rails).
+  void guide_weights(Simulation& sim, HostParticles& h) const;
   void harvest_stations(Simulation& sim, const HostParticles& h, const std::vector<int>& stations);
   void update_states(Simulation& sim, HostParticles& h);
   void probability_rows(VerificationResult& r) const;
@@ -333,6 +567,14 @@ void Driver::build_scene(Simulation& sim) {
   if (drop_weight) {
     const std::vector<int> ws = sim.add_particles(weights);
     for (int site = 0; site < m; ++site) originals_[members_[site]].weight_slot = ws[site];
+    if (c_.weight_guided) {
+      // A tester's guide keeps its weight from turning: moments of inertia 1e12 times the
+      // prism's (it turns 1e-12 as far as a free one, its spin holds 1e-12 of the energy).
+      // Sideways the rails hold it: guide_weights.
+      auto inertia = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.particles().inertia);
+      for (const int slot : ws) inertia(slot) = kGuidedInertiaFactor * inertia(slot);
+      Kokkos::deep_copy(sim.particles().inertia, inertia);
+    }
   }
   {
     auto id = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.particles().id);
@@ -428,13 +670,39 @@ void Driver::run_first_contacts(Simulation& sim, const char* what) {
                          "(counted as they stand)\n", c_.name.c_str(), pending, time_limit());
 }
 
+void Driver::guide_weights(Simulation& sim, HostParticles& h) const {
+  // The guide's rails: each weight of this run keeps to the vertical, its sideways velocity
+  // taken off at each poll (its turning is prevented by its moments of inertia, build_scene).
+  bool changed = false;
+  for (const int i : members_) {
+    Vec3& v = h.velocity(originals_[i].weight_slot);
+    changed = changed || v.x != 0 || v.y != 0;
+    v.x = v.y = 0;
+  }
+  if (changed) Kokkos::deep_copy(sim.particles().velocity, h.velocity);
+}
+
 void Driver::run_until_weights_stop(Simulation& sim, int poll_steps, bool harvest) {
   HostParticles h;
   const double t_end = sim.time() + time_limit();
   std::vector<int> stopped(originals_.size(), 0);
   int pending = 0, late = 0;
+  // The energy ledger (drop_weight only: it polls every step, and no particle is replaced).
+  std::unique_ptr<LedgerTracker> ledger;
+  std::vector<int> ledger_station(originals_.size(), -1);
+  if (c_.type == VerificationType::drop_weight && poll_steps == 1) {
+    ledger = std::make_unique<LedgerTracker>(c_, sim.timestep());
+    const auto ids = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.particles().id);
+    for (const int i : members_) {
+      Original& p = originals_[i];
+      ledger_station[i] = ledger->size();
+      ledger->add(p.slot, p.weight_slot, p.id, ids(p.weight_slot), &p.ledger);
+    }
+  }
   for (;;) {
     h.fetch(sim.particles(), harvest);
+    if (c_.weight_guided) guide_weights(sim, h);
+    if (ledger) ledger->update(sim, h.strain_energy);
     pending = 0;
     std::vector<int> finished;
     for (const int i : members_) {
@@ -455,6 +723,7 @@ void Driver::run_until_weights_stop(Simulation& sim, int poll_steps, bool harves
         const bool spent = harvest && norm2(h.velocity(p.weight_slot)) < kSpentEnergyFraction * v_impact * v_impact;
         if (h.velocity(p.weight_slot).z >= 0 || spent || last) {
           stopped[i] = 1;
+          if (ledger) ledger->station(ledger_station[i]).stopped = true;
           if (harvest) finished.push_back(i);
           if (h.velocity(p.weight_slot).z < 0 && !spent) {
             ++late;
@@ -477,6 +746,26 @@ void Driver::run_until_weights_stop(Simulation& sim, int poll_steps, bool harves
   if (late > 0)
     std::fprintf(stderr, "oredem: verification %s: warning: %d weights were still moving down after %.3g s (counted "
                  "as they stood)\n", c_.name.c_str(), late, time_limit());
+  if (ledger) {
+    // The ledger's last entry: each weight's kinetic energy when it leaves its particle. The
+    // unloading, on the stiffer slope K_c / eps^2, lasts about eps times the loading: step on for
+    // at most the longest loading (first touch to peak) of any station.
+    double loading = 0;
+    for (int k = 0; k < ledger->size(); ++k) loading = std::max(loading, ledger->station(k).ledger->peak_time);
+    const double t_rebound = sim.time() + loading;
+    for (;;) {
+      bool open = false;
+      for (int k = 0; k < ledger->size(); ++k) {
+        const LedgerTracker::Station& st = ledger->station(k);
+        open = open || (st.ledger->touched && !st.ledger->rebounded);
+      }
+      if (!open || sim.time() >= t_rebound) break;
+      sim.step(1);
+      h.fetch(sim.particles(), false);
+      if (c_.weight_guided) guide_weights(sim, h);
+      ledger->update(sim, h.strain_energy);
+    }
+  }
 }
 
 void Driver::harvest_stations(Simulation& sim, const HostParticles& h, const std::vector<int>& stations) {
@@ -809,6 +1098,36 @@ void write_particles_csv(const VerificationCase& c, const VerificationResult& r,
   }
 }
 
+/// Drop weight: ledger.csv, one row per original (DropWeightLedger): the terms in J, then the
+/// shares of E0 (the weight's kinetic energy at first touch).
+void write_ledger_csv(const VerificationResult& r, const std::string& path) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error("verification: cannot write " + path);
+  out << "id,energy_index,energy_J_per_kg,size_m,mass_kg,broken,touched,weight_ke_touch_J,particle_ke_touch_J,"
+         "peak_time_s,stored_J,stored_share,stored_contacts_J,stored_top_share,stored_bottom_share,steel_share,"
+         "tangential_spring_share,particle_translational_share,particle_rotational_share,weight_translational_share,"
+         "weight_lateral_share,weight_rotational_share,gravity_work_share,absorbed_share,normal_work_share,"
+         "normal_dissipation_share,friction_share,residual_share,particle_turn_rad,weight_turn_rad,contacts,rebounded,"
+         "rebound_share\n";
+  char buf[1024];
+  for (const ParticleOutcome& p : r.particles) {
+    const DropWeightLedger& L = p.ledger;
+    std::snprintf(buf, sizeof buf,
+                  "%lld,%d,%.10g,%.10g,%.10g,%d,%d,%.10g,%.10g,%.6g,%.10g,%.8g,%.10g,%.8g,%.8g,%.8g,%.8g,%.8g,%.8g,%.8g,"
+                  "%.8g,%.8g,%.8g,%.8g,%.8g,%.8g,%.8g,%.8g,%.6g,%.6g,%d,%d,%.8g\n",
+                  static_cast<long long>(p.id), p.energy_index, p.energy, p.size, p.mass, p.broken ? 1 : 0,
+                  L.touched ? 1 : 0, L.weight_ke_touch, L.particle_ke_touch, L.peak_time, L.stored, L.share(L.stored),
+                  L.stored_contacts, L.share(L.stored_top), L.share(L.stored_bottom), L.share(L.steel),
+                  L.share(L.tangential_spring), L.share(L.particle_translational), L.share(L.particle_rotational),
+                  L.share(L.weight_translational), L.share(L.weight_lateral), L.share(L.weight_rotational),
+                  L.share(L.gravity_work), L.share(L.absorbed), L.share(L.normal_work), L.share(L.normal_dissipation),
+                  L.share(L.friction), L.share(L.residual), L.particle_turn, L.weight_turn, L.contacts,
+                  L.rebounded ? 1 : 0, L.share(L.rebound));
+    out << buf;
+  }
+  if (!out) throw std::runtime_error("verification: error writing " + path);
+}
+
 /// The run as a whole (quantity,value rows): what scripts/verify puts beside each case's table.
 void write_summary_csv(const VerificationCase& c, const VerificationResult& r, const std::string& path) {
   std::ofstream out(path);
@@ -957,7 +1276,7 @@ VerificationResult Driver::run() {
   r.wall_seconds = std::chrono::duration<double>(Clock::now() - start_).count();
   for (const Original& p : originals_) {
     ParticleOutcome o{p.id, p.energy, c_.energies[p.energy], p.size, p.mass, p.fracture_energy, p.peak, p.rigid_share,
-                      p.broken};
+                      p.broken, 0, 0, 0, 0, p.ledger};
     const bool sieved = fragmentation && p.sieved();
     double* t[3] = {&o.t10, &o.t4, &o.t2};
     for (int k = 0; k < 3; ++k) *t[k] = sieved ? 100 * p.progeny_passing[k] / p.progeny_mass : std::nan("");
@@ -992,6 +1311,7 @@ VerificationResult run_verification(const VerificationCase& c, const Verificatio
   write_particles_csv(c, r, (fs::path(dir) / "particles.csv").string());
   write_curve_csv(c, r, (fs::path(dir) / "verification_curve.csv").string());
   write_summary_csv(c, r, (fs::path(dir) / "summary.csv").string());
+  if (c.type == VerificationType::drop_weight) write_ledger_csv(r, (fs::path(dir) / "ledger.csv").string());
   print_table(c, r);
   std::printf("  wrote %s\n", r.csv.c_str());
   if (o.plot) {

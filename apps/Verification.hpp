@@ -115,6 +115,9 @@ struct VerificationCase {
   double weight_mass_ratio = 100;
   double gap = 0.05;  ///< fraction of the particle size
   bool resting = false;  ///< drop weight: the particle lies on a stable face (else as drawn, on its lowest vertex)
+  /// Drop weight: the weight does not turn (a tester's guide; `weight: guided`), else it is free
+  /// to (`weight: free`). Default: guided for drop_weight, free for drop_weight_fragmentation.
+  bool weight_guided = false;
   bool replace_broken = false;
   int loading_steps = 15;
   int stations_per_run = 96;  ///< fragmentation: at most this many stations (of one energy) per simulation
@@ -188,6 +191,40 @@ inline double ratio_to_p0(const VerificationRow& row) {
   return row.analytical > 0 ? row.simulated / row.analytical : std::nan("");
 }
 
+/// \brief Where the drop weight's energy went at one station (drop_weight only; ledger.csv): every
+/// term in J, from the host state at each step (the driver polls every step). E0 =
+/// weight_ke_touch, the weight's kinetic energy (translation + spin) on the step before its first
+/// contact with the particle; "at the peak" is the step of the particle's largest E_cs before the
+/// station ends (its weight turned back). Balance from first touch to the peak:
+///     E0 + particle_ke_touch + gravity_work = particle and weight kinetic energy + absorbed
+///     absorbed = stored + steel + tangential_spring + normal_dissipation + friction
+/// `absorbed` is the work the station's contact forces took from its two bodies, summed step by
+/// step as F . v_mean + T . w_mean (the simulation's own definition, Simulation::account_energy);
+/// `normal_work` the work on the contacts' normal springs (trapezoid in the histories' F_n and
+/// s_n, step to step), so normal_dissipation = normal_work - (stored + steel) and friction =
+/// absorbed - normal_work - tangential_spring (tangential springs' work less what they hold:
+/// sliding). residual closes the first line; it is not zero by construction.
+struct DropWeightLedger {
+  bool touched = false;  ///< the weight met the particle
+  double weight_ke_touch = 0, particle_ke_touch = 0;  ///< J
+  double peak_time = 0;  ///< s from first touch to the peak
+  double stored = 0;     ///< peak E_cs x m: the particle's own springs, as the breakage trigger saw it
+  double stored_contacts = 0;  ///< the same summed on the host from the contacts' histories, sum F_n^2 / (2 Y_i d_i)
+  double stored_top = 0, stored_bottom = 0;  ///< of stored_contacts: the weight's contact, the anvil's
+  double steel = 0;              ///< the steel sides of those contacts, sum F_n^2 / (2 K_steel)
+  double tangential_spring = 0;  ///< sum |F_t|^2 / (2 K_t) of the station's contacts
+  double particle_translational = 0, particle_rotational = 0;
+  double weight_translational = 0, weight_lateral = 0, weight_rotational = 0;  ///< lateral: of translational, x and y
+  double gravity_work = 0;  ///< M g (fall of the weight) + m g (fall of the particle), touch to peak
+  double absorbed = 0, normal_work = 0, normal_dissipation = 0, friction = 0, residual = 0;
+  double particle_turn = 0, weight_turn = 0;  ///< rad turned from first touch to the peak
+  int contacts = 0;       ///< the particle's contacts at the peak
+  bool rebounded = false;  ///< the weight left the particle before the run ended
+  double rebound = 0;      ///< the weight's kinetic energy when its contact with the particle ended, J
+  /// \brief \p x over E0 (NaN before a touch).
+  double share(double x) const { return weight_ke_touch > 0 ? x / weight_ke_touch : std::nan(""); }
+};
+
 /// \brief What became of one original (the last drop's event for repeated impacts).
 struct ParticleOutcome {
   std::int64_t id = 0;
@@ -204,6 +241,7 @@ struct ParticleOutcome {
   /// own size, and that mass (kg; its fragments plus tracked fines: equals `mass` when nothing
   /// was lost); NaN and 0 otherwise
   double t10 = 0, t4 = 0, t2 = 0, progeny_mass = 0;
+  DropWeightLedger ledger;  ///< drop_weight: where its weight's energy went (ledger.csv)
 };
 
 struct VerificationResult {

@@ -67,7 +67,7 @@ VerificationCase read_case(const CaseReader& reader, const std::string& base_dir
   const CaseNode v = root.map("verification");
   v.check_keys({"type", "material", "size", "size_range", "shape", "energies", "energy", "particles_per_energy", "drops",
                 "seed", "min_size", "plate_material", "gamma", "weight_mass_ratio", "gap", "replace_broken",
-                "loading_steps", "orientation", "stations_per_run", "output"});
+                "loading_steps", "orientation", "stations_per_run", "weight", "output"});
   c.type = v.enumeration("type", io::Choices<VerificationType>{
                                      {"single_impact", VerificationType::single_impact},
                                      {"drop_weight", VerificationType::drop_weight},
@@ -155,6 +155,11 @@ VerificationCase read_case(const CaseReader& reader, const std::string& base_dir
     if (!drop_weight) w->fail("only drop weight tests have a weight");
     c.weight_mass_ratio = w->as_number(Bound::positive);
     if (c.weight_mass_ratio < 5) w->fail("the weight must be much heavier than the particle (a ratio of at least 5)");
+  }
+  c.weight_guided = c.type == VerificationType::drop_weight;
+  if (const auto w = v.optional_child("weight")) {
+    if (!drop_weight) w->fail("only drop weight tests have a weight");
+    c.weight_guided = w->as_enum(io::Choices<bool>{{"guided", true}, {"free", false}});
   }
   if (const auto g = v.optional_child("gap")) {
     c.gap = g->as_number(Bound::positive);
