@@ -24,6 +24,7 @@
 ///       weight_mass_ratio: 100    # drop weight: mass of the weight / mean particle mass
 ///       gap: 0.05                 # start gap to the plate (or to the weight) over the particle size
 ///       orientation: resting      # drop weight: resting (default) | random; impacts: random only
+///       weight: guided            # drop weight: guided (drop_weight's default) | free (fragmentation's)
 ///       replace_broken: false     # cut broken particles into fragments (fragmentation: always true)
 ///       loading_steps: 15         # N_load of the timestep rule
 ///       stations_per_run: 96      # fragmentation only: stations of one energy per simulation (default 96)
@@ -59,8 +60,11 @@
 /// particle rests on the anvil on a stable face (`orientation: resting`: the face it tips onto
 /// from its random orientation, core/RestingPose.hpp; `random`: balanced on its lowest vertex as
 /// drawn), a flat-ended steel prism (24 sides, diameter 1.2 x the largest
-/// particle's bounding diameter, mass weight_mass_ratio x the mean particle mass, a free rigid
-/// particle of the plate material) starts `gap` above it at sqrt(2 E m_k / M) (gravity on), so
+/// particle's bounding diameter, mass weight_mass_ratio x the mean particle mass, a rigid
+/// particle of the plate material, free to move along z under gravity and its contacts; `weight:
+/// guided` keeps it from turning (its moments of inertia 1e12 times the prism's) and from moving
+/// sideways (its horizontal velocity taken off at every poll), as a tester's guide does; `free`
+/// lets it turn and slide) starts `gap` above it at sqrt(2 E m_k / M) (gravity on), so
 /// E = M g h / m_k for each particle k; a station is over when its weight is turned back (vz >= 0)
 /// and, for fragmentation, also once the weight has spent 95% of its energy (the fragments are
 /// then sieved and the station leaves the run). Repeated impacts: after the first contact of a drop has
@@ -80,6 +84,24 @@
 /// and particles.csv, one row per original: id, energy, size, mass, initial fracture energy, peak
 /// E_cs of its first stressing event, broken (0/1) (single impact: and its rigid_share). (band: the 99% exact binomial band about the analytical value, Bonferroni-widened for the
 /// number of rows), and verification.png drawn by io/plot/plot_verification.py.
+///
+/// Drop weight (not fragmentation): ledger.csv, one row per original, where its weight's energy
+/// went (DropWeightLedger; ParticleOutcome::ledger): the weight's kinetic energy at first touch E0
+/// (J), the particle's peak stored energy (E_cs m, J) and every term as a share of E0 at that
+/// peak: the particle's springs at the weight's and at the anvil's contact, the steel sides, the
+/// tangential springs (which E_cs leaves out), the particle's and the weight's kinetic energy
+/// (translation, of it sideways, spin), gravity's work, the work the contacts absorbed and its
+/// normal and tangential dissipation, the balance's residual; the angles the particle and the
+/// weight turned, and the weight's kinetic energy when it left the particle (rebound_share; the
+/// run steps on after the last weight turned, for at most the longest loading, to see it). It is
+/// kept from host copies of the bodies and of the contacts' histories at every step (the driver
+/// polls every step anyway; Simulation::touching_contacts): on 2 OpenMP threads the CI case's
+/// 480 stations took 8.9 s with it. What it found (issue 21 item 7): a free weight met the
+/// particle's top vertex off its axis and turned and slid, taking 8% of E0 at the peak on
+/// average (23% at the 90% quantile), so the particles stored a median 0.92 of E0 and P was P0
+/// at about 0.84 E below E50; guided, the median is 0.97 and the 10% quantile 0.88, the rest
+/// being the tangential springs (up to 12% at the 90% quantile), the weight's remaining motion and
+/// the steel sides (0.3%).
 
 #include <cmath>
 #include <cstdint>

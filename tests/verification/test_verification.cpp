@@ -650,3 +650,77 @@ TEST_CASE("Ab-t10 verification cases: the drop weight types and gamma are refuse
   CHECK_THROWS_WITH(read_verification_string(base + "  gamma: 5\n", "g.yaml", dir),
                     Catch::Contains("an Ab-t10 material has none"));
 }
+
+// Drop weight: where the weight's energy goes (DropWeightLedger, ledger.csv). A guided weight (the
+// default: it neither turns nor moves sideways, as in a tester) squeezes its particle between two
+// springs in series, so at the particle's peak its own springs hold all of the weight's kinetic
+// energy at first touch (E0) but for the steel sides (at most Y_ore / Y_steel = 0.5% of it), the
+// motion left in the two bodies (about m / M = 1%), the tangential springs, which E_cs leaves out
+// (spec section 3), and friction; gravity adds M g delta (0.1%). Linear springs and Coulomb
+// friction have no scale, so the share does not depend on E: the unbroken particles of the five
+// energies are pooled (about 250; the broken ones' peaks were cut short at their fracture energy).
+// Measured on this case (seed 12): median 0.970, 10% quantile 0.876 (the full-size case: 0.971 to
+// 0.974 and 0.84 to 0.885 per energy). A free weight (`weight: free`) turned and slid off the
+// particle's top vertex: median 0.915, 10% quantile 0.687; one that only does not turn: 0.960 and
+// 0.775. The bars, median >= 0.95 and 10% quantile >= 0.80, lie some 6 and 9 standard errors of
+// those quantiles below what the guided weight gives and above what either of the others gives.
+// The balance closes to 6e-6 E0 (symplectic Euler: each step's kinetic energy change is the
+// contact work plus m g . v_mean dt, and the potential changes by m g . v_new dt; the rotation
+// integrator's own error): barred at 1e-4 E0. The stored energy the host sums from the contacts'
+// histories is the trigger's E_cs m, the same sum in the same order.
+TEST_CASE("drop weight: the energy ledger of the guided weight: the unbroken particles store nearly all of it",
+          "[verification][drop_weight_ledger]") {
+  const VerificationCase c = read_verification_case(case_path("drop_weight_ci.yaml"));
+  REQUIRE(c.weight_guided);
+  const VerificationResult r = run_case("drop_weight_ci.yaml");
+  const double y_ore = c.materials.materials[c.material].props.young_modulus;
+  const double y_steel = c.materials.materials[c.plate_material].props.young_modulus;
+  std::vector<double> shares;
+  std::map<int, std::vector<double>> per_energy;
+  for (const ParticleOutcome& p : r.particles) {
+    const DropWeightLedger& L = p.ledger;
+    INFO("original " << p.id << " at " << p.energy << " J/kg");
+    REQUIRE(L.touched);
+    // E0 is the weight's kinetic energy E m at first touch (it starts at the speed that gives it).
+    CHECK(L.weight_ke_touch == Approx(p.energy * p.mass).epsilon(1e-3));
+    CHECK(L.stored == Approx(p.peak * p.mass).epsilon(1e-12));
+    CHECK(L.stored_contacts == Approx(L.stored).epsilon(1e-9));
+    CHECK(std::fabs(L.share(L.residual)) < 1e-4);
+    CHECK(L.steel > 0);
+    CHECK(L.steel <= L.stored * y_ore / y_steel * (1 + 1e-9));
+    CHECK(L.share(L.gravity_work) > 0);
+    CHECK(L.share(L.gravity_work) < 0.01);
+    CHECK(L.share(L.weight_rotational) < 1e-9);
+    CHECK(L.share(L.weight_lateral) < 1e-9);
+    if (p.broken) continue;
+    CHECK(L.stored < p.fracture_energy * p.mass);
+    shares.push_back(L.share(L.stored));
+    per_energy[p.energy_index].push_back(L.share(L.stored));
+  }
+  auto quantile = [](std::vector<double> v, double q) {
+    std::sort(v.begin(), v.end());
+    const double k = q * (v.size() - 1);
+    const std::size_t i = static_cast<std::size_t>(k);
+    return i + 1 < v.size() ? v[i] + (k - i) * (v[i + 1] - v[i]) : v[i];
+  };
+  REQUIRE(shares.size() >= 150);
+  const double median = quantile(shares, 0.5), q10 = quantile(shares, 0.1);
+  std::printf("  drop weight ledger: %zu unbroken, stored share median %.4f, 10%% quantile %.4f\n", shares.size(),
+              median, q10);
+  CHECK(median >= 0.95);
+  CHECK(q10 >= 0.80);
+  CHECK(median <= 1.0);
+  // The share does not depend on E: each energy's median with at least 10 unbroken particles (its
+  // standard error then under about 0.01) within 0.03 of the pooled one.
+  for (const auto& [e, v] : per_energy) {
+    INFO("energy " << c.energies[e] << " J/kg, " << v.size() << " unbroken");
+    if (v.size() >= 10) CHECK(std::fabs(quantile(v, 0.5) - median) < 0.03);
+  }
+  // ledger.csv: one row per original, its shares as in the result.
+  const std::vector<std::map<std::string, std::string>> csv =
+      read_csv((std::filesystem::path(r.csv).parent_path() / "ledger.csv").string());
+  REQUIRE(csv.size() == r.particles.size());
+  for (std::size_t k = 0; k < csv.size(); ++k)
+    CHECK(std::stod(csv[k].at("stored_share")) ==
+          Approx(r.particles[k].ledger.share(r.particles[k].ledger.stored)).epsilon(1e-6));
+}
