@@ -724,3 +724,30 @@ TEST_CASE("drop weight: the energy ledger of the guided weight: the unbroken par
     CHECK(std::stod(csv[k].at("stored_share")) ==
           Approx(r.particles[k].ledger.share(r.particles[k].ledger.stored)).epsilon(1e-6));
 }
+
+// `weight: guided | free`: guided is drop_weight's default, free fragmentation's (its cases have
+// not been run guided yet); an impact has no weight to guide.
+TEST_CASE("verification case files: the drop weight's guide", "[verification][case]") {
+  const std::string dir = std::string(OREDEM_SOURCE_DIR) + "/cases/verification";
+  const std::string base =
+      "materials_file: ../materials.yaml\n"
+      "verification:\n"
+      "  type: drop_weight\n"
+      "  material: copper_ore\n"
+      "  size: 5.5 mm\n"
+      "  energies: [200 J/kg]\n"
+      "  particles_per_energy: 4\n"
+      "  min_size: 0.25 mm\n";
+  CHECK(read_verification_string(base, "g.yaml", dir).weight_guided);
+  CHECK_FALSE(read_verification_string(base + "  weight: free\n", "f.yaml", dir).weight_guided);
+  CHECK_FALSE(read_verification_string(replaced(base, "drop_weight", "drop_weight_fragmentation"), "d.yaml", dir)
+                  .weight_guided);
+  CHECK(read_verification_string(replaced(base, "drop_weight", "drop_weight_fragmentation") + "  weight: guided\n",
+                                 "d.yaml", dir)
+            .weight_guided);
+  CHECK_THROWS_WITH(read_verification_string(base + "  weight: sideways\n", "s.yaml", dir),
+                    Catch::Contains("s.yaml:9") && Catch::Contains("weight"));
+  CHECK_THROWS_WITH(read_verification_string(replaced(base, "drop_weight", "single_impact") + "  weight: guided\n",
+                                             "i.yaml", dir),
+                    Catch::Contains("only drop weight tests have a weight"));
+}
