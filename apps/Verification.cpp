@@ -122,6 +122,7 @@ class LedgerTracker {
     double touch_time = 0, potential_touch = 0, absorbed = 0, normal_work = 0, peak_energy = -1;
     Quat q_particle_touch, q_weight_touch;
     bool in_contact = false;  ///< the weight touched the particle on the last step
+    double top_peak = 0;      ///< the largest energy of the particle's spring at the weight's contact, J
     /// Its contacts (ids; a wall contact keyed by (particle id, -1): its triangle may change on a
     /// flat wall while it goes on) with F_n and s_n: on the last step, and on this one.
     std::vector<LastContact> last, now;
@@ -310,7 +311,14 @@ void LedgerTracker::update(const Simulation& sim, const Kokkos::View<double*, Ko
         L.contacts = e[k].contacts;
         L.peak_time = sim.time() - st.touch_time;
       }
-      if (st.in_contact && !e[k].weight_touches && !L.rebounded) {
+      // The weight has left: its contact with the particle ended, or its force fell to the floor
+      // of the unloading law, 0.001 K_c s (an eps = 0.3 contact unloads on the slope K_c / eps^2
+      // and keeps 91% of its peak overlap: the floor's force, a few 1e-4 of the peak, then holds
+      // the contact for the milliseconds the weight takes to rise clear of it, doing no work to
+      // speak of). Its spring energy below 1e-4 of its peak is a force below 1% of the peak's.
+      st.top_peak = std::max(st.top_peak, e[k].top);
+      const bool left = (st.in_contact && !e[k].weight_touches) || (st.stopped && e[k].top < 1e-4 * st.top_peak);
+      if (left && !L.rebounded) {
         L.rebounded = true;
         L.rebound = ke_wt + ke_wr;
       }

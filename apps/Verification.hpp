@@ -92,7 +92,8 @@
 /// tangential springs (which E_cs leaves out), the particle's and the weight's kinetic energy
 /// (translation, of it sideways, spin), gravity's work, the work the contacts absorbed and its
 /// normal and tangential dissipation, the balance's residual; the angles the particle and the
-/// weight turned, and the weight's kinetic energy when it left the particle (rebound_share; the
+/// weight turned, and the weight's kinetic energy when it left the particle (rebound_share, its
+/// contact's force below 1% of its peak; the
 /// run steps on after the last weight turned, for at most the longest loading, to see it). It is
 /// kept from host copies of the bodies and of the contacts' histories at every step (the driver
 /// polls every step anyway; Simulation::touching_contacts): on 2 OpenMP threads the CI case's
@@ -242,7 +243,9 @@ struct DropWeightLedger {
   double particle_turn = 0, weight_turn = 0;  ///< rad turned from first touch to the peak
   int contacts = 0;       ///< the particle's contacts at the peak
   bool rebounded = false;  ///< the weight left the particle before the run ended
-  double rebound = 0;      ///< the weight's kinetic energy when its contact with the particle ended, J
+  /// The weight's kinetic energy when it left the particle, J: when their contact ended or its
+  /// force fell below 1% of its peak (the unloading law's floor, 0.001 K_c s, then holds it).
+  double rebound = 0;
   /// \brief \p x over E0 (NaN before a touch).
   double share(double x) const { return weight_ke_touch > 0 ? x / weight_ke_touch : std::nan(""); }
 };

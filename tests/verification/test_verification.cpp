@@ -664,7 +664,8 @@ TEST_CASE("Ab-t10 verification cases: the drop weight types and gamma are refuse
 // particle's top vertex: median 0.915, 10% quantile 0.687; one that only does not turn: 0.960 and
 // 0.775. The bars, median >= 0.95 and 10% quantile >= 0.80, lie some 6 and 9 standard errors of
 // those quantiles below what the guided weight gives and above what either of the others gives.
-// The balance closes to 6e-6 E0 (symplectic Euler: each step's kinetic energy change is the
+// Every weight leaves its particle (its contact ended, or its force fell under 1% of the peak's)
+// before the run ends. The balance closes to 6e-6 E0 (symplectic Euler: each step's kinetic energy change is the
 // contact work plus m g . v_mean dt, and the potential changes by m g . v_new dt; the rotation
 // integrator's own error): barred at 1e-4 E0. The stored energy the host sums from the contacts'
 // histories is the trigger's E_cs m, the same sum in the same order.
@@ -675,7 +676,13 @@ TEST_CASE("drop weight: the energy ledger of the guided weight: the unbroken par
   const VerificationResult r = run_case("drop_weight_ci.yaml");
   const double y_ore = c.materials.materials[c.material].props.young_modulus;
   const double y_steel = c.materials.materials[c.plate_material].props.young_modulus;
-  std::vector<double> shares;
+  double eps = 0;
+  for (const MaterialPair& pr : c.materials.pairs)
+    if ((pr.first == c.materials.materials[c.material].name && pr.second == c.materials.materials[c.plate_material].name) ||
+        (pr.second == c.materials.materials[c.material].name && pr.first == c.materials.materials[c.plate_material].name))
+      eps = pr.props.restitution;
+  REQUIRE(eps > 0);
+  std::vector<double> shares, rebounds;
   std::map<int, std::vector<double>> per_energy;
   for (const ParticleOutcome& p : r.particles) {
     const DropWeightLedger& L = p.ledger;
@@ -692,8 +699,10 @@ TEST_CASE("drop weight: the energy ledger of the guided weight: the unbroken par
     CHECK(L.share(L.gravity_work) < 0.01);
     CHECK(L.share(L.weight_rotational) < 1e-9);
     CHECK(L.share(L.weight_lateral) < 1e-9);
+    CHECK(L.rebounded);
     if (p.broken) continue;
     CHECK(L.stored < p.fracture_energy * p.mass);
+    rebounds.push_back(L.share(L.rebound));
     shares.push_back(L.share(L.stored));
     per_energy[p.energy_index].push_back(L.share(L.stored));
   }
@@ -710,6 +719,12 @@ TEST_CASE("drop weight: the energy ledger of the guided weight: the unbroken par
   CHECK(median >= 0.95);
   CHECK(q10 >= 0.80);
   CHECK(median <= 1.0);
+  // The unloading slope K_c / eps^2 gives back eps^2 of what the normal springs held (Walton and
+  // Braun): the weight leaves with about eps^2 x the stored share (measured 0.086 against 0.087;
+  // the tangential springs give back some more to a few, the 90% quantile is 0.16).
+  const double rebound = quantile(rebounds, 0.5);
+  std::printf("  drop weight ledger: rebound share median %.4f, eps^2 x stored share %.4f\n", rebound, eps * eps * median);
+  CHECK(rebound == Approx(eps * eps * median).epsilon(0.15));
   // The share does not depend on E: each energy's median with at least 10 unbroken particles (its
   // standard error then under about 0.01) within 0.03 of the pooled one.
   for (const auto& [e, v] : per_energy) {
