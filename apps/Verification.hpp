@@ -96,8 +96,9 @@
 /// contact's force below 1% of its peak; the
 /// run steps on after the last weight turned, for at most the longest loading, to see it). It is
 /// kept from host copies of the bodies and of the contacts' histories at every step (the driver
-/// polls every step anyway; Simulation::touching_contacts): on 2 OpenMP threads the CI case's
-/// 480 stations took 8.9 s with it. What it found (issue 21 item 7): a free weight met the
+/// polls every step anyway; Simulation::touching_contacts): on 2 OpenMP threads of a quiet
+/// machine the CI case's 480 stations stepped at 0.48 ms a step with it, 0.43 without (the
+/// rebound adds some 1% of steps). What it found (issue 21 item 7): a free weight met the
 /// particle's top vertex off its axis and turned and slid, taking 8% of E0 at the peak on
 /// average (23% at the 90% quantile), so the particles stored a median 0.92 of E0 and P was P0
 /// at about 0.84 E below E50; guided, the median is 0.97 and the 10% quantile 0.88, the rest
