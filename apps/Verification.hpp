@@ -24,6 +24,7 @@
 ///       weight_mass_ratio: 100    # drop weight: mass of the weight / mean particle mass
 ///       gap: 0.05                 # start gap to the plate (or to the weight) over the particle size
 ///       orientation: resting      # drop weight: resting (default) | random; impacts: random only
+///       weight: guided            # drop weight: guided (drop_weight's default) | free (fragmentation's)
 ///       replace_broken: false     # cut broken particles into fragments (fragmentation: always true)
 ///       loading_steps: 15         # N_load of the timestep rule
 ///       stations_per_run: 96      # fragmentation only: stations of one energy per simulation (default 96)
@@ -59,8 +60,11 @@
 /// particle rests on the anvil on a stable face (`orientation: resting`: the face it tips onto
 /// from its random orientation, core/RestingPose.hpp; `random`: balanced on its lowest vertex as
 /// drawn), a flat-ended steel prism (24 sides, diameter 1.2 x the largest
-/// particle's bounding diameter, mass weight_mass_ratio x the mean particle mass, a free rigid
-/// particle of the plate material) starts `gap` above it at sqrt(2 E m_k / M) (gravity on), so
+/// particle's bounding diameter, mass weight_mass_ratio x the mean particle mass, a rigid
+/// particle of the plate material, free to move along z under gravity and its contacts; `weight:
+/// guided` keeps it from turning (its moments of inertia 1e12 times the prism's) and from moving
+/// sideways (its horizontal velocity taken off at every poll), as a tester's guide does; `free`
+/// lets it turn and slide) starts `gap` above it at sqrt(2 E m_k / M) (gravity on), so
 /// E = M g h / m_k for each particle k; a station is over when its weight is turned back (vz >= 0)
 /// and, for fragmentation, also once the weight has spent 95% of its energy (the fragments are
 /// then sieved and the station leaves the run). Repeated impacts: after the first contact of a drop has
@@ -80,6 +84,26 @@
 /// and particles.csv, one row per original: id, energy, size, mass, initial fracture energy, peak
 /// E_cs of its first stressing event, broken (0/1) (single impact: and its rigid_share). (band: the 99% exact binomial band about the analytical value, Bonferroni-widened for the
 /// number of rows), and verification.png drawn by io/plot/plot_verification.py.
+///
+/// Drop weight (not fragmentation): ledger.csv, one row per original, where its weight's energy
+/// went (DropWeightLedger; ParticleOutcome::ledger): the weight's kinetic energy at first touch E0
+/// (J), the particle's peak stored energy (E_cs m, J) and every term as a share of E0 at that
+/// peak: the particle's springs at the weight's and at the anvil's contact, the steel sides, the
+/// tangential springs (which E_cs leaves out), the particle's and the weight's kinetic energy
+/// (translation, of it sideways, spin), gravity's work, the work the contacts absorbed and its
+/// normal and tangential dissipation, the balance's residual; the angles the particle and the
+/// weight turned, and the weight's kinetic energy when it left the particle (rebound_share, its
+/// contact's force below 1% of its peak; the
+/// run steps on after the last weight turned, for at most the longest loading, to see it). It is
+/// kept from host copies of the bodies and of the contacts' histories at every step (the driver
+/// polls every step anyway; Simulation::touching_contacts): on 2 OpenMP threads of a quiet
+/// machine the CI case's 480 stations stepped at 0.48 ms a step with it, 0.43 without (the
+/// rebound adds some 1% of steps). What it found (issue 21 item 7): a free weight met the
+/// particle's top vertex off its axis and turned and slid, taking 8% of E0 at the peak on
+/// average (23% at the 90% quantile), so the particles stored a median 0.92 of E0 and P was P0
+/// at about 0.84 E below E50; guided, the median is 0.97 and the 10% quantile 0.88, the rest
+/// being the tangential springs (up to 12% at the 90% quantile), the weight's remaining motion and
+/// the steel sides (0.3%).
 
 #include <cmath>
 #include <cstdint>
@@ -115,6 +139,9 @@ struct VerificationCase {
   double weight_mass_ratio = 100;
   double gap = 0.05;  ///< fraction of the particle size
   bool resting = false;  ///< drop weight: the particle lies on a stable face (else as drawn, on its lowest vertex)
+  /// Drop weight: the weight does not turn (a tester's guide; `weight: guided`), else it is free
+  /// to (`weight: free`). Default: guided for drop_weight, free for drop_weight_fragmentation.
+  bool weight_guided = false;
   bool replace_broken = false;
   int loading_steps = 15;
   int stations_per_run = 96;  ///< fragmentation: at most this many stations (of one energy) per simulation
@@ -188,6 +215,42 @@ inline double ratio_to_p0(const VerificationRow& row) {
   return row.analytical > 0 ? row.simulated / row.analytical : std::nan("");
 }
 
+/// \brief Where the drop weight's energy went at one station (drop_weight only; ledger.csv): every
+/// term in J, from the host state at each step (the driver polls every step). E0 =
+/// weight_ke_touch, the weight's kinetic energy (translation + spin) on the step before its first
+/// contact with the particle; "at the peak" is the step of the particle's largest E_cs before the
+/// station ends (its weight turned back). Balance from first touch to the peak:
+///     E0 + particle_ke_touch + gravity_work = particle and weight kinetic energy + absorbed
+///     absorbed = stored + steel + tangential_spring + normal_dissipation + friction
+/// `absorbed` is the work the station's contact forces took from its two bodies, summed step by
+/// step as F . v_mean + T . w_mean (the simulation's own definition, Simulation::account_energy);
+/// `normal_work` the work on the contacts' normal springs (trapezoid in the histories' F_n and
+/// s_n, step to step), so normal_dissipation = normal_work - (stored + steel) and friction =
+/// absorbed - normal_work - tangential_spring (tangential springs' work less what they hold:
+/// sliding). residual closes the first line; it is not zero by construction.
+struct DropWeightLedger {
+  bool touched = false;  ///< the weight met the particle
+  double weight_ke_touch = 0, particle_ke_touch = 0;  ///< J
+  double peak_time = 0;  ///< s from first touch to the peak
+  double stored = 0;     ///< peak E_cs x m: the particle's own springs, as the breakage trigger saw it
+  double stored_contacts = 0;  ///< the same summed on the host from the contacts' histories, sum F_n^2 / (2 Y_i d_i)
+  double stored_top = 0, stored_bottom = 0;  ///< of stored_contacts: the weight's contact, the anvil's
+  double steel = 0;              ///< the steel sides of those contacts, sum F_n^2 / (2 K_steel)
+  double tangential_spring = 0;  ///< sum |F_t|^2 / (2 K_t) of the station's contacts
+  double particle_translational = 0, particle_rotational = 0;
+  double weight_translational = 0, weight_lateral = 0, weight_rotational = 0;  ///< lateral: of translational, x and y
+  double gravity_work = 0;  ///< M g (fall of the weight) + m g (fall of the particle), touch to peak
+  double absorbed = 0, normal_work = 0, normal_dissipation = 0, friction = 0, residual = 0;
+  double particle_turn = 0, weight_turn = 0;  ///< rad turned from first touch to the peak
+  int contacts = 0;       ///< the particle's contacts at the peak
+  bool rebounded = false;  ///< the weight left the particle before the run ended
+  /// The weight's kinetic energy when it left the particle, J: when their contact ended or its
+  /// force fell below 1% of its peak (the unloading law's floor, 0.001 K_c s, then holds it).
+  double rebound = 0;
+  /// \brief \p x over E0 (NaN before a touch).
+  double share(double x) const { return weight_ke_touch > 0 ? x / weight_ke_touch : std::nan(""); }
+};
+
 /// \brief What became of one original (the last drop's event for repeated impacts).
 struct ParticleOutcome {
   std::int64_t id = 0;
@@ -204,6 +267,7 @@ struct ParticleOutcome {
   /// own size, and that mass (kg; its fragments plus tracked fines: equals `mass` when nothing
   /// was lost); NaN and 0 otherwise
   double t10 = 0, t4 = 0, t2 = 0, progeny_mass = 0;
+  DropWeightLedger ledger;  ///< drop_weight: where its weight's energy went (ledger.csv)
 };
 
 struct VerificationResult {
