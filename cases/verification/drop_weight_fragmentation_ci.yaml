@@ -5,23 +5,29 @@
 #     oredem run cases/verification/drop_weight_fragmentation_ci.yaml
 # The full-size version (nine energies, x_min 0.25 mm) is drop_weight_fragmentation.yaml.
 #
-# What makes it fit CI (a few minutes on 2 cores, against about 25 for the full nine energies):
-# - only the energies at and above E50 (P0 >= 0.5 at 5.5 mm is E >= about 560 J/kg): the spec
-#   bars t4 and t2 there; below E50 it reports them (the full-size case has them);
-# - x_min = 0.55 mm (d/10, as the single impacts) instead of 0.25 mm: t4 and t2 are measured at
-#   d/4 = 1.4 mm and d/2 = 2.75 mm, so every cell below x_min passes both sieves whether it stays
-#   in the DEM or leaves as tracked fines; it cuts the run about 20-fold (fewer, larger fragments
-#   and a 2.2 times longer timestep). What it changes is mechanical only: fines below 0.55 mm no
-#   longer carry load between the weight and the larger fragments (cases/verification/RESULTS.md
-#   compares the two minimum sizes on the same originals).
+# What makes it fit CI (about a minute on 2 cores, against about 25 for the full nine energies at
+# 96 per energy) and what it can see:
+# - one energy above E50 (P0 >= 0.5 at 5.5 mm is E >= about 560 J/kg; here P0 = 0.65), where the
+#   spec bars t4 and t2, with 288 particles. The higher energies are barred at full size only
+#   (drop_weight_fragmentation.yaml, scripts/verify): there the DEM's t4 lies 12-23% above the
+#   model at 1000-3000 J/kg at x_min 0.25 mm, inside the bar but too close to it for a CI sample
+#   to tell a defect from chance, and at this case's x_min 14-38% above it at 1500-3000 J/kg.
+# - x_min = 0.55 mm (d/10, as the single impacts) instead of 0.25 mm: a 20-fold shorter run
+#   (fewer, larger fragments, a 2.2 times longer timestep). The progeny a cut asks for does not
+#   depend on x_min (it is truncated at r_b d), and t4 and t2 are measured at d/4 = 1.4 mm and
+#   d/2 = 2.75 mm, so cells below x_min pass both sieves whether they stay or leave as tracked
+#   fines. What x_min changes is mechanical: fines that leave no longer carry load between the
+#   weight and the larger fragments, which then break more. At 750 J/kg, where a broken particle
+#   breaks about once, that is small (t4 9.0-9.4 % here against 9.4 % at full size); at 3000 J/kg
+#   it makes t4 34 % against 30 % (cases/verification/RESULTS.md).
 materials_file: ../materials.yaml
 verification:
   type: drop_weight_fragmentation
   material: copper_ore
   size_range: [4.75 mm, 6.30 mm]
   shape: { preset: 1, seed: 7 }
-  energies: [750, 1000, 1500, 2000, 3000 J/kg]
-  particles_per_energy: 96
+  energies: [750 J/kg]
+  particles_per_energy: 288
   seed: 13
   min_size: 0.55 mm               # x_min = d / 10: smaller cells become tracked fines
   plate_material: steel

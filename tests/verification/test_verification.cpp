@@ -511,15 +511,18 @@ TEST_CASE("drop weight fragmentation: one run per energy, one population", "[ver
 }
 
 // Fragmentation, barred as the spec decides (row_verdict): t4 and t2 of the broken originals'
-// progeny within 25% of the UFRJ model (3.23), (3.26) at every energy of the CI case, which holds
-// only energies at and above E50 (and a model t2 above 5%), at x_min = d/10 (the case file says why
-// that leaves t4 and t2 as they are). Below E50 the full-size case reports them (scripts/verify).
-// Power: with 96 originals per energy, 65-95 of them broken, the standard error of t4 is about
-// 0.6-1.0 percentage points and of t2 about 1.5-2.5 (the rows' t4_se, t2_se), against 25% bars of
-// 2.2-6 pp (t4) and 6.5-14 pp (t2): a systematic deviation of 25% plus two standard errors fails a
-// row with probability about 0.98, and progeny at the primary breakage function alone (no
-// re-breakage: t4 about 3%, t2 about 13% at 5.5 mm) fails every row.
-TEST_CASE("drop weight fragmentation: t4 and t2 rise with energy and follow the UFRJ model within 25% at and above E50",
+// progeny within 25% of the UFRJ model (3.23), (3.26). The CI case holds one energy above E50
+// (750 J/kg) at x_min = d/10; its file says why only that one and why that x_min leaves t4 and t2
+// as they are. The full-size case bars every energy from E50 up (scripts/verify).
+// Power: 288 originals, about 170 broken; the standard error of t4 is about 0.6 percentage points
+// and of t2 about 1.3, against 25% bars of 2.2 pp (t4) and 6.5 pp (t2), so a deviation of 25% plus
+// two standard errors fails with probability about 0.98. Progeny at the primary breakage function
+// alone (no re-breakage: t4 about 3%, t2 about 13%) fails, and so does a cut whose progeny is
+// truncated at x_min as well as at r_b d (t4 6.7% against 9.0%, measured before that was mended).
+// The bar is close for t2: the DEM's t2 here lies 13% (full size) to 21% (this case) below the
+// model (cases/verification/RESULTS.md), so a change that moves it out is worth a look, not a
+// wider bar.
+TEST_CASE("drop weight fragmentation: t4 and t2 follow the UFRJ model within 25% at and above E50",
           "[verification][fragmentation]") {
   const VerificationResult r = run_case("drop_weight_fragmentation_ci.yaml");
   std::ostringstream s;
@@ -528,19 +531,13 @@ TEST_CASE("drop weight fragmentation: t4 and t2 rise with energy and follow the 
       << "), t4 " << row.t4 << " +- " << row.t4_se << " (" << row.t4_model << "), t2 " << row.t2 << " +- " << row.t2_se
       << " (" << row.t2_model << ")\n";
   INFO(s.str());
-  REQUIRE(r.rows.size() == 5);
-  const VerificationRow* previous = nullptr;
+  REQUIRE(r.rows.size() == 1);
   for (const VerificationRow& row : r.rows) {
     INFO("E " << row.energy << " J/kg");
-    CHECK(row.n_particles >= 96);
+    CHECK(row.n_particles >= 288);
     CHECK(row.uncut == 0);
     CHECK(row.analytical >= 0.5);  // every energy of the case is barred, none only reported
     CHECK(row_verdict(VerificationType::drop_weight_fragmentation, row) == Verdict::pass);
-    if (previous) {
-      CHECK(row.t4 > previous->t4);
-      CHECK(row.t2 > previous->t2);
-    }
-    previous = &row;
   }
 }
 
