@@ -248,7 +248,9 @@ void mix_view(std::uint64_t& h, const V& v, int n) {
 
 TEST_CASE("breakage burst: lists patched after a burst of k breakages equal a fresh full build, history kept",
           "[breakage][burst][patch]") {
-  const int k = GENERATE(1, 12);
+  // k = 8 at most: in this bed of 125 the new fragments' grid queries of a larger burst cost about
+  // what a build does, and the broad phase (rightly) builds instead of patching.
+  const int k = GENERATE(1, 8);
   auto sim = bed(5, 150);
   sim->build_lists();  // the reference state is the current one
   break_now(*sim, pick(*sim, k, 7));
