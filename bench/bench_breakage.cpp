@@ -34,13 +34,7 @@ namespace {
 using namespace oredem;
 using Clock = std::chrono::steady_clock;
 
-MaterialLibrary copper_ore() {
-  MaterialLibrary lib = test::two_materials(5e8, 1e11, 0.3, 0.5, 0.5);
-  MaterialProperties& ore = lib.materials[0].props;
-  ore.model = breakage::BreakageModelKind::tavares;
-  ore.tavares = breakage::test::ore_parameters(0);
-  return lib;
-}
+MaterialLibrary copper_ore() { return test::copper_ore_library(5e8, 1e11); }
 
 void breakage_step(benchmark::State& state, int n, int per_step) {
   constexpr double d = 0.005;

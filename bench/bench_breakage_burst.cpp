@@ -81,13 +81,7 @@ int relax_steps() {
   return static_cast<int>(v);
 }
 
-MaterialLibrary soft_copper_ore() {
-  MaterialLibrary lib = test::two_materials(1e7, 1e9, 0.3, 0.5, 0.5);
-  MaterialProperties& ore = lib.materials[0].props;
-  ore.model = breakage::BreakageModelKind::tavares;
-  ore.tavares = breakage::test::ore_parameters(0);
-  return lib;
-}
+MaterialLibrary soft_copper_ore() { return test::copper_ore_library(1e7, 1e9); }
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 

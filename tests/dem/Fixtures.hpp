@@ -5,6 +5,7 @@
 
 #include "core/Material.hpp"
 #include "core/ShapeView.hpp"
+#include "tests/breakage/OreParameters.hpp"
 
 namespace oredem::test {
 
@@ -25,6 +26,16 @@ inline MaterialLibrary two_materials(double young_ore, double young_steel, doubl
   pp.restitution = restitution;
   pp.tangential_stiffness_ratio = 1.0;
   lib.pairs = {{"ore", "ore", pp}, {"ore", "steel", pp}, {"steel", "steel", pp}};
+  return lib;
+}
+
+/// two_materials (restitution 0.3, friction 0.5) with an ore that breaks by the Tavares model with
+/// copper ore's parameters (tests/breakage/OreParameters.hpp).
+inline MaterialLibrary copper_ore_library(double young_ore, double young_steel) {
+  MaterialLibrary lib = two_materials(young_ore, young_steel, 0.3, 0.5, 0.5);
+  MaterialProperties& ore = lib.materials[0].props;
+  ore.model = breakage::BreakageModelKind::tavares;
+  ore.tavares = breakage::test::ore_parameters(0);
   return lib;
 }
 

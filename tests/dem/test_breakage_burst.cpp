@@ -38,13 +38,7 @@ namespace {
 
 constexpr double kSize = 0.005;  // m
 
-MaterialLibrary copper_ore() {
-  MaterialLibrary lib = test::two_materials(1e7, 1e9, 0.3, 0.5, 0.5);
-  MaterialProperties& ore = lib.materials[0].props;
-  ore.model = breakage::BreakageModelKind::tavares;
-  ore.tavares = breakage::test::ore_parameters(0);
-  return lib;
-}
+MaterialLibrary copper_ore() { return test::copper_ore_library(1e7, 1e9); }
 
 void never_break(Simulation& sim) {
   Kokkos::deep_copy(Kokkos::subview(sim.particles().fracture_energy, Kokkos::pair<int, int>(0, sim.particles().num_slots())),
