@@ -182,6 +182,10 @@ CheckpointExtras snapshot_extras(const Simulation& sim, const RunProgress& run, 
   add_records(x, "breakage_log", s.breakage_log);
   add_records(x, "tracked_fines", s.fines);
   x.add_ints("fresh_fragment_slots", s.fresh_slots);
+  if (!s.handover_budget.empty()) {  // fragment_inheritance stored_energy, between a breakage and the next force pass
+    x.add_ints("fresh_fragment_handover_parent", s.handover_parent);
+    x.add_doubles("fresh_fragment_handover_budget", s.handover_budget);
+  }
   x.add_int64s("run_frames_walls_rows", std::vector<std::int64_t>{run.particle_frames, run.wall_frames, run.series_rows});
   x.add_bytes("run_case_name", case_name.data(), case_name.size());
   return x;
@@ -216,6 +220,11 @@ SimulationSnapshot snapshot_from(const CheckpointExtras& x, RunProgress& run, co
     if (x.has_bytes("breakage_log")) s.breakage_log = records<BreakageRecord>(x, "breakage_log");
     if (x.has_bytes("tracked_fines")) s.fines = records<FinesRecord>(x, "tracked_fines");
     if (x.has_ints("fresh_fragment_slots")) s.fresh_slots = x.ints("fresh_fragment_slots");
+    if (x.has_doubles("fresh_fragment_handover_budget")) {
+      s.handover_budget = x.doubles("fresh_fragment_handover_budget");
+      s.handover_parent = x.ints("fresh_fragment_handover_parent");
+      if (s.handover_parent.size() != s.fresh_slots.size()) throw CliError("run: " + path + ": malformed fragment hand-over");
+    }
     run = {r[0], r[1], r[2]};
     return s;
   } catch (const std::out_of_range& e) {

@@ -102,6 +102,7 @@ SimulationSettings simulation_settings(const io::CaseDescription& c) {
   s.skin = c.settings.skin;
   s.breakage_seed = c.settings.seed;
   s.breakage_min_size = c.settings.minimum_size;
+  s.fragment_inheritance = c.settings.fragment_inheritance;
   return s;
 }
 

@@ -219,6 +219,7 @@ SimulationSettings Driver::settings() const {
   s.breakage_seed = c_.seed;
   s.breakage_min_size = c_.min_size;
   s.replace_broken = c_.replace_broken;
+  s.fragment_inheritance = c_.fragment_inheritance;
   return s;
 }
 

@@ -27,6 +27,9 @@
 ///       replace_broken: false     # cut broken particles into fragments (fragmentation: always true)
 ///       loading_steps: 15         # N_load of the timestep rule
 ///       stations_per_run: 96      # fragmentation only: stations of one energy per simulation (default 96)
+///       fragment_inheritance: none  # none (default) | damage | stored_energy: what fragments take
+///                                 # from their parent (core/FragmentInheritance.hpp; a study switch,
+///                                 # cases/verification/studies/BELOW_E50.md); needs replace_broken
 ///       output: out/verification/single_impact  # optional; default out/<case name>; --out wins
 ///
 /// Ab-t10 ores (model: ab_t10, e.g. cases/materials_ab_t10.yaml) have the single_impact and
@@ -87,6 +90,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/FragmentInheritance.hpp"
 #include "core/Material.hpp"
 #include "core/ShapeGenerators.hpp"
 
@@ -118,6 +122,7 @@ struct VerificationCase {
   bool replace_broken = false;
   int loading_steps = 15;
   int stations_per_run = 96;  ///< fragmentation: at most this many stations (of one energy) per simulation
+  FragmentInheritance fragment_inheritance = FragmentInheritance::none;  ///< what fragments take from their parent
   std::string output;  ///< output folder from the case ("" : out/<name>)
 };
 

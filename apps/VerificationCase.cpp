@@ -67,7 +67,7 @@ VerificationCase read_case(const CaseReader& reader, const std::string& base_dir
   const CaseNode v = root.map("verification");
   v.check_keys({"type", "material", "size", "size_range", "shape", "energies", "energy", "particles_per_energy", "drops",
                 "seed", "min_size", "plate_material", "gamma", "weight_mass_ratio", "gap", "replace_broken",
-                "loading_steps", "orientation", "stations_per_run", "output"});
+                "loading_steps", "orientation", "stations_per_run", "fragment_inheritance", "output"});
   c.type = v.enumeration("type", io::Choices<VerificationType>{
                                      {"single_impact", VerificationType::single_impact},
                                      {"drop_weight", VerificationType::drop_weight},
@@ -175,6 +175,12 @@ VerificationCase read_case(const CaseReader& reader, const std::string& base_dir
     const long long k = r->as_integer(Bound::positive);
     if (k > 100000) r->fail("must be at most 100000");
     c.stations_per_run = static_cast<int>(k);
+  }
+  if (const auto f = v.optional_child("fragment_inheritance")) {
+    if (!c.replace_broken) f->fail("only a case that cuts its broken particles (replace_broken) has fragments");
+    c.fragment_inheritance = f->as_enum(io::Choices<FragmentInheritance>{{"none", FragmentInheritance::none},
+                                                                         {"damage", FragmentInheritance::damage},
+                                                                         {"stored_energy", FragmentInheritance::stored_energy}});
   }
   c.loading_steps = static_cast<int>(v.integer_or("loading_steps", 15, Bound::positive));
   if (c.loading_steps > 1000) v.child("loading_steps").fail("must be at most 1000");

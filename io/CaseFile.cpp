@@ -87,7 +87,8 @@ Vec3 direction_or(const CaseNode& parent, const std::string& key, const Vec3& fa
 
 CaseSettings read_settings(const CaseNode& root) {
   const CaseNode s = root.map("settings");
-  s.check_keys({"duration", "output_interval", "timestep", "loading_steps", "gravity", "seed", "skin", "minimum_size"});
+  s.check_keys({"duration", "output_interval", "timestep", "loading_steps", "gravity", "seed", "skin", "minimum_size",
+                "fragment_inheritance"});
   CaseSettings out;
   out.duration = s.quantity("duration", Quantity::time, Bound::positive);
   out.output_interval = s.quantity("output_interval", Quantity::time, Bound::positive);
@@ -107,6 +108,10 @@ CaseSettings read_settings(const CaseNode& root) {
     out.minimum_size_at = location(*m);
     out.minimum_size = m->as_quantity(Quantity::length, Bound::positive);
   }
+  if (const auto f = s.optional_child("fragment_inheritance"))
+    out.fragment_inheritance = f->as_enum(Choices<FragmentInheritance>{{"none", FragmentInheritance::none},
+                                                                       {"damage", FragmentInheritance::damage},
+                                                                       {"stored_energy", FragmentInheritance::stored_energy}});
   if (out.output_interval > out.duration) s.child("output_interval").fail("is longer than the duration");
   return out;
 }

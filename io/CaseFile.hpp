@@ -22,6 +22,8 @@
 ///                                   # breaks, by model tavares or ab_t10, io/MaterialsFile.hpp):
 ///                                   # smaller particles never break, smaller fragment cells leave
 ///                                   # the DEM as tracked fines
+///       fragment_inheritance: none  # optional, default none | damage | stored_energy: what a
+///                                   # fragment takes over from its parent (core/FragmentInheritance.hpp)
 ///     shapes:                       # required, named; sizes are set by the particle generators
 ///       ore:    { type: generated, preset: 1, seed: 7 }   # spec shapes #1..#4, or instead of preset
 ///               # vertical_aspect_ratio, horizontal_aspect_ratio, corners, superquadric_degree
@@ -93,6 +95,7 @@
 #include <vector>
 
 #include "core/ConvexPolyhedron.hpp"
+#include "core/FragmentInheritance.hpp"
 #include "core/Material.hpp"
 #include "core/Vec3.hpp"
 #include "core/WallStore.hpp"
@@ -119,6 +122,7 @@ struct CaseSettings {
   std::uint64_t seed = 1;
   double skin = 0;             ///< m; 0: auto
   double minimum_size = 0;     ///< x_min, m; 0: not given (allowed only without breakable particles)
+  FragmentInheritance fragment_inheritance = FragmentInheritance::none;
   CaseLocation timestep_at;    ///< settings.timestep (or settings when absent)
   CaseLocation minimum_size_at;  ///< settings.minimum_size (or settings when absent)
 };

@@ -401,6 +401,8 @@ void Simulation::compute_forces() {
                                                      pw_row_, walls, pw_, dt_};
   Kokkos::parallel_for("oredem::particle_wall_forces", Policy(0, broad_.particleTriangles().numPairs()), wall_forces);
 
+  if (fresh_pending_ && !handover_budget_.empty()) hand_over_stored_energy();  // fragment_inheritance stored_energy
+
   AccumulateContactForces sum{particles_.position, particles_.alive, broad_.particleFull(), pp_.force, pp_.point,
                               pp_.touching, broad_.particleTriangles(), pw_.force, pw_.point, pw_.touching,
                               particles_.force, particles_.torque};
@@ -648,6 +650,11 @@ SimulationSnapshot Simulation::snapshot() const {
     auto h = Kokkos::create_mirror_view_and_copy(HostSpace(), fresh_);
     for (int i = 0; i < static_cast<int>(h.extent(0)); ++i)
       if (h(i)) s.fresh_slots.push_back(i);
+    if (!handover_budget_.empty()) {
+      auto hp = Kokkos::create_mirror_view_and_copy(HostSpace(), handover_parent_);
+      for (int i : s.fresh_slots) s.handover_parent.push_back(hp(i));
+      s.handover_budget = handover_budget_;
+    }
   }
   return s;
 }
@@ -680,6 +687,8 @@ void Simulation::restore(const SimulationSnapshot& s) {
   build_lists();
   rebuilds_ = s.rebuilds;
   mark_fresh(s.fresh_slots);
+  handover_budget_ = s.handover_budget;
+  if (!handover_budget_.empty()) set_handover(s.fresh_slots, s.handover_parent);
   detail::assign_history(s.pp_keys, s.pp_history, pp_keys_, pp_);
   detail::assign_history(s.pw_keys, s.pw_history, pw_keys_, pw_);
   pp_.mark_touching_from_history();

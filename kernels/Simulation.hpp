@@ -16,6 +16,7 @@
 #include <Kokkos_Core.hpp>
 
 #include "core/Material.hpp"
+#include "core/FragmentInheritance.hpp"
 #include "core/ParticleStore.hpp"
 #include "core/ShapeStore.hpp"
 #include "core/WallStore.hpp"
@@ -53,6 +54,11 @@ struct SimulationSettings {
   /// the same result); false: every pair whose bounding spheres overlap goes through the narrow
   /// phase on every step.
   bool separation_bounds = true;
+  /// What a fragment takes over from its parent (core/FragmentInheritance.hpp): none (the spec's
+  /// rule, the default), damage (its draw times the parent's surviving fraction) or
+  /// stored_energy (the parent's E_cs above its fracture energy handed to the fragments'
+  /// contacts with the parent's neighbours). A study switch: cases/verification/studies/BELOW_E50.md.
+  FragmentInheritance fragment_inheritance = FragmentInheritance::none;
 };
 
 /// \brief A tessellation cell below the minimum global size: it leaves the DEM as tracked fines
@@ -127,6 +133,10 @@ struct SimulationSnapshot {
   std::vector<BreakageRecord> breakage_log;
   std::vector<FinesRecord> fines;
   std::vector<int> fresh_slots;  ///< fragments created on the last step whose contacts have not started yet
+  /// fragment_inheritance stored_energy: per entry of fresh_slots, the index of its parent among
+  /// the handed-over budgets (-1: none), and per parent the energy to hand over, J.
+  std::vector<int> handover_parent;
+  std::vector<double> handover_budget;
 };
 
 /// \brief A particle to add, placed by the centroid and body orientation of a stored shape;
@@ -245,6 +255,19 @@ class Simulation {
   void replace_broken();
   /// \brief Flags \p slots as fresh fragments for the next force pass.
   void mark_fresh(const std::vector<int>& slots);
+  /// \brief fragment_inheritance stored_energy: fresh fragment \p slots[k] hands over for the
+  /// parent entry \p parent[k] of the budgets (-1: none).
+  void set_handover(const std::vector<int>& slots, const std::vector<int>& parent);
+  /// \brief fragment_inheritance stored_energy: after the first force pass of fresh fragments
+  /// (their contacts at zero normal force), sets the normal force of each contact of a fragment
+  /// with a particle that is not fresh, or with a wall, to lambda K_c s, lambda per parent such that
+  /// the fragments' own springs store the parent's budget (at most lambda = 1). Called by
+  /// compute_forces() before the per-particle sums.
+  void hand_over_stored_energy();
+  /// \brief The energy handed over by the last hand_over_stored_energy(), J (the sum over the
+  /// parents of lambda^2 W), and the budgets it had to hand over, J.
+  double handed_over_energy() const { return handed_over_; }
+  double handover_budget_total() const { return handover_budget_total_; }
 
  private:
   MaterialLibrary library_;
@@ -284,6 +307,11 @@ class Simulation {
   /// yet (the next force pass starts them at zero force at the current overlap).
   Kokkos::View<int*, MemorySpace> fresh_;
   bool fresh_pending_ = false;
+  /// fragment_inheritance stored_energy, while fresh_pending_: per slot the index of its parent in
+  /// handover_budget_ (-1: none), and per parent the energy (E_cs - E) m to hand over, J.
+  Kokkos::View<int*, MemorySpace> handover_parent_;
+  std::vector<double> handover_budget_;
+  double handed_over_ = 0, handover_budget_total_ = 0;
   std::set<int> particle_materials_;  ///< materials of the particles present at prepare()
   bool breakable_present_ = false;     ///< some particle (at prepare or added since) has a Tavares material
   double timestep_for(const std::map<std::pair<int, double>, double>& lightest, const std::set<int>& particle_materials) const;

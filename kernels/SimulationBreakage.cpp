@@ -11,6 +11,7 @@
 #include "breakage/BreakageModels.hpp"
 #include "breakage/CutParent.hpp"
 #include "breakage/FractureEnergy.hpp"
+#include "breakage/TavaresModel.hpp"
 #include "core/MassProperties.hpp"
 #include "kernels/Simulation.hpp"
 
@@ -96,6 +97,122 @@ void Simulation::mark_fresh(const std::vector<int>& slots) {
   fresh_pending_ = true;
 }
 
+void Simulation::set_handover(const std::vector<int>& slots, const std::vector<int>& parent) {
+  if (static_cast<int>(handover_parent_.extent(0)) < particles_.capacity()) {
+    handover_parent_ = Kokkos::View<int*, MemorySpace>("oredem::handover_parent", particles_.capacity());
+    Kokkos::deep_copy(handover_parent_, -1);
+  }
+  Kokkos::View<int*, HostSpace> hs("oredem::handover_slots_host", slots.size()), hp("oredem::handover_parent_host", slots.size());
+  for (std::size_t k = 0; k < slots.size(); ++k) {
+    hs(k) = slots[k];
+    hp(k) = parent[k];
+  }
+  auto ds = Kokkos::create_mirror_view_and_copy(MemorySpace(), hs);
+  auto dp = Kokkos::create_mirror_view_and_copy(MemorySpace(), hp);
+  auto h = handover_parent_;
+  Kokkos::parallel_for(
+      "oredem::set_handover", Policy(0, static_cast<int>(slots.size())), KOKKOS_LAMBDA(const int k) { h(ds(k)) = dp(k); });
+}
+
+void Simulation::hand_over_stored_energy() {
+  const int n = particles_.num_slots();
+  auto fresh = fresh_;
+  auto parent = handover_parent_;
+  auto material = particles_.material;
+  auto size = particles_.size;
+  auto materials = materials_;
+  auto pair_table = pair_table_;
+  auto wall_material = wall_material_;
+  auto triangle_wall = walls_.triangle_wall();
+  const PairIncidenceList full = broad_.particleFull();
+  const NeighborList pp_list = broad_.particlePairs(), pw_list = broad_.particleTriangles();
+  auto pp_row = pp_row_, pw_row = pw_row_;
+  const PairArrays pp = pp_, pw = pw_;
+  // Whether a contact of fresh fragment i with particle j takes part: j not fresh (a sibling, or a
+  // fragment of another parent of this step, starts at zero like today).
+  // The envelope energy of each fragment: sum over its contacts that take part of (K_c s)^2 / (2 K_c,i),
+  // in the fixed order of its rows (thread-count independent).
+  Kokkos::View<double*, MemorySpace> envelope("oredem::handover_envelope", n);
+  Kokkos::parallel_for(
+      "oredem::handover_envelope", Policy(0, n), KOKKOS_LAMBDA(const int i) {
+        if (!fresh(i) || parent(i) < 0) return;
+        double w = 0;
+        const int mi = material(i);
+        for (int e = full.offsets(i); e < full.offsets(i + 1); ++e) {
+          const int pair = full.pairs(e);
+          if (!pp.touching(pair)) continue;
+          const int a = pp_row(pair), b = pp_list.neighbors(pair);
+          const int j = a == i ? b : a;
+          if (fresh(j)) continue;
+          const int mj = material(j);
+          const ContactStiffness k = contact_stiffness(materials(mi).young_modulus, size(i), materials(mj).young_modulus,
+                                                       size(j), pair_table(mi, mj).restitution);
+          const double f = k.kc * pp.history(pair).overlap;
+          w += spring_energy(f, a == i ? k.k_i : k.k_j);
+        }
+        for (int pair = pw_list.offsets(i); pair < pw_list.offsets(i + 1); ++pair) {
+          if (!pw.touching(pair)) continue;
+          const int mw = wall_material(triangle_wall(pw_list.neighbors(pair)));
+          const ContactStiffness k = contact_stiffness(materials(mi).young_modulus, size(i), materials(mw).young_modulus,
+                                                       size(i), pair_table(mi, mw).restitution);
+          w += spring_energy(k.kc * pw.history(pair).overlap, k.k_i);
+        }
+        envelope(i) = w;
+      });
+  // Per parent: W = sum of its fragments' envelopes (ascending slots), lambda = min(1, sqrt(budget / W)).
+  auto h_env = Kokkos::create_mirror_view_and_copy(HostSpace(), envelope);
+  auto h_parent = Kokkos::create_mirror_view_and_copy(HostSpace(), Kokkos::subview(parent, Kokkos::pair<int, int>(0, n)));
+  auto h_fresh = Kokkos::create_mirror_view_and_copy(HostSpace(), Kokkos::subview(fresh, Kokkos::pair<int, int>(0, n)));
+  std::vector<double> w(handover_budget_.size(), 0.0);
+  for (int i = 0; i < n; ++i)
+    if (h_fresh(i) && h_parent(i) >= 0) w[h_parent(i)] += h_env(i);
+  Kokkos::View<double*, HostSpace> h_lambda("oredem::handover_lambda_host", n);
+  handed_over_ = 0;
+  handover_budget_total_ = 0;
+  std::vector<double> lambda(w.size(), 0.0);
+  for (std::size_t k = 0; k < w.size(); ++k) {
+    handover_budget_total_ += handover_budget_[k];
+    if (w[k] > 0) lambda[k] = std::min(1.0, std::sqrt(handover_budget_[k] / w[k]));
+    handed_over_ += lambda[k] * lambda[k] * w[k];
+  }
+  for (int i = 0; i < n; ++i) h_lambda(i) = (h_fresh(i) && h_parent(i) >= 0) ? lambda[h_parent(i)] : 0.0;
+  auto d_lambda = Kokkos::create_mirror_view_and_copy(MemorySpace(), h_lambda);
+  // The contacts that take part start at lambda K_c s (their normal force was 0: fresh history).
+  Kokkos::parallel_for(
+      "oredem::handover_pp", Policy(0, pp_list.numPairs()), KOKKOS_LAMBDA(const int pair) {
+        if (!pp.touching(pair)) return;
+        const int i = pp_row(pair), j = pp_list.neighbors(pair);
+        if (fresh(i) == fresh(j)) return;
+        const int f = fresh(i) ? i : j;
+        if (!(d_lambda(f) > 0)) return;
+        const int mi = material(i), mj = material(j);
+        const ContactStiffness k = contact_stiffness(materials(mi).young_modulus, size(i), materials(mj).young_modulus,
+                                                     size(j), pair_table(mi, mj).restitution);
+        ContactHistory h = pp.history(pair);
+        const double fn = d_lambda(f) * k.kc * h.overlap;
+        pp.force(pair) = pp.force(pair) + (fn - h.normal_force) * h.normal;
+        h.normal_force = fn;
+        pp.history(pair) = h;
+      });
+  Kokkos::parallel_for(
+      "oredem::handover_pw", Policy(0, pw_list.numPairs()), KOKKOS_LAMBDA(const int pair) {
+        if (!pw.touching(pair)) return;
+        const int i = pw_row(pair);
+        if (!fresh(i) || !(d_lambda(i) > 0)) return;
+        const int mi = material(i), mw = wall_material(triangle_wall(pw_list.neighbors(pair)));
+        const ContactStiffness k = contact_stiffness(materials(mi).young_modulus, size(i), materials(mw).young_modulus,
+                                                     size(i), pair_table(mi, mw).restitution);
+        ContactHistory h = pw.history(pair);
+        const double fn = d_lambda(i) * k.kc * h.overlap;
+        pw.force(pair) = pw.force(pair) + (fn - h.normal_force) * h.normal;
+        h.normal_force = fn;
+        pw.history(pair) = h;
+      });
+  // The handed-over parents are done; the slots are reused by later fragments.
+  Kokkos::deep_copy(handover_parent_, -1);
+  handover_budget_.clear();
+}
+
 void Simulation::replace_broken() {
   const auto start = std::chrono::steady_clock::now();
   Kokkos::Profiling::pushRegion("oredem::replace_broken");
@@ -136,6 +253,8 @@ void Simulation::replace_broken() {
   auto parents = Kokkos::create_mirror_view_and_copy(HostSpace(), d_parents);
 
   std::vector<ParticleInit> batch;
+  std::vector<int> batch_handover;  // per fragment: its parent's entry in handover_budget_, or -1
+  handover_budget_.clear();
   std::vector<int> cut_slots, refused_slots;
   std::map<std::pair<int, double>, double> lightest;  // (material, size) -> smallest mass, of the fragments
   const std::int64_t first_id = particles_.next_id();
@@ -198,6 +317,23 @@ void Simulation::replace_broken() {
     }
     cut_slots.push_back(p.slot);
     const double rho = mat.density;
+    // fragment_inheritance (core/FragmentInheritance.hpp), Tavares materials only (Ab-t10 keeps
+    // E_cum in the state slot, not a fracture energy).
+    double surviving = 1;  // damage: the parent's E / E0, E0 its undamaged draw (recomputed)
+    int handover = -1;     // stored_energy: its entry in handover_budget_
+    if (mat.model == breakage::BreakageModelKind::tavares) {
+      if (settings_.fragment_inheritance == FragmentInheritance::damage) {
+        const double e0 = breakage::TavaresModel{mat.tavares}.initial_state(
+            p.size, breakage::counter_uniform(settings_.breakage_seed, static_cast<std::uint64_t>(p.id)));
+        if (e0 > 0 && std::isfinite(e0)) surviving = std::min(1.0, p.state / e0);
+      } else if (settings_.fragment_inheritance == FragmentInheritance::stored_energy) {
+        const double budget = (p.strain_energy - p.state) * p.mass;
+        if (budget > 0) {
+          handover = static_cast<int>(handover_budget_.size());
+          handover_budget_.push_back(budget);
+        }
+      }
+    }
     for (const breakage::CutPiece& piece : cut.fragments) {
       // The cell is in the parent's body frame; move it into its own principal frame.
       ConvexPolyhedron body = piece.polyhedron;
@@ -226,6 +362,8 @@ void Simulation::replace_broken() {
       breakage::visit_breakage_model(mat, [&](const auto& model) {
         f.fracture_energy = model.initial_state(f.size, breakage::counter_uniform(settings_.breakage_seed, id));
       });
+      if (surviving < 1) f.fracture_energy *= surviving;
+      batch_handover.push_back(handover);
       auto key = std::make_pair(f.material, f.size);
       auto it = lightest.find(key);
       if (it == lightest.end() || f.mass < it->second) lightest[key] = f.mass;
@@ -262,6 +400,7 @@ void Simulation::replace_broken() {
     const std::vector<int> slots = particles_.insert(batch);
     shapes_.upload();
     mark_fresh(slots);
+    if (!handover_budget_.empty()) set_handover(slots, batch_handover);
     Kokkos::Profiling::popRegion();
     // Smaller particles need a shorter step (spec section 7), unless the case fixed it.
     if (settings_.timestep <= 0 && !lightest.empty()) dt_ = std::min(dt_, timestep_for(lightest, particle_materials_));
