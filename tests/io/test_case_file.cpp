@@ -428,3 +428,15 @@ TEST_CASE("case file: particles of type random need a region and a count, and ta
   check_error(edit2("    count: 100\n", "    count: 100\n    spacing: 1 cm\n"), line_of("    count: 100") + 1,
               "particles[0].spacing", "unknown key");
 }
+
+TEST_CASE("case file: settings.fragment_inheritance is none by default, damage or stored_energy", "[case_file]") {
+  CHECK(parse(kGood).settings.fragment_inheritance == oredem::FragmentInheritance::none);
+  CHECK(parse(edit("  minimum_size: 0.5 mm", "  minimum_size: 0.5 mm\n  fragment_inheritance: damage"))
+            .settings.fragment_inheritance == oredem::FragmentInheritance::damage);
+  CHECK(parse(edit("  minimum_size: 0.5 mm", "  minimum_size: 0.5 mm\n  fragment_inheritance: stored_energy"))
+            .settings.fragment_inheritance == oredem::FragmentInheritance::stored_energy);
+  CHECK(parse(edit("  minimum_size: 0.5 mm", "  minimum_size: 0.5 mm\n  fragment_inheritance: none"))
+            .settings.fragment_inheritance == oredem::FragmentInheritance::none);
+  check_error(edit("  minimum_size: 0.5 mm", "  minimum_size: 0.5 mm\n  fragment_inheritance: damaged"),
+              line_of("  minimum_size: 0.5 mm") + 1, "settings.fragment_inheritance", "damage");
+}
