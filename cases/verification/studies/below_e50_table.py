@@ -1,0 +1,32 @@
+#!/usr/bin/env python3
+"""Table of the BELOW_E50.md study from the runs' verification.csv and summary.csv:
+    python3 cases/verification/studies/below_e50_table.py out/e50
+reads out/e50/{none,none_runs48,none_runs32,damage,stored_energy}/ (those present; the
+none_runs* are the null variants: rule none, the stations split over more simulations).
+t4 and t2 (+- standard error, percentage points) against the UFRJ model and their deviation
+sim/model - 1; P(E) = broken / particles per energy against P0(E)."""
+import csv, sys, os
+
+root = sys.argv[1] if len(sys.argv) > 1 else "out/e50"
+variants = [v for v in ("none", "none_runs48", "none_runs32", "damage", "stored_energy") if os.path.exists(os.path.join(root, v, "verification.csv"))]
+per = int(sys.argv[2]) if len(sys.argv) > 2 else 96
+rows = {v: list(csv.DictReader(open(os.path.join(root, v, "verification.csv")))) for v in variants}
+summ = {v: dict(csv.reader(open(os.path.join(root, v, "summary.csv")))) for v in variants}
+
+print("| E J/kg | P0 | rule | broken | P(E) | t4 +- se | t4 model | t4 dev | t2 +- se | t2 model | t2 dev | verdict |")
+print("|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---|")
+for k, r0 in enumerate(rows[variants[0]]):
+    for v in variants:
+        r = rows[v][k]
+        f = lambda key: float(r[key])
+        d4 = f("t4") / f("t4_model") - 1
+        d2 = f("t2") / f("t2_model") - 1
+        print(f"| {r['energy_J_per_kg']} | {f('analytical'):.3f} | {v} | {r['n_particles']} | {int(r['n_particles'])/per:.3f} | "
+              f"{f('t4'):.2f} +- {f('t4_se'):.2f} | {f('t4_model'):.2f} | {d4:+.0%} | "
+              f"{f('t2'):.2f} +- {f('t2_se'):.2f} | {f('t2_model'):.2f} | {d2:+.0%} | {r['verdict']} |")
+print()
+print("| rule | wall time s | steps | breakage events | rows failed |")
+print("|---|---:|---:|---:|---:|")
+for v in variants:
+    s = summ[v]
+    print(f"| {v} | {float(s['wall_time_s']):.0f} | {s['steps']} | {s['breakage_events']} | {s['rows_failed']} |")
