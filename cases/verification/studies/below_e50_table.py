@@ -30,3 +30,26 @@ print("|---|---:|---:|---:|---:|")
 for v in variants:
     s = summ[v]
     print(f"| {v} | {float(s['wall_time_s']):.0f} | {s['steps']} | {s['breakage_events']} | {s['rows_failed']} |")
+
+# The per-energy runs of run_below_e50.sh (OUT/per_energy/<rule>_<E>/), if present: the same
+# originals for every rule at each energy.
+pe = os.path.join(root, "per_energy")
+if os.path.isdir(pe):
+    print()
+    print("Per energy (run_below_e50.sh: the same originals for every rule at each energy):")
+    print()
+    print("| E J/kg | P0 | rule | broken | P(E) | t4 +- se | t4 model | t4 dev | t2 +- se | t2 model | t2 dev | verdict | wall s |")
+    print("|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|")
+    for e in (150, 250, 400, 550, 750, 1000, 1500, 2000, 3000):
+        for v in ("none", "damage", "stored_energy"):
+            f_csv = os.path.join(pe, f"{v}_{e}", "verification.csv")
+            if not os.path.exists(f_csv):
+                continue
+            r = list(csv.DictReader(open(f_csv)))[0]
+            s = dict(csv.reader(open(os.path.join(pe, f"{v}_{e}", "summary.csv"))))
+            f = lambda key: float(r[key])
+            d4 = f("t4") / f("t4_model") - 1
+            d2 = f("t2") / f("t2_model") - 1
+            print(f"| {e} | {f('analytical'):.3f} | {v} | {r['n_particles']} | {int(r['n_particles'])/per:.3f} | "
+                  f"{f('t4'):.2f} +- {f('t4_se'):.2f} | {f('t4_model'):.2f} | {d4:+.0%} | "
+                  f"{f('t2'):.2f} +- {f('t2_se'):.2f} | {f('t2_model'):.2f} | {d2:+.0%} | {r['verdict']} | {float(s['wall_time_s']):.0f} |")
