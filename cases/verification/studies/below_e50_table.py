@@ -53,3 +53,23 @@ if os.path.isdir(pe):
             print(f"| {e} | {f('analytical'):.3f} | {v} | {r['n_particles']} | {int(r['n_particles'])/per:.3f} | "
                   f"{f('t4'):.2f} +- {f('t4_se'):.2f} | {f('t4_model'):.2f} | {d4:+.0%} | "
                   f"{f('t2'):.2f} +- {f('t2_se'):.2f} | {f('t2_model'):.2f} | {d2:+.0%} | {r['verdict']} | {float(s['wall_time_s']):.0f} |")
+    # Summary per rule: mean |deviation| of t4 and t2 below E50 (P0 < 0.5) and the barred rows failed.
+    print()
+    print("| rule | mean abs t4 dev, E < E50 | mean abs t2 dev, E < E50 | mean abs t4 dev, E >= E50 | mean abs t2 dev, E >= E50 | barred rows failed |")
+    print("|---|---:|---:|---:|---:|---:|")
+    for v in ("none", "damage", "stored_energy"):
+        lo4, lo2, hi4, hi2, failed = [], [], [], [], 0
+        for e in (150, 250, 400, 550, 750, 1000, 1500, 2000, 3000):
+            f_csv = os.path.join(pe, f"{v}_{e}", "verification.csv")
+            if not os.path.exists(f_csv):
+                continue
+            r = list(csv.DictReader(open(f_csv)))[0]
+            d4 = abs(float(r["t4"]) / float(r["t4_model"]) - 1)
+            d2 = abs(float(r["t2"]) / float(r["t2_model"]) - 1)
+            if float(r["analytical"]) < 0.5:
+                lo4.append(d4); lo2.append(d2)
+            else:
+                hi4.append(d4); hi2.append(d2)
+            failed += r["verdict"] == "fail"
+        m = lambda x: f"{sum(x) / len(x):.0%} ({len(x)})" if x else "-"
+        print(f"| {v} | {m(lo4)} | {m(lo2)} | {m(hi4)} | {m(hi2)} | {failed} |")
