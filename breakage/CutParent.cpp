@@ -16,13 +16,13 @@
 #include "core/SieveSize.hpp"
 
 // Calibration (CutOptions defaults: radius_scale 0.62, radius_exponent 1, volume_factor 1,
-// max_tries 16). Found with the hidden test "cut_parent calibration scan" of
-// tests/fragmenter/test_cut_parent.cpp: 200 primary breakages of spec shape #1 (copper ore,
-// t10 = 1.9 %) at x_min = d/10 and at x_min = d/22 (truncation d/20) per setting, the
+// max_tries 16). Found by a scan (today `oredem report cut-progeny --options RS,GAMMA,VF`): 200
+// primary breakages of spec shape #1 (copper ore, t10 = 1.9 %) per setting, when the progeny was
+// still truncated at max(x_min, r_b d), at x_min = d/10 and at x_min = d/22 (truncation d/20); the
 // mass-weighted cumulative sieve-size distribution of all cells (fragments + fines) compared with
 // the requested truncated progeny at the t-series points above the truncation; the figure of
 // merit was the worst deviation in percentage points over both settings.
-//  - volume_factor: the cells' volume / sieve size^3 is 0.32-0.47 (diagnostics test), close to the
+//  - volume_factor: the cells' volume / sieve size^3 is 0.32-0.47 (per requested size), close to the
 //    parent's own (shape #1: 0.40), so seeds are counted with the parent's V / d^3 (factor 1;
 //    0.75 and 1.25 were worse). Fixed first.
 //  - radius_scale: the result is steep in it. Small seed spheres leave gaps that the Laguerre
@@ -33,10 +33,10 @@
 //    and 2.4 pp on three independent samples of 200 breakages (0.60: 3.9, 2.4, 5.9 pp).
 //  - radius_exponent (radius ~ s^gamma): 1.3 and 1.6 were worse at every radius_scale tried.
 // Check on a sample not used for the choice (the [psd] test, 100 breakages from seed 20000),
-// percent passing d/1.2, d/1.5, d/2, d/4 (, d/10) requested -> got:
-//   x_min d/10: 48.3 -> 43.1, 19.4 -> 20.8, 12.6 -> 10.1, 2.6 -> 2.7
-//   x_min d/22: 48.7 -> 47.5, 20.0 -> 21.2, 13.2 -> 10.4, 3.3 -> 3.9, 0.73 -> 0.51
-// Shapes #2-#4 (not calibrated, hidden test "cut_parent progeny for the other spec shapes"):
+// percent passing d/1.2, d/1.5, d/2, d/4, d/10 requested -> got (the same at every x_min up to
+// d/10 now that the truncation is r_b d = d/20):
+//   48.7 -> 47.5, 20.0 -> 21.2, 13.2 -> 10.4, 3.3 -> 3.9, 0.73 -> 0.51
+// Shapes #2-#4 (not calibrated; `oredem report cut-progeny` prints them, measured then):
 // within 10 pp but barely: the flat #2 worst (+9.4 pp at d/1.5, +9.4 at d/1.2: too fine),
 // #3 +8.6 pp at d/1.5, #4 -6.0 pp at d/1.2 (too coarse).
 // About 20 % of the seeds are hidden at these settings (17 seeds give about 14 cells at d/10,
