@@ -39,6 +39,20 @@ inline MaterialLibrary copper_ore_library(double young_ore, double young_steel) 
   return lib;
 }
 
+/// Copper ore's breakage parameters (spec table) on a softened ore (Y = 1e7 Pa, so the timestep is
+/// long, restitution 0.5), its fracture energies scaled by \p e_scale (E_inf and E_max: the draws
+/// scale with them, and so does the minimum specific energy); steel walls (Y = 1e9 Pa).
+inline MaterialLibrary soft_copper_ore(double e_scale) {
+  MaterialLibrary lib = two_materials(1e7, 1e9, 0.5, 0.5, 0.5);
+  MaterialProperties& ore = lib.materials[0].props;
+  ore.model = breakage::BreakageModelKind::tavares;
+  ore.tavares = breakage::test::ore_parameters(0);
+  ore.tavares.e_inf *= e_scale;
+  ore.tavares.e_max *= e_scale;
+  ore.tavares.min_specific_energy = 1e-3 * e_scale;
+  return lib;
+}
+
 /// two_materials with an ore that breaks by the Tavares model but is far too tough to break in
 /// these tests (E_inf = 1e9 J/kg), so the trigger computes E_cs and nothing else happens.
 inline MaterialLibrary tough_ore(double young_ore, double young_steel, double friction) {

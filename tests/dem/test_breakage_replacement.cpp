@@ -32,18 +32,6 @@ auto host(const V& v) {
   return Kokkos::create_mirror_view_and_copy(HostSpace(), v);
 }
 
-// Copper ore's breakage parameters (spec table) on a softened ore (Y = 1e7 Pa, so the timestep
-// is long), with the median fracture energy scaled by e_scale; steel walls (Y = 1e9 Pa).
-MaterialLibrary soft_copper_ore(double e_scale) {
-  MaterialLibrary lib = test::two_materials(1e7, 1e9, 0.5, 0.5, 0.5);
-  MaterialProperties& ore = lib.materials[0].props;
-  ore.model = breakage::BreakageModelKind::tavares;
-  ore.tavares = breakage::test::ore_parameters(0);
-  ore.tavares.e_inf *= e_scale;
-  ore.tavares.e_max *= e_scale;
-  ore.tavares.min_specific_energy = 1e-3 * e_scale;
-  return lib;
-}
 
 int shape1(Simulation& sim, double size, std::uint64_t seed = 7) {
   ConvexPolyhedron p = generate_particle_shape(spec_particle_shape(1), seed);
@@ -84,7 +72,7 @@ TEST_CASE("a broken particle is replaced by fragments and fines that conserve ma
   kept.replace_broken = false;
   // Two identical runs: `a` keeps the broken particle (its state at the end of the breaking step
   // is what `b` cuts), `b` replaces it.
-  Simulation a(soft_copper_ore(1.0), kept), b(soft_copper_ore(1.0), set);
+  Simulation a(test::soft_copper_ore(1.0), kept), b(test::soft_copper_ore(1.0), set);
   const double e_frac = 0.5;  // J/kg, well below the impact's 4.5 J/kg
   thrown_particle(a, e_frac);
   thrown_particle(b, e_frac);
@@ -234,7 +222,7 @@ TEST_CASE("over more than 1000 breakage events the total mass (particles + track
   set.breakage_min_size = 0.0015;  // fragments of 10 mm parents down to 1.5 mm
   // Weak ore (median fracture energy 1/200 of copper ore's): everything under the press breaks,
   // and fragments again, down to the minimum size.
-  Simulation sim(soft_copper_ore(0.005), set);
+  Simulation sim(test::soft_copper_ore(0.005), set);
   const int shape = shape1(sim, 0.01, 11);
   std::vector<ParticleSpec> specs;
   std::mt19937_64 rng(5);

@@ -30,23 +30,11 @@ constexpr std::uint64_t kSeed = 99;
 constexpr double kSize = 0.005;
 constexpr double kSurviving = 0.4;  // the parent's E / E0 before the throw
 
-// Copper ore's breakage parameters on a softened ore (Y = 1e7 Pa), its fracture energies scaled
-// by e_scale (E_inf and E_max: the draws scale with them); steel plate.
-MaterialLibrary soft_ore(double e_scale) {
-  MaterialLibrary lib = test::two_materials(1e7, 1e9, 0.5, 0.5, 0.5);
-  MaterialProperties& ore = lib.materials[0].props;
-  ore.model = breakage::BreakageModelKind::tavares;
-  ore.tavares = breakage::test::ore_parameters(0);
-  ore.tavares.e_inf *= e_scale;
-  ore.tavares.e_max *= e_scale;
-  ore.tavares.min_specific_energy = 1e-3 * e_scale;
-  return lib;
-}
 
 // The scale that gives particle 0 (the thrown one) an undamaged draw of 2.5 J/kg: lowered to
 // 0.4 of it (1 J/kg), it breaks in a 3 m/s throw (4.5 J/kg), undamaged it would too.
 double e_scale() {
-  const MaterialLibrary one = soft_ore(1.0);
+  const MaterialLibrary one = test::soft_copper_ore(1.0);
   ConvexPolyhedron p = generate_particle_shape(spec_particle_shape(1), 7);
   scale_to_sieve_size(p, kSize);
   const double d = sieve_size(p);
@@ -57,7 +45,7 @@ double e_scale() {
 struct Run {
   Simulation sim;
   double parent_e0 = 0, parent_e = 0;  // its undamaged draw and its lowered fracture energy
-  explicit Run(FragmentInheritance f) : sim(soft_ore(e_scale()), settings(f)) {
+  explicit Run(FragmentInheritance f) : sim(test::soft_copper_ore(e_scale()), settings(f)) {
     ConvexPolyhedron p = generate_particle_shape(spec_particle_shape(1), 7);
     scale_to_sieve_size(p, kSize);
     ParticleSpec s;
