@@ -32,6 +32,7 @@
 
 #include "breakage/FractureEnergy.hpp"
 #include "breakage/Parameters.hpp"
+#include "breakage/StressingEvent.hpp"
 #include "breakage/Progeny.hpp"
 #include "core/Math.hpp"
 
@@ -110,21 +111,10 @@ struct AbT10Model {
   /// probability. An event whose peak stays below E_min(d) adds nothing and draws nothing.
   KOKKOS_INLINE_FUNCTION bool on_step(double ecs, double d, const ParticleDrawKey& key, double& state,
                                       double& event_peak, int& in_event) const {
-    const double threshold = params.min_specific_energy;
-    if (in_event) {
-      if (ecs < threshold) {
-        in_event = 0;  // event_peak keeps the ended event's peak
-        const double e_cum = state;
-        state = state_after_event(e_cum, d, event_peak);
-        if (state > e_cum) return breaks(e_cum, d, event_peak, event_uniform(key, e_cum));
-      } else if (ecs > event_peak) {
-        event_peak = ecs;
-      }
-    } else if (ecs > threshold) {
-      in_event = 1;
-      event_peak = ecs;
-    }
-    return false;
+    if (!stressing_event_ended(ecs, params.min_specific_energy, event_peak, in_event)) return false;
+    const double e_cum = state;
+    state = state_after_event(e_cum, d, event_peak);
+    return state > e_cum && breaks(e_cum, d, event_peak, event_uniform(key, e_cum));
   }
 
   /// \brief The progeny of a particle that broke with E_cum' = \p state: t10 of (3.40) at it, t_n

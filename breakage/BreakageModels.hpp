@@ -7,7 +7,8 @@
 ///
 /// A model is a trivially copyable struct of its parameters with KOKKOS_INLINE_FUNCTION members
 /// (the interface is listed in breakage/TavaresModel.hpp): initial_state, its device trigger
-/// on_step (event bookkeeping, its damage rule, the breakage decision), progeny and
+/// on_step (its damage rule and breakage decision around the shared event bookkeeping of
+/// breakage/StressingEvent.hpp), progeny and
 /// min_breakage_ratio, and for the verification fresh_breakage_probability. One double per
 /// particle is its state (the particle store's `fracture_energy` slot): Tavares keeps the current
 /// fracture energy there, Ab-t10 the cumulative specific energy E_cum.

@@ -31,6 +31,7 @@
 #include "breakage/FractureEnergy.hpp"
 #include "breakage/Parameters.hpp"
 #include "breakage/Progeny.hpp"
+#include "breakage/StressingEvent.hpp"
 
 namespace oredem::breakage {
 
@@ -73,24 +74,14 @@ struct TavaresModel {
   /// the event's peak. \p key is unused (nothing is drawn after the particle's creation).
   KOKKOS_INLINE_FUNCTION bool on_step(double ecs, double /*d*/, const ParticleDrawKey& /*key*/, double& state,
                                       double& event_peak, int& in_event) const {
-    const double threshold = params.min_specific_energy;
     const double energy = state;
     if (ecs >= energy) {
       if (!in_event || ecs > event_peak) event_peak = ecs;
       in_event = 0;
       return true;
     }
-    if (in_event) {
-      if (ecs < threshold) {
-        state = fracture_energy_after_event(energy, event_peak, params.gamma);
-        in_event = 0;  // event_peak keeps the ended event's peak
-      } else if (ecs > event_peak) {
-        event_peak = ecs;
-      }
-    } else if (ecs > threshold) {
-      in_event = 1;
-      event_peak = ecs;
-    }
+    if (stressing_event_ended(ecs, params.min_specific_energy, event_peak, in_event))
+      state = fracture_energy_after_event(energy, event_peak, params.gamma);
     return false;
   }
 

@@ -40,6 +40,16 @@ std::uint64_t cut_seed(std::uint64_t seed, std::int64_t id) {
   return z ^ (z >> 31);
 }
 
+/// Starts a fresh contact of \p pairs at \p lambda K_c s: its normal force and the pair's force
+/// (along the contact normal) move from the history's value to it.
+KOKKOS_INLINE_FUNCTION void start_loaded(const PairArrays& pairs, int pair, double lambda, double kc) {
+  ContactHistory h = pairs.history(pair);
+  const double fn = lambda * kc * h.overlap;
+  pairs.force(pair) = pairs.force(pair) + (fn - h.normal_force) * h.normal;
+  h.normal_force = fn;
+  pairs.history(pair) = h;
+}
+
 template <class V, class T>
 void set_value(const V& view, int slot, T value) {
   Kokkos::deep_copy(Kokkos::subview(view, slot), value);
@@ -188,11 +198,7 @@ void Simulation::hand_over_stored_energy() {
         const int mi = material(i), mj = material(j);
         const ContactStiffness k = contact_stiffness(materials(mi).young_modulus, size(i), materials(mj).young_modulus,
                                                      size(j), pair_table(mi, mj).restitution);
-        ContactHistory h = pp.history(pair);
-        const double fn = d_lambda(f) * k.kc * h.overlap;
-        pp.force(pair) = pp.force(pair) + (fn - h.normal_force) * h.normal;
-        h.normal_force = fn;
-        pp.history(pair) = h;
+        start_loaded(pp, pair, d_lambda(f), k.kc);
       });
   Kokkos::parallel_for(
       "oredem::handover_pw", Policy(0, pw_list.numPairs()), KOKKOS_LAMBDA(const int pair) {
@@ -202,11 +208,7 @@ void Simulation::hand_over_stored_energy() {
         const int mi = material(i), mw = wall_material(triangle_wall(pw_list.neighbors(pair)));
         const ContactStiffness k = contact_stiffness(materials(mi).young_modulus, size(i), materials(mw).young_modulus,
                                                      size(i), pair_table(mi, mw).restitution);
-        ContactHistory h = pw.history(pair);
-        const double fn = d_lambda(i) * k.kc * h.overlap;
-        pw.force(pair) = pw.force(pair) + (fn - h.normal_force) * h.normal;
-        h.normal_force = fn;
-        pw.history(pair) = h;
+        start_loaded(pw, pair, d_lambda(i), k.kc);
       });
   // The handed-over parents are done; the slots are reused by later fragments.
   Kokkos::deep_copy(handover_parent_, -1);
