@@ -3,6 +3,7 @@
 /// \brief Materials and material pairs. The device-usable part is a plain struct; names and the
 /// table that maps them live on the host.
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -13,7 +14,10 @@ namespace oredem {
 /// \brief The properties of one material that kernels need (trivially copyable).
 struct MaterialProperties {
   double density = 0;        ///< kg/m3
-  double young_modulus = 0;  ///< bulk Young's modulus Y, Pa (contact stiffness K = Y d)
+  double young_modulus = 0;  ///< Young's modulus Y, Pa (hysteretic_linear: contact stiffness K = Y d)
+  /// Poisson's ratio nu; NaN when the material gives none (only hertz_mindlin pairs need it, and
+  /// Simulation refuses such a pair of a material without one).
+  double poisson_ratio = std::numeric_limits<double>::quiet_NaN();
   breakage::BreakageModelKind model = breakage::BreakageModelKind::unbreakable;
   breakage::TavaresParameters tavares;
   breakage::AbT10Parameters ab_t10;
@@ -25,12 +29,22 @@ struct Material {
   MaterialProperties props;
 };
 
+/// \brief The contact law of a material pair (kernels/ContactLaws.hpp lists them).
+enum class ContactLawKind : int {
+  hysteretic_linear = 0,  ///< spec section 7: Walton-Braun normal spring, linear tangential spring
+  hertz_mindlin = 1,      ///< Hertz normal force with Tsuji damping, Mindlin tangential stiffness
+};
+
 /// \brief Contact parameters of a pair of materials (spec section 7).
 struct MaterialPairProperties {
   double static_friction = 0;
   double dynamic_friction = 0;
-  double tangential_stiffness_ratio = 1;  ///< r_K = K_t / K_c
+  double tangential_stiffness_ratio = 1;  ///< r_K = K_t / K_c (hysteretic_linear only)
   double restitution = 0;                 ///< eps
+  ContactLawKind law = ContactLawKind::hysteretic_linear;
+  /// hertz_mindlin: Tsuji's damping ratio alpha(eps), set from the restitution when the pair
+  /// table is uploaded (Simulation::upload_tables); unused by hysteretic_linear.
+  double damping = 0;
 };
 
 /// \brief A named pair of materials (order does not matter).

@@ -8,6 +8,11 @@ namespace {
 using breakage::BreakageModelKind;
 using breakage::kNumTn;
 
+const Choices<ContactLawKind> kLaws{
+    {"hysteretic_linear", ContactLawKind::hysteretic_linear},
+    {"hertz_mindlin", ContactLawKind::hertz_mindlin},
+};
+
 const Choices<BreakageModelKind> kModels{
     {"tavares", BreakageModelKind::tavares},
     {"ab_t10", BreakageModelKind::ab_t10},
@@ -108,7 +113,8 @@ bool same_pair(const MaterialPair& p, const std::string& a, const std::string& b
 
 MaterialPair read_pair(const CaseNode& node, const std::vector<Material>& materials) {
   node.expect_map();
-  node.check_keys({"materials", "static_friction", "dynamic_friction", "tangential_stiffness_ratio", "restitution"});
+  node.check_keys({"materials", "contact_law", "static_friction", "dynamic_friction", "tangential_stiffness_ratio",
+                   "restitution"});
   const std::vector<CaseNode> names = node.child("materials").expect_sequence(2).elements();
   MaterialPair pair;
   const std::vector<std::string> known = material_names(materials);
@@ -119,9 +125,24 @@ MaterialPair read_pair(const CaseNode& node, const std::vector<Material>& materi
     if (!found) names[i].fail("unknown material '" + name + "'" + did_you_mean(name, known) + "; materials: " + join(known));
     (i == 0 ? pair.first : pair.second) = name;
   }
+  if (const auto law = node.optional_child("contact_law")) pair.props.law = law->as_enum(kLaws);
   pair.props.static_friction = node.number("static_friction", Bound::non_negative);
   pair.props.dynamic_friction = node.number("dynamic_friction", Bound::non_negative);
-  pair.props.tangential_stiffness_ratio = node.number_or("tangential_stiffness_ratio", 1.0, Bound::positive);
+  if (pair.props.law == ContactLawKind::hertz_mindlin) {
+    if (const auto r = node.optional_child("tangential_stiffness_ratio"))
+      r->fail("contact_law hertz_mindlin takes its tangential stiffness from Mindlin (8 G* sqrt(R* s)): "
+              "tangential_stiffness_ratio is for hysteretic_linear");
+    // The law needs both materials' Poisson's ratios: say so here, at the pair's line.
+    for (std::size_t i = 0; i < 2; ++i) {
+      const std::string& name = i == 0 ? pair.first : pair.second;
+      for (const auto& m : materials)
+        if (m.name == name && !(m.props.poisson_ratio > -1))
+          names[i].fail("contact_law hertz_mindlin needs the Poisson's ratio of material '" + name +
+                        "': add poisson_ratio to it");
+    }
+  } else {
+    pair.props.tangential_stiffness_ratio = node.number_or("tangential_stiffness_ratio", 1.0, Bound::positive);
+  }
   const CaseNode e = node.child("restitution");
   pair.props.restitution = e.as_number(Bound::positive);
   e.require(pair.props.restitution <= 1, "must not exceed 1");
@@ -137,11 +158,15 @@ const std::vector<std::string>& tn_keys() {
 
 Material read_material(const std::string& name, const CaseNode& node) {
   node.expect_map();
-  node.check_keys({"density", "young_modulus", "breakage"});
+  node.check_keys({"density", "young_modulus", "poisson_ratio", "breakage"});
   Material m;
   m.name = name;
   m.props.density = node.quantity("density", Quantity::density, Bound::positive);
   m.props.young_modulus = node.quantity("young_modulus", Quantity::pressure, Bound::positive);
+  if (const auto nu = node.optional_child("poisson_ratio")) {
+    m.props.poisson_ratio = nu->as_number();
+    nu->require(m.props.poisson_ratio > -1 && m.props.poisson_ratio < 0.5, "must lie between -1 and 0.5");
+  }
   read_breakage(node.child("breakage"), m.props);
   return m;
 }

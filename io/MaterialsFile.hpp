@@ -9,6 +9,7 @@
 ///       copper_ore:
 ///         density: 2930 kg/m3                # > 0
 ///         young_modulus: 5e8 Pa              # > 0
+///         poisson_ratio: 0.25                # optional, in (-1, 0.5); a hertz_mindlin pair needs it
 ///         breakage:                          # required
 ///           model: tavares                   # tavares | ab_t10 | unbreakable
 ///           e_inf: 213.5 J/kg                # > 0
@@ -28,9 +29,10 @@
 ///         breakage: unbreakable              # or { model: unbreakable }
 ///     pairs:                                 # optional; one entry per unordered pair
 ///       - materials: [copper_ore, steel]     # known materials; [steel, steel] is allowed
+///         contact_law: hysteretic_linear     # optional: hysteretic_linear (default) | hertz_mindlin
 ///         static_friction: 0.5               # >= 0
 ///         dynamic_friction: 0.5              # >= 0
-///         tangential_stiffness_ratio: 1      # optional, default 1, > 0
+///         tangential_stiffness_ratio: 1      # optional, default 1, > 0; hysteretic_linear only
 ///         restitution: 0.3                   # in (0, 1]
 ///
 /// An Ab-t10 material (spec section 6, breakage/AbT10.hpp) has `model: ab_t10` with

@@ -3,8 +3,9 @@
 /// \brief The breakage trigger of a step (spec shared/spec/BREAKAGE_MODEL.md sections 2-3), run
 /// after the contact forces: per particle, its specific strain energy
 ///     E_cs,i = ( sum over its contacts c of F_n,c^2 / (2 K_c,i) ) / m_i,   K_c,i = Y_i d_i
-/// summed in the fixed order of its full particle row, then its wall row (no atomics:
-/// bit-reproducible); then the material's breakage model's own trigger (its `on_step`, chosen by
+/// with the hysteretic linear law, or with any law the energy its contacts store on the particle's
+/// side (the law's add_stored_energy, kernels/ContactLaws.hpp), summed in the fixed order of its
+/// full particle row, then its wall row (no atomics: bit-reproducible); then the material's breakage model's own trigger (its `on_step`, chosen by
 /// breakage::visit_breakage_model, breakage/BreakageModels.hpp): stressing events (start when E_cs
 /// rises above the model's min_specific_energy, end when it falls below it), the model's damage
 /// rule and its breakage decision. Tavares: damage (3.19)-(3.20) from the event's peak at the end
@@ -22,7 +23,9 @@
 #include "breakage/BreakageModels.hpp"
 #include "core/Material.hpp"
 #include "core/Types.hpp"
+#include "kernels/ContactForces.hpp"
 #include "kernels/ContactLaw.hpp"
+#include "kernels/ContactLaws.hpp"
 #include "kernels/NeighborList.hpp"
 
 namespace oredem {
@@ -48,6 +51,19 @@ struct BreakageTrigger {
   double min_size = 0;                     ///< m: smaller particles never break
   Kokkos::View<const std::int64_t*, MemorySpace> id;  ///< particle ids, for the models' draws
   std::uint64_t seed = 0;                             ///< the run's breakage seed
+  /// false when every material pair in use has the hysteretic linear law: then each contact adds
+  /// F_n^2 and no pair's law is looked up (the members below are not read).
+  bool other_laws = false;
+  Kokkos::View<const MaterialPairProperties**, MemorySpace> pairs;
+  Kokkos::View<const int*, MemorySpace> triangle_wall, wall_material;
+
+  /// \brief Adds contact \p h of particle i (side \p own, material \p mi) with a side \p other of
+  /// material \p mo to \p sum, by their pair's law.
+  KOKKOS_INLINE_FUNCTION void add_energy(const ContactHistory& h, const ContactSide& own, int mi, const ContactSide& other,
+                                         int mo, StoredEnergySum& sum) const {
+    const MaterialPairProperties& pp = pairs(mi, mo);
+    visit_contact_law(pp.law, [&](auto law) { law.add_stored_energy(h, own, other, pp, sum); });
+  }
 
   KOKKOS_INLINE_FUNCTION void operator()(const int i) const {
     queued(i) = 0;
@@ -57,22 +73,35 @@ struct BreakageTrigger {
     }
     const MaterialProperties mat = materials(material(i));
     const double k_own = mat.young_modulus * size(i);  // K_c,i = Y_i d_i
-    double e = 0;
+    StoredEnergySum sum;
+    const int mi = material(i);
+    const ContactSide own = other_laws ? particle_side(mat, size(i), mass(i)) : ContactSide{};
     for (int n = 0; n < full.numNeighbor(i); ++n) {
       const int pair = full.getPair(i, n);
       if (!pp_touching(pair)) continue;  // normal force 0: adds nothing
-      const double fn = pp_history(pair).normal_force;
-      e += fn * fn;
+      const ContactHistory& h = pp_history(pair);
+      if (!other_laws) {
+        sum.force_squared += h.normal_force * h.normal_force;
+        continue;
+      }
+      const int j = full.getNeighbor(i, n), mj = material(j);
+      add_energy(h, own, mi, particle_side(materials(mj), size(j), mass(j)), mj, sum);
     }
     for (int n = 0; n < walls.numNeighbor(i); ++n) {
       const int pair = walls.getPair(i, n);
       // Only pairs in contact carry a force (and a history).
       const Vec3 f = pw_force(pair);
       if (f.x == 0 && f.y == 0 && f.z == 0) continue;
-      const double fn = pw_history(pair).normal_force;
-      e += fn * fn;
+      const ContactHistory& h = pw_history(pair);
+      if (!other_laws) {
+        sum.force_squared += h.normal_force * h.normal_force;
+        continue;
+      }
+      const int mw = wall_material(triangle_wall(walls.getNeighbor(i, n)));
+      add_energy(h, own, mi, wall_side(materials(mw), size(i)), mw, sum);
     }
-    const double ecs = e / (2.0 * k_own) / mass(i);
+    const double ecs = other_laws ? (sum.force_squared / (2.0 * k_own) + sum.energy) / mass(i)
+                                  : sum.force_squared / (2.0 * k_own) / mass(i);
     strain_energy(i) = ecs;
     if (!breakage::is_breakable(mat.model) || broken(i) || unbreakable_at_size(i) || size(i) < min_size) return;
     const breakage::ParticleDrawKey key{seed, static_cast<std::uint64_t>(id(i))};

@@ -17,6 +17,7 @@
 #include "core/ShapeStore.hpp"
 #include "core/Types.hpp"
 #include "kernels/ContactLaw.hpp"
+#include "kernels/ContactLaws.hpp"
 #include "kernels/GrowingBuffer.hpp"
 #include "kernels/NarrowPhase.hpp"
 #include "kernels/NeighborList.hpp"
@@ -125,7 +126,7 @@ inline void PairArrays::mark_touching_from_history() const {
 struct ParticleState {
   Kokkos::View<const Vec3*, MemorySpace> x, v, w;
   Kokkos::View<const Quat*, MemorySpace> q;
-  Kokkos::View<const double*, MemorySpace> size;
+  Kokkos::View<const double*, MemorySpace> size, mass;
   Kokkos::View<const int*, MemorySpace> shape, material, alive;
   /// 1: the particle was just created by a breakage; its contacts start from zero force at the
   /// current overlap (spec section 3). May be empty (no particle is fresh).
@@ -143,33 +144,35 @@ KOKKOS_INLINE_FUNCTION ContactHistory fresh_contact_history(const ContactGeometr
   return h;
 }
 
-/// \brief One contact's force from its geometry, the two sides' velocities at the contact
-/// point, and its history (updated in place). Returns the force on side j.
-template <class NormalLaw, class TangentialLaw>
-KOKKOS_INLINE_FUNCTION Vec3 contact_force(const ContactGeometry& g, const Vec3& vi_at_c, const Vec3& vj_at_c,
-                                          const ContactStiffness& k, const MaterialPairProperties& pp, double dt,
+/// \brief The side of particle \p i of material \p material in a contact.
+KOKKOS_INLINE_FUNCTION ContactSide particle_side(const MaterialProperties& material, double size, double mass) {
+  ContactSide s;
+  s.young = material.young_modulus;
+  s.poisson = material.poisson_ratio;
+  s.density = material.density;
+  s.size = size;
+  s.mass = mass;
+  return s;
+}
+
+/// \brief The wall side of a contact of a particle of size \p particle_size with a wall of
+/// material \p material.
+KOKKOS_INLINE_FUNCTION ContactSide wall_side(const MaterialProperties& material, double particle_size) {
+  ContactSide s = particle_side(material, particle_size, 0.0);
+  s.wall = true;
+  return s;
+}
+
+/// \brief One contact's force by the law of its material pair (kernels/ContactLaws.hpp), from
+/// its geometry, the velocity of j's surface relative to i's at the contact point and its history
+/// (updated in place). Returns the force on side j.
+KOKKOS_INLINE_FUNCTION Vec3 contact_force(const ContactGeometry& g, const Vec3& v_rel, const ContactSide& i,
+                                          const ContactSide& j, const MaterialPairProperties& pp, double dt,
                                           ContactHistory& h) {
-  const Vec3 n = g.normal;
-  const double s = g.spring_overlap();
-  const double fn = NormalLaw::normal_force(s, h.overlap, h.normal_force, k.kc, k.kd);
-  const Vec3 v_rel = vj_at_c - vi_at_c;
-  const Vec3 dst = dt * tangential_part(v_rel, n);
-  int sliding = 0;
-  const Vec3 ft = TangentialLaw::force(rotate_tangential_force(h.tangential_force, n), dst,
-                                       pp.tangential_stiffness_ratio * k.kc, fn, pp.static_friction,
-                                       pp.dynamic_friction, h.sliding, sliding);
-  const Vec3 fj = fn * n + ft;
-  h.normal_force = fn;
-  h.overlap = s;
-  h.tangential_force = ft;
-  h.normal = n;
-  h.sliding = sliding;
-  h.simplex = g.simplex;
-  return fj;
+  return visit_contact_law(pp.law, [&](auto law) { return law.force(g, v_rel, i, j, pp, dt, h); });
 }
 
 /// \brief Particle-particle contacts over the half list.
-template <class NormalLaw = HystereticLinearSpring, class TangentialLaw = CoulombTangentialSpring>
 struct ParticlePairForces {
   ParticleState p;
   DeviceShapeAccessor shapes;
@@ -283,12 +286,12 @@ struct ParticlePairForces {
     }
     const int mi = p.material(i), mj = p.material(j);
     const MaterialPairProperties pp = pairs(mi, mj);
-    const ContactStiffness k = contact_stiffness(materials(mi).young_modulus, p.size(i), materials(mj).young_modulus,
-                                                 p.size(j), pp.restitution);
+    const ContactSide side_i = particle_side(materials(mi), p.size(i), p.mass(i));
+    const ContactSide side_j = particle_side(materials(mj), p.size(j), p.mass(j));
     const Vec3 vi = p.v(i) + cross(p.w(i), g.point - xi);
     const Vec3 vj = p.v(j) + cross(p.w(j), g.point - xj);
     if (p.is_fresh(i) || p.is_fresh(j)) h = fresh_contact_history(g);
-    out.force(pair) = contact_force<NormalLaw, TangentialLaw>(g, vi, vj, k, pp, dt, h);
+    out.force(pair) = contact_force(g, vj - vi, side_i, side_j, pp, dt, h);
     out.point(pair) = g.point;
     out.touching(pair) = 1;
     out.history(pair) = h;
@@ -360,7 +363,7 @@ KOKKOS_INLINE_FUNCTION bool continues_face_contact(const ContactHistory& h, cons
 /// result does not depend on the order of the threads): it is the same contact, and restarting
 /// its springs at zero would let a resting particle slip each time it rocks across the line.
 /// Call `out.swap_history()` before each launch.
-template <class WallKinematics, class NormalLaw = HystereticLinearSpring, class TangentialLaw = CoulombTangentialSpring>
+template <class WallKinematics>
 struct ParticleWallForces {
   ParticleState p;
   DeviceShapeAccessor shapes;
@@ -394,8 +397,8 @@ struct ParticleWallForces {
     const int mi = p.material(i), mw = walls.wall_material(w);
     const MaterialPairProperties pp = pairs(mi, mw);
     // Both sides of a particle-wall contact use the particle's size (spec section 7).
-    const ContactStiffness k = contact_stiffness(materials(mi).young_modulus, p.size(i), materials(mw).young_modulus,
-                                                 p.size(i), pp.restitution);
+    const ContactSide side_i = particle_side(materials(mi), p.size(i), p.mass(i));
+    const ContactSide side_w = wall_side(materials(mw), p.size(i));
     const Vec3 vi = p.v(i) + cross(p.w(i), g.point - xi);
     const Vec3 vw = walls.kinematics.velocity_at(w, g.point);
     ContactHistory h = p.is_fresh(i) ? fresh_contact_history(g) : out.previous_history(pair);
@@ -412,7 +415,7 @@ struct ParticleWallForces {
         }
       }
     }
-    out.force(pair) = contact_force<NormalLaw, TangentialLaw>(g, vi, vw, k, pp, dt, h);
+    out.force(pair) = contact_force(g, vw - vi, side_i, side_w, pp, dt, h);
     out.point(pair) = g.point;
     out.touching(pair) = 1;
     out.history(pair) = h;

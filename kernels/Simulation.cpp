@@ -136,11 +136,33 @@ void Simulation::upload_tables() {
     for (int s = 0; s < particles_.num_slots(); ++s)
       if (alive(s)) used.insert(material(s));
   }
+  other_laws_ = false;
   for (int a : used)
-    for (int b : used)
+    for (int b : used) {
+      const std::string names = library_.materials[a].name + " / " + library_.materials[b].name;
       if (!known[a][b])
-        throw std::invalid_argument("no contact parameters for the material pair " + library_.materials[a].name + " / " +
-                                    library_.materials[b].name + " (add it under pairs:)");
+        throw std::invalid_argument("no contact parameters for the material pair " + names + " (add it under pairs:)");
+      const MaterialPairProperties& pp = *known[a][b];
+      if (pp.law == ContactLawKind::hysteretic_linear) continue;
+      other_laws_ = true;
+      for (int m : {a, b}) {
+        const double nu = library_.materials[m].props.poisson_ratio;
+        if (!(nu > -1 && nu < 0.5))
+          throw std::invalid_argument("material pair " + names + ": contact_law " + contact_law_name(pp.law) +
+                                      " needs the Poisson's ratio of " + library_.materials[m].name +
+                                      " (poisson_ratio, between -1 and 0.5)");
+      }
+      if (settings_.fragment_inheritance == FragmentInheritance::stored_energy)
+        throw std::invalid_argument("material pair " + names + ": fragment_inheritance stored_energy hands the parent's "
+                                    "energy over as linear springs (K_c s), which contact_law " +
+                                    contact_law_name(pp.law) + " does not have; use hysteretic_linear or another "
+                                    "fragment_inheritance");
+    }
+  // Tsuji's damping ratio of each Hertz-Mindlin pair, from its restitution (once per table).
+  for (int a = 0; a < nm; ++a)
+    for (int b = 0; b < nm; ++b)
+      if (known[a][b] && known[a][b]->law == ContactLawKind::hertz_mindlin)
+        h_pairs(a, b).damping = b < a ? h_pairs(b, a).damping : HertzMindlin::tsuji_damping(known[a][b]->restitution);
   pair_table_ = Kokkos::View<MaterialPairProperties**, MemorySpace>("oredem::material_pairs", nm, nm);
   Kokkos::deep_copy(pair_table_, h_pairs);
 }
@@ -168,7 +190,7 @@ double Simulation::timestep_for(const std::map<std::pair<int, double>, double>& 
                                 const std::set<int>& particle_materials) const {
   // Contact types: each (material, size) class of particle against every particle material
   // (reduced mass m/2, the partner taken at the same size: the stiffest and lightest case) and
-  // every wall material (whole mass, both sides at the particle's size).
+  // every wall material (whole mass, both sides at the particle's size), each by its pair's law.
   std::set<int> wall_materials;
   for (int w = 0; w < walls_.num_walls(); ++w) wall_materials.insert(walls_.wall(w).material);
   double dt = std::numeric_limits<double>::infinity();
@@ -176,18 +198,23 @@ double Simulation::timestep_for(const std::map<std::pair<int, double>, double>& 
   auto pair_of = [&pairs](int a, int b) { return pairs[a][b]; };
   for (const auto& [key, m] : lightest) {
     const auto& [mi, d] = key;
-    const double yi = library_.materials[mi].props.young_modulus;
+    const MaterialProperties& props_i = library_.materials[mi].props;
+    const ContactSide side_i = particle_side(props_i, d, m);
     for (int mj : particle_materials) {
       const MaterialPairProperties* pp = pair_of(mi, mj);
       if (!pp) continue;
-      const ContactStiffness k = contact_stiffness(yi, d, library_.materials[mj].props.young_modulus, d, pp->restitution);
-      dt = std::min(dt, contact_timestep(0.5 * m, k.kc, pp->restitution, settings_.loading_steps));
+      const ContactSide side_j = particle_side(library_.materials[mj].props, d, m);
+      visit_contact_law(pp->law, [&](auto law) {
+        dt = std::min(dt, law.critical_timestep(side_i, side_j, 0.5 * m, *pp, settings_.loading_steps));
+      });
     }
     for (int mw : wall_materials) {
       const MaterialPairProperties* pp = pair_of(mi, mw);
       if (!pp) continue;
-      const ContactStiffness k = contact_stiffness(yi, d, library_.materials[mw].props.young_modulus, d, pp->restitution);
-      dt = std::min(dt, contact_timestep(m, k.kc, pp->restitution, settings_.loading_steps));
+      const ContactSide side_w = wall_side(library_.materials[mw].props, d);
+      visit_contact_law(pp->law, [&](auto law) {
+        dt = std::min(dt, law.critical_timestep(side_i, side_w, m, *pp, settings_.loading_steps));
+      });
     }
   }
   return dt;
@@ -379,12 +406,12 @@ void Simulation::compute_forces() {
   Kokkos::Profiling::pushRegion("oredem::contact_forces");
   const int n = particles_.num_slots();
   const ParticleState state{particles_.position, particles_.velocity, particles_.angular_velocity,
-                            particles_.orientation, particles_.size, particles_.shape, particles_.material,
-                            particles_.alive, fresh_pending_ ? fresh_ : Kokkos::View<int*, MemorySpace>()};
+                            particles_.orientation, particles_.size, particles_.mass, particles_.shape,
+                            particles_.material, particles_.alive, fresh_pending_ ? fresh_ : Kokkos::View<int*, MemorySpace>()};
   const DeviceShapeAccessor shapes = shapes_.device_accessor();
 
   const int num_pairs = broad_.particlePairs().numPairs();
-  using PairForces = ParticlePairForces<>;
+  using PairForces = ParticlePairForces;
   bound_motion();
   const PairForces pair_forces{state,   shapes, materials_, pair_table_, broad_.particlePairs(), pp_row_, pp_, dt_, radius_,
                                pp_horizon_, path_};
@@ -529,7 +556,8 @@ void Simulation::trigger_breakage() {
                           pw_.history,
                           particles_.fracture_energy, particles_.event_peak, particles_.strain_energy,
                           particles_.in_event, particles_.broken, particles_.unbreakable_at_size, queued_,
-                          settings_.breakage_min_size, particles_.id, settings_.breakage_seed};
+                          settings_.breakage_min_size, particles_.id, settings_.breakage_seed,
+                          other_laws_, pair_table_, walls_.triangle_wall(), wall_material_};
   Kokkos::parallel_for("oredem::breakage_trigger", Policy(0, n), trigger);
   int count = 0;
   auto queued = queued_;

@@ -340,6 +340,7 @@ class Simulation {
   double handed_over_ = 0, handover_budget_total_ = 0;
   std::set<int> particle_materials_;  ///< materials of the particles present at prepare()
   bool breakable_present_ = false;     ///< some particle (at prepare or added since) has a Tavares material
+  bool other_laws_ = false;            ///< some material pair in use has a law other than hysteretic_linear
   double timestep_for(const std::map<std::pair<int, double>, double>& lightest, const std::set<int>& particle_materials) const;
 
   double absorbed_ = 0;  ///< contact work absorbed since the start, J

@@ -2,6 +2,7 @@
 // and every validation error with its file, line and key.
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -272,7 +273,7 @@ TEST_CASE("materials: every validation error", "[io][materials]") {
   }
   SECTION("unknown material key, with a suggestion") {
     check_text_error(with("    density: 2930", "    densty: 2930"), "densty", "materials.ore.densty",
-                     "unknown key 'densty' (did you mean 'density'?); allowed keys: density, young_modulus, breakage");
+                     "unknown key 'densty' (did you mean 'density'?); allowed keys: density, young_modulus, poisson_ratio, breakage");
   }
   SECTION("unknown breakage key") {
     check_text_error(with("      phi: 1.219", "      phi: 1.219\n      e_infinity: 3 J/kg"), "e_infinity",
@@ -368,5 +369,49 @@ TEST_CASE("materials: every validation error", "[io][materials]") {
   }
   SECTION("duplicate material") {
     check_text_error(with("  steel:", "  ore:"), "  ore:\n    density: 7800", "materials.ore", "duplicate key (first at line 2)");
+  }
+}
+
+TEST_CASE("materials: contact_law and poisson_ratio, and their errors", "[io][materials]") {
+  const std::string hertz = with("    restitution: 0.3", "    contact_law: hertz_mindlin\n    restitution: 0.3");
+  const std::string both_nu = [&] {
+    std::string t = hertz;
+    t.replace(t.find("    young_modulus: 5e8 Pa"), 25, "    young_modulus: 5e8 Pa\n    poisson_ratio: 0.25");
+    t.replace(t.find("    young_modulus: 1e11 Pa"), 26, "    young_modulus: 1e11 Pa\n    poisson_ratio: 0.3");
+    return t;
+  }();
+  SECTION("the default law is hysteretic_linear, and a material may give no Poisson's ratio") {
+    const MaterialLibrary lib = read(kBase);
+    CHECK(lib.pairs[0].props.law == oredem::ContactLawKind::hysteretic_linear);
+    CHECK(std::isnan(lib.materials[0].props.poisson_ratio));
+  }
+  SECTION("hertz_mindlin with both Poisson's ratios") {
+    const MaterialLibrary lib = read(both_nu);
+    CHECK(lib.pairs[0].props.law == oredem::ContactLawKind::hertz_mindlin);
+    CHECK(lib.materials[0].props.poisson_ratio == 0.25);
+    CHECK(lib.materials[1].props.poisson_ratio == 0.3);
+  }
+  SECTION("hertz_mindlin without a material's Poisson's ratio: at the pair's material") {
+    check_text_error(hertz, "[ore, steel]", "pairs[0].materials[0]",
+                     "contact_law hertz_mindlin needs the Poisson's ratio of material 'ore': add poisson_ratio to it");
+  }
+  SECTION("hertz_mindlin refuses tangential_stiffness_ratio") {
+    const std::string t = [&] {
+      std::string u = both_nu;
+      u.replace(u.find("    restitution: 0.3"), 20, "    tangential_stiffness_ratio: 0.8\n    restitution: 0.3");
+      return u;
+    }();
+    check_text_error(t, "tangential_stiffness_ratio", "pairs[0].tangential_stiffness_ratio",
+                     "tangential_stiffness_ratio is for hysteretic_linear");
+  }
+  SECTION("an unknown law names the known ones") {
+    check_text_error(with("    restitution: 0.3", "    contact_law: hertz\n    restitution: 0.3"), "contact_law",
+                     "pairs[0].contact_law", "hertz_mindlin");
+  }
+  SECTION("Poisson's ratio between -1 and 0.5") {
+    check_text_error(with("    young_modulus: 5e8 Pa", "    young_modulus: 5e8 Pa\n    poisson_ratio: 0.5"),
+                     "poisson_ratio", "materials.ore.poisson_ratio", "must lie between -1 and 0.5");
+    check_text_error(with("    young_modulus: 5e8 Pa", "    young_modulus: 5e8 Pa\n    poisson_ratio: -1"),
+                     "poisson_ratio", "materials.ore.poisson_ratio", "must lie between -1 and 0.5");
   }
 }
