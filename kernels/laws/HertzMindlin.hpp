@@ -114,18 +114,17 @@ struct HertzMindlin {
   /// \brief The Rayleigh time of a particle side, pi R sqrt(rho / G) / (0.1631 nu + 0.8766): the
   /// time a surface wave takes across it. It does not depend on the impact velocity, which the
   /// Hertz contact time does (t_c ~ v^(-1/5)).
-  static double rayleigh_time(const ContactSide& s) {
+  KOKKOS_INLINE_FUNCTION static double rayleigh_time(const ContactSide& s) {
     const double g = s.young / (2 * (1 + s.poisson));
-    return math::pi * 0.5 * s.size * std::sqrt(s.density / g) / (0.1631 * s.poisson + 0.8766);
+    return math::pi * 0.5 * s.size * math::sqrt(s.density / g) / (0.1631 * s.poisson + 0.8766);
   }
 
   /// \brief The timestep of a contact of sides \p i and \p j: 3 / N_load of the shorter Rayleigh
   /// time of its particle sides (0.2 t_R at the default N_load = 15, the usual choice for a Hertz
   /// law: about 10-15 steps per contact at 10 m/s). The reduced mass plays no part.
-  static double critical_timestep(const ContactSide& i, const ContactSide& j, double, const MaterialPairProperties&,
-                                  int loading_steps) {
-    double t = i.wall ? INFINITY : rayleigh_time(i);
-    if (!j.wall) t = std::fmin(t, rayleigh_time(j));
+  KOKKOS_INLINE_FUNCTION static double critical_timestep(const ContactSide& i, const ContactSide& j, double,
+                                                         const MaterialPairProperties&, int loading_steps) {
+    const double t = i.wall ? rayleigh_time(j) : j.wall ? rayleigh_time(i) : math::min(rayleigh_time(i), rayleigh_time(j));
     return 3.0 * t / loading_steps;
   }
 

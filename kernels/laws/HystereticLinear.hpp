@@ -46,7 +46,7 @@ struct HystereticLinear {
 
   /// \brief The Loading N-Steps rule (spec section 7) for a contact of sides \p i and \p j of
   /// reduced mass \p m_star.
-  static double critical_timestep(const ContactSide& i, const ContactSide& j, double m_star,
+  KOKKOS_INLINE_FUNCTION static double critical_timestep(const ContactSide& i, const ContactSide& j, double m_star,
                                   const MaterialPairProperties& pp, int loading_steps) {
     const ContactStiffness k = contact_stiffness(i.young, i.size, j.young, j.size, pp.restitution);
     return contact_timestep(m_star, k.kc, pp.restitution, loading_steps);
