@@ -145,14 +145,17 @@ void breakage_burst(benchmark::State& state, int n, int k) {
 
   double plain_seconds = 0, burst_seconds = 0, host_seconds = 0, list_seconds = 0;
   long long plain_steps = 0, bursts = 0, broken = 0, cells = 0;
+  std::int64_t plain_syncs = 0;
   int patches = 0, rebuilds = 0;
   for (auto _ : state) {
     Kokkos::fence();
+    const std::int64_t syncs_before = sim.host_syncs();
     const auto p0 = Clock::now();
     sim.step(kPlainSteps);
     Kokkos::fence();
     plain_seconds += seconds_since(p0);
     plain_steps += kPlainSteps;
+    plain_syncs += sim.host_syncs() - syncs_before;
 
     std::vector<int> chosen;
     while (static_cast<int>(chosen.size()) < k && next < order.size()) chosen.push_back(order[next++]);
@@ -197,6 +200,9 @@ void breakage_burst(benchmark::State& state, int n, int k) {
   state.counters["host_ms_per_20_cells"] = cells ? 1e3 * host_seconds / cells * 20 : 0.0;
   state.counters["host_ms_per_breakage_without_lists"] = broken ? 1e3 * (host_seconds - list_seconds) / broken : 0.0;
   state.counters["step_ms_plain"] = 1e3 * plain_seconds / plain_steps;
+  // Blocking host reads per plain step: a bed that can break reads the breakage queue's count
+  // every step.
+  state.counters["host_syncs_per_step"] = static_cast<double>(plain_syncs) / plain_steps;
   state.counters["step_ms_with_burst"] = 1e3 * burst_seconds / bursts;
   state.counters["list_ms_per_burst"] = 1e3 * list_seconds / bursts;
   state.counters["patches"] = patches;

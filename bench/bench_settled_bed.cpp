@@ -139,6 +139,7 @@ void settled_bed(benchmark::State& state, const std::string& shape_kind, int n) 
     if (falling_off && ke < kSettledFraction * peak) break;
   }
   const int rebuilds_before = sim.rebuilds();
+  const std::int64_t syncs_before = sim.host_syncs(), late_before = sim.late_rebuilds();
   // On stderr, so that a profiler's delay (perf record -D) can be set to leave the settle out.
   std::fprintf(stderr, "%s/%d: settled after %d steps; timed steps start\n", shape_kind.c_str(), n, settle_steps);
 
@@ -168,6 +169,10 @@ void settled_bed(benchmark::State& state, const std::string& shape_kind, int n) 
   state.counters["ke_over_peak"] = peak > 0 ? kinetic_energy(sim) / peak : 0.0;
   state.counters["rebuilds_per_1000_steps"] = 1000.0 * (sim.rebuilds() - rebuilds_before) / static_cast<double>(timed_steps);
   state.counters["dt_us"] = 1e6 * sim.timestep();
+  // Blocking reads of device results by the host per step (target under 0.1), and the lists'
+  // checks that found the lists outrun between two checks (0 when the look-ahead held).
+  state.counters["host_syncs_per_step"] = static_cast<double>(sim.host_syncs() - syncs_before) / static_cast<double>(timed_steps);
+  state.counters["late_rebuilds"] = static_cast<double>(sim.late_rebuilds() - late_before);
 }
 
 /// Registers every shape and size with the exact names BM_SettledBed/<shape>/<N>. The

@@ -165,11 +165,13 @@ KOKKOS_INLINE_FUNCTION ContactSide wall_side(const MaterialProperties& material,
 
 /// \brief One contact's force by the law of its material pair (kernels/ContactLaws.hpp), from
 /// its geometry, the velocity of j's surface relative to i's at the contact point and its history
-/// (updated in place). Returns the force on side j.
-KOKKOS_INLINE_FUNCTION Vec3 contact_force(const ContactGeometry& g, const Vec3& v_rel, const ContactSide& i,
-                                          const ContactSide& j, const MaterialPairProperties& pp, double dt,
+/// (updated in place). Returns the force on side j. The sides come from \p side_i() and
+/// \p side_j(), called inside the law's branch, so that what a law does not use is never loaded.
+template <class SideI, class SideJ>
+KOKKOS_INLINE_FUNCTION Vec3 contact_force(const ContactGeometry& g, const Vec3& v_rel, const SideI& side_i,
+                                          const SideJ& side_j, const MaterialPairProperties& pp, double dt,
                                           ContactHistory& h) {
-  return visit_contact_law(pp.law, [&](auto law) { return law.force(g, v_rel, i, j, pp, dt, h); });
+  return visit_contact_law(pp.law, [&](auto law) { return law.force(g, v_rel, side_i(), side_j(), pp, dt, h); });
 }
 
 /// \brief Particle-particle contacts over the half list.
@@ -286,12 +288,12 @@ struct ParticlePairForces {
     }
     const int mi = p.material(i), mj = p.material(j);
     const MaterialPairProperties pp = pairs(mi, mj);
-    const ContactSide side_i = particle_side(materials(mi), p.size(i), p.mass(i));
-    const ContactSide side_j = particle_side(materials(mj), p.size(j), p.mass(j));
     const Vec3 vi = p.v(i) + cross(p.w(i), g.point - xi);
     const Vec3 vj = p.v(j) + cross(p.w(j), g.point - xj);
     if (p.is_fresh(i) || p.is_fresh(j)) h = fresh_contact_history(g);
-    out.force(pair) = contact_force(g, vj - vi, side_i, side_j, pp, dt, h);
+    out.force(pair) = contact_force(
+        g, vj - vi, [&] { return particle_side(materials(mi), p.size(i), p.mass(i)); },
+        [&] { return particle_side(materials(mj), p.size(j), p.mass(j)); }, pp, dt, h);
     out.point(pair) = g.point;
     out.touching(pair) = 1;
     out.history(pair) = h;
@@ -397,8 +399,6 @@ struct ParticleWallForces {
     const int mi = p.material(i), mw = walls.wall_material(w);
     const MaterialPairProperties pp = pairs(mi, mw);
     // Both sides of a particle-wall contact use the particle's size (spec section 7).
-    const ContactSide side_i = particle_side(materials(mi), p.size(i), p.mass(i));
-    const ContactSide side_w = wall_side(materials(mw), p.size(i));
     const Vec3 vi = p.v(i) + cross(p.w(i), g.point - xi);
     const Vec3 vw = walls.kinematics.velocity_at(w, g.point);
     ContactHistory h = p.is_fresh(i) ? fresh_contact_history(g) : out.previous_history(pair);
@@ -415,7 +415,9 @@ struct ParticleWallForces {
         }
       }
     }
-    out.force(pair) = contact_force(g, vw - vi, side_i, side_w, pp, dt, h);
+    out.force(pair) = contact_force(
+        g, vw - vi, [&] { return particle_side(materials(mi), p.size(i), p.mass(i)); },
+        [&] { return wall_side(materials(mw), p.size(i)); }, pp, dt, h);
     out.point(pair) = g.point;
     out.touching(pair) = 1;
     out.history(pair) = h;

@@ -378,6 +378,17 @@ class BroadPhase {
   bool needsRebuild(const PositionView& x, const RadiusView& radius, const AliveView& alive,
                     const TriangleView& triangles) const;
 
+  /// \brief needsRebuild's test of what the host knows without reading the device: true when
+  /// nothing was built or the numbers of slots or triangles differ from the lists'.
+  bool shapeChanged(const PositionView& x, const RadiusView& radius, const TriangleView& triangles) const;
+
+  /// \brief needsRebuild's displacement test left on the device: \p out() becomes the largest
+  /// squared displacement since the reference of a live particle or a triangle vertex (1e300 for
+  /// a slot whose radius changed), and the host reads nothing. The lists may miss a pair once it
+  /// exceeds (skin/2)^2. Call only when shapeChanged() is false.
+  void displacement2(const PositionView& x, const RadiusView& radius, const AliveView& alive,
+                     const TriangleView& triangles, const Kokkos::View<double, MemorySpace>& out) const;
+
   /// \brief Particle-particle pairs i < j, row i ascending; entry index = pair index.
   const NeighborList& particlePairs() const { return half_; }
   /// \brief Every particle's pairs (both sides), ascending neighbour, with the pair index.
@@ -649,6 +660,40 @@ inline void BroadPhase::build(const PositionView& x, const RadiusView& radius, c
   kept_triangles_ = Kokkos::View<int*, MemorySpace>();
   built_ = true;
   Kokkos::Profiling::popRegion();
+}
+
+inline bool BroadPhase::shapeChanged(const PositionView& x, const RadiusView& radius, const TriangleView& triangles) const {
+  const int n = static_cast<int>(x.extent(0));
+  return !built_ || n != static_cast<int>(x_ref_.extent(0)) || static_cast<int>(radius.extent(0)) != n ||
+         static_cast<int>(triangles.extent(0)) != static_cast<int>(triangles_ref_.extent(0));
+}
+
+inline void BroadPhase::displacement2(const PositionView& x, const RadiusView& radius, const AliveView& alive,
+                                      const TriangleView& triangles, const Kokkos::View<double, MemorySpace>& out) const {
+  const int n = static_cast<int>(x.extent(0));
+  const int nt = static_cast<int>(triangles.extent(0));
+  const bool has_alive = alive.extent(0) > 0;
+  const auto x_ref = x_ref_;
+  const auto r_ref = r_ref_;
+  const auto t_ref = triangles_ref_;
+  // One pass over the particles, then the triangles: needsRebuild's two reductions in one.
+  Kokkos::parallel_reduce(
+      "oredem::broadphase::guard_displacement", broadphase::Policy(0, n + nt),
+      KOKKOS_LAMBDA(const int k, double& m) {
+        if (k < n) {
+          const bool live = radius(k) > 0 && (!has_alive || alive(k) != 0);
+          const double r = live ? radius(k) : -1.0;
+          if (r != r_ref(k)) {
+            m = 1e300;
+          } else if (live) {
+            m = math::max(m, norm2(x(k) - x_ref(k)));
+          }
+          return;
+        }
+        const Triangle a = triangles(k - n), b = t_ref(k - n);
+        m = math::max(m, math::max(norm2(a.a - b.a), math::max(norm2(a.b - b.b), norm2(a.c - b.c))));
+      },
+      Kokkos::Max<double>(out));
 }
 
 inline bool BroadPhase::needsRebuild(const PositionView& x, const RadiusView& radius, const AliveView& alive,

@@ -340,6 +340,7 @@ void Simulation::build_lists(const std::vector<int>& changed) {
                           broad_.rowsKeptTriangles());
   }
   lists_built_ = true;
+  reset_list_guard();
 
   // Separation bounds (kernels/SeparationBound.hpp): the poses now, every path and horizon 0.
   bool polyhedra = false;
@@ -450,12 +451,17 @@ void Simulation::account_energy() {
   // points, with the particles' step-averaged velocities (so that the work a particle receives is
   // exactly its kinetic energy change under symplectic Euler) and the walls' velocities. Per
   // particle, the sum over its contacts of f . (v_mean + w_mean x (c - x0)) is F . v_mean +
-  // T . w_mean (T taken about x0, as accumulate_contact_forces does), which integrate() sums and
-  // takes off absorbed_; the walls' side of their contacts is their power, added here. So
+  // T . w_mean (T taken about x0, as accumulate_contact_forces does), which integrate() sums into
+  // particle_work_ and this stage takes off absorbed_; the walls' side of their contacts is their
+  // power, added here. So
   //     absorbed = (work done by the walls) - (work received by the particles),
   // with no pass over the pairs.
   const int nw = walls_.num_walls();
-  if (nw == 0) return;
+  const auto absorbed = absorbed_, particle_work = particle_work_, wall_work = wall_work_;
+  if (nw == 0) {
+    Kokkos::parallel_for("oredem::absorbed_energy", Policy(0, 1), KOKKOS_LAMBDA(const int) { absorbed() -= particle_work(); });
+    return;
+  }
 
   // Each wall sums its triangles' pairs in the fixed order of the triangle-side list.
   const PairIncidenceList tp = broad_.triangleParticles();
@@ -465,7 +471,6 @@ void Simulation::account_energy() {
   auto spin = spin_torque_;
   const DeviceWallAccessor kin = walls_.accessor();
   const double dt = dt_;
-  double wall_work = 0;
   Kokkos::parallel_reduce(
       "oredem::wall_reports", Policy(0, nw), KOKKOS_LAMBDA(const int w, double& work) {
         WallReport r;
@@ -485,8 +490,13 @@ void Simulation::account_energy() {
         spin(w) = r.spin_torque;
         work += r.power * dt;
       },
-      wall_work);
-  absorbed_ += wall_work;
+      wall_work_);
+  // The particles' side first, then the walls': one rounding order for every run.
+  Kokkos::parallel_for(
+      "oredem::absorbed_energy", Policy(0, 1), KOKKOS_LAMBDA(const int) {
+        absorbed() -= particle_work();
+        absorbed() += wall_work();
+      });
 }
 
 void Simulation::integrate() {
@@ -500,7 +510,6 @@ void Simulation::integrate() {
   const double dt = dt_;
   // Also sums the work the contacts did on the particles over the step, F . v_mean + T . w_mean
   // (see account_energy).
-  double work = 0;
   Kokkos::parallel_reduce(
       "oredem::integrate", Policy(0, n),
       KOKKOS_LAMBDA(const int i, double& contact_work) {
@@ -517,17 +526,13 @@ void Simulation::integrate() {
         w(i) = wi;
         q(i) = qi;
       },
-      work);
-  absorbed_ -= work;  // the particles' side of the contact work (see account_energy)
+      particle_work_);  // the particles' side of the contact work, taken off absorbed_ by account_energy
 }
 
 void Simulation::step(int n) {
   if (!lists_built_) throw std::logic_error("Simulation::step: call prepare() first");
   for (int s = 0; s < n; ++s) {
-    const Kokkos::pair<int, int> slots(0, particles_.num_slots());
-    if (broad_.needsRebuild(Kokkos::subview(particles_.position, slots), radius_,
-                            Kokkos::subview(particles_.alive, slots), walls_.triangles()))
-      build_lists();
+    if (lists_outrun()) build_lists();
     compute_forces();
     trigger_breakage();
     integrate();
@@ -538,6 +543,75 @@ void Simulation::step(int n) {
     walls_.update(time_);
     if (queue_size_ > 0 && settings_.replace_broken) replace_broken();
   }
+}
+
+void Simulation::reset_list_guard() {
+  const auto guard = guard_;
+  Kokkos::parallel_for(
+      "oredem::list_guard_reset", Policy(0, 1), KOKKOS_LAMBDA(const int) {
+        guard(0) = 0;
+        guard(3) = -1;
+      });
+  next_check_ = steps_;  // the step after a build checks, and sets the interval
+  check_interval_ = 1;
+}
+
+bool Simulation::lists_outrun() {
+  const Kokkos::pair<int, int> slots(0, particles_.num_slots());
+  const auto x = Kokkos::subview(particles_.position, slots);
+  const auto alive = Kokkos::subview(particles_.alive, slots);
+  if (broad_.shapeChanged(x, radius_, walls_.triangles())) return true;
+  const auto guard = guard_;
+  const auto moved = guard_moved_;
+  broad_.displacement2(x, radius_, alive, walls_.triangles(), moved);
+  const double half_skin2 = math::square(0.5 * skin_);
+  const double now = static_cast<double>(steps_);
+  Kokkos::parallel_for(
+      "oredem::list_guard", Policy(0, 1), KOKKOS_LAMBDA(const int) {
+        guard(0) = math::max(guard(0), moved());
+        if (!(guard(0) <= half_skin2) && guard(3) < 0) guard(3) = now;
+      });
+  if (steps_ < next_check_) return false;
+
+  // The check: the guard and the fastest particle or wall vertex, in one copy.
+  const int np = slots.second;
+  const auto v = particles_.velocity;
+  const auto tw = walls_.triangle_wall();
+  const auto triangles = walls_.triangles();
+  const DeviceWallAccessor kin = walls_.accessor();
+  const int nt = static_cast<int>(triangles.extent(0));
+  Kokkos::parallel_reduce(
+      "oredem::list_guard_speed", Policy(0, np + nt),
+      KOKKOS_LAMBDA(const int k, double& m) {
+        if (k < np) {
+          if (alive(k)) m = math::max(m, norm2(v(k)));
+          return;
+        }
+        const Triangle t = triangles(k - np);
+        const int w = tw(k - np);
+        m = math::max(m, math::max(norm2(kin.velocity_at(w, t.a)),
+                                   math::max(norm2(kin.velocity_at(w, t.b)), norm2(kin.velocity_at(w, t.c)))));
+      },
+      Kokkos::Max<double>(guard_speed2_));
+  const auto speed2 = guard_speed2_;
+  Kokkos::parallel_for("oredem::list_guard_pack", Policy(0, 1), KOKKOS_LAMBDA(const int) { guard(2) = speed2(); });
+  Kokkos::deep_copy(guard_host_, guard_);
+  ++host_syncs_;
+  const double moved2 = guard_host_(0), fastest2 = guard_host_(2), outrun_step = guard_host_(3);
+  if (!(moved2 <= half_skin2)) {
+    if (outrun_step >= 0 && outrun_step < now) {
+      ++late_rebuilds_;
+      late_rebuild_steps_ += steps_ - static_cast<std::int64_t>(outrun_step);
+    }
+    return true;
+  }
+  // Steps until the fastest body, at twice its speed now, could use up the rest of skin/2.
+  const double room = 0.5 * skin_ - std::sqrt(moved2);
+  const double per_step = 2.0 * std::sqrt(fastest2) * dt_;
+  const double k = per_step > 0 ? std::floor(room / per_step) : static_cast<double>(kMaxCheckInterval);
+  check_interval_ = static_cast<int>(std::max(1.0, std::min(k, static_cast<double>(kMaxCheckInterval))));
+  next_check_ = steps_ + check_interval_;
+  return false;
 }
 
 void Simulation::trigger_breakage() {
@@ -563,6 +637,7 @@ void Simulation::trigger_breakage() {
   auto queued = queued_;
   Kokkos::parallel_reduce(
       "oredem::breakage_count", Policy(0, n), KOKKOS_LAMBDA(const int i, int& c) { c += queued(i); }, count);
+  ++host_syncs_;
   if (count > 0) Kokkos::parallel_scan("oredem::breakage_queue_fill", Policy(0, n), BreakageQueueFill{queued_, queue_});
   queue_size_ = count;
   breakage_events_ += count;
@@ -611,7 +686,7 @@ EnergyReport Simulation::energies() const {
   Kokkos::parallel_reduce(
       "oredem::particle_mass", Policy(0, n), KOKKOS_LAMBDA(const int i, double& s) { s += alive(i) ? mass(i) : 0.0; },
       e.particle_mass);
-  e.absorbed = absorbed_;
+  Kokkos::deep_copy(e.absorbed, absorbed_);
   e.fines = fines_energy();
   for (const WallReport& r : wall_reports()) e.wall_work += r.work;
   return e;
@@ -689,7 +764,7 @@ SimulationSnapshot Simulation::snapshot() const {
   s.time = time_;
   s.timestep = dt_;
   s.skin = skin_;
-  s.absorbed = absorbed_;
+  Kokkos::deep_copy(s.absorbed, absorbed_);
   s.steps = steps_;
   s.rebuilds = rebuilds_;
   detail::contacts_with_history(pp_keys_, pp_, s.pp_keys, s.pp_history);
@@ -721,7 +796,7 @@ void Simulation::restore(const SimulationSnapshot& s) {
   time_ = s.time;
   dt_ = s.timestep;
   skin_ = s.skin;
-  absorbed_ = s.absorbed;
+  Kokkos::deep_copy(absorbed_, s.absorbed);
   steps_ = s.steps;
   breakage_events_ = s.breakage_events;
   breakage_log_ = s.breakage_log;

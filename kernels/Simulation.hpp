@@ -185,6 +185,15 @@ class Simulation {
   double skin() const { return skin_; }
   /// \brief Number of neighbour-list builds so far.
   int rebuilds() const { return rebuilds_; }
+  /// \brief Blocking reads of device results by the host made by step() since the start of this
+  /// process (on a GPU each waits for the device to drain): the lists' check, the breakage
+  /// queue's count, the breakage host work. Energies and work stay on the device.
+  std::int64_t host_syncs() const { return host_syncs_; }
+  /// \brief Lists' checks in which the host found that the lists had been outrun (a particle or
+  /// wall vertex beyond skin/2 from its reference) on a step before the check, and the steps run
+  /// so; both 0 when the check interval's prediction held (see lists_outrun()).
+  std::int64_t late_rebuilds() const { return late_rebuilds_; }
+  std::int64_t late_rebuild_steps() const { return late_rebuild_steps_; }
   /// \brief Number of times the lists were patched (BroadPhase::patch) after a breakage instead
   /// of rebuilt, since the start of this process (not counted in rebuilds()).
   int list_patches() const { return patches_; }
@@ -256,6 +265,14 @@ class Simulation {
   /// allows it, those slots patched in (BroadPhase::patch). The contact history is carried over
   /// either way.
   void build_lists(const std::vector<int>& changed = {});
+  /// \brief Whether the lists must be rebuilt before this step's forces. The displacement test
+  /// runs on the device every step, into a guard (the largest squared displacement since the
+  /// build, and the first step it passed (skin/2)^2); the host reads the guard only every k steps,
+  /// k = the steps the fastest particle or wall vertex (at twice its speed at the check) needs to
+  /// use up what is left of skin/2, at most kMaxCheckInterval. Where the lists would have been
+  /// rebuilt on a step between two checks, the next check says so (late_rebuilds()) and rebuilds.
+  bool lists_outrun();
+  static constexpr int kMaxCheckInterval = 32;
   void compute_forces();
   /// \brief Adds to each particle's path its motion bound since the last force pass
   /// (kernels/SeparationBound.hpp) and keeps its pose now for the next; nothing without
@@ -343,7 +360,20 @@ class Simulation {
   bool other_laws_ = false;            ///< some material pair in use has a law other than hysteretic_linear
   double timestep_for(const std::map<std::pair<int, double>, double>& lightest, const std::set<int>& particle_materials) const;
 
-  double absorbed_ = 0;  ///< contact work absorbed since the start, J
+  /// Device scalars of the step: contact work absorbed since the start (J), and this step's
+  /// contact work on the particles and wall work (J), so that no step reads them back.
+  Kokkos::View<double, MemorySpace> absorbed_{"oredem::absorbed_energy"}, particle_work_{"oredem::particle_work"},
+      wall_work_{"oredem::wall_work"};
+  /// The lists' guard (lists_outrun): [0] largest squared displacement since the build, [2] the
+  /// check's speed bound squared, [3] the first step the guard passed (skin/2)^2 (-1: not yet);
+  /// one copy to the host per check. Beside it the reductions' own results.
+  Kokkos::View<double*, MemorySpace> guard_{"oredem::list_guard", 4};
+  Kokkos::View<double, MemorySpace> guard_moved_{"oredem::list_guard_moved"}, guard_speed2_{"oredem::list_guard_speed"};
+  Kokkos::View<double*, HostSpace> guard_host_{"oredem::list_guard_host", 4};
+  std::int64_t next_check_ = 0;
+  int check_interval_ = 1;
+  std::int64_t host_syncs_ = 0, late_rebuilds_ = 0, late_rebuild_steps_ = 0;
+  void reset_list_guard();
   double dt_ = 0, skin_ = 0, time_ = 0;
   std::int64_t steps_ = 0;
   int rebuilds_ = 0;

@@ -15,6 +15,8 @@ struct BedResult {
   std::vector<Vec3> x;
   std::vector<double> kinetic;  ///< total kinetic energy every 1000 steps
   double hx = 0, hz = 0;
+  double syncs_per_step_settled = 0;  ///< blocking host reads per step over the last 5000 steps
+  std::int64_t late_rebuilds = 0;
 };
 
 BedResult settle(const std::string& shape_kind, int n, int steps) {
@@ -24,13 +26,17 @@ BedResult settle(const std::string& shape_kind, int n, int steps) {
   BedResult r;
   test::lattice_bed(sim, shape, n, 42, r.hx, r.hz);
   sim.prepare();
+  std::int64_t syncs_before = 0;
   for (int s = 0; s < steps; s += 1000) {
+    if (s == steps - 5000) syncs_before = sim.host_syncs();
     sim.step(1000);
     const EnergyReport e = sim.energies();
     r.kinetic.push_back(e.translational + e.rotational);
   }
   auto x = Kokkos::create_mirror_view_and_copy(HostSpace(), sim.particles().position);
   r.x.assign(x.data(), x.data() + sim.particles().num_slots());
+  r.syncs_per_step_settled = static_cast<double>(sim.host_syncs() - syncs_before) / 5000;
+  r.late_rebuilds = sim.late_rebuilds();
   return r;
 }
 
@@ -49,6 +55,12 @@ TEST_CASE("a settled bed of 1000 polyhedra comes to rest in its box, reproducibl
   for (double k : a.kinetic) peak = std::fmax(peak, k);
   INFO("kinetic energy: peak " << peak << " J, final " << a.kinetic.back() << " J");
   CHECK(a.kinetic.back() < 0.02 * peak);
+  // The lists' check reads the device at most every Simulation::kMaxCheckInterval steps once the
+  // bed is at rest (issue 22's target: under 0.1 blocking reads a step), and its look-ahead never
+  // let a particle outrun the lists, from the fall to rest.
+  INFO("host syncs per step, settled: " << a.syncs_per_step_settled);
+  CHECK(a.syncs_per_step_settled < 0.1);
+  CHECK(a.late_rebuilds == 0);
   // Same seed, same thread count: bit-identical positions.
   const BedResult b = settle("box8", 1000, steps);
   REQUIRE(a.x.size() == b.x.size());

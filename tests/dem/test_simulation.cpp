@@ -236,3 +236,33 @@ TEST_CASE("with eps = 1 and no friction a bouncing particle keeps its energy", "
     CHECK(worst < 0.01);
   }
 }
+
+TEST_CASE("lists' check: a particle kicked between two checks is caught as a late rebuild", "[simulation][lists]") {
+  // One sphere at rest on a plate: the check interval grows to its cap. A kick right after a check
+  // moves it beyond skin/2 before the next one, which must say that the lists were outrun, and
+  // since when, and rebuild them.
+  SimulationSettings set;
+  Simulation sim(test::two_materials(1e7, 1e9, 0.3, 0.5, 0.5), set);
+  const int shape = test::add_bed_shape(sim, "sphere", 0.005);
+  sim.add_fixed_wall(test::plate({0, 0, 0}, {0, 0, 1}, {1, 0, 0}, 0.05), 1);
+  ParticleSpec p;
+  p.shape = shape;
+  p.position = Vec3{0, 0, 0.0025};
+  sim.add_particles({p});
+  sim.prepare();
+  sim.step(200);
+  CHECK(sim.late_rebuilds() == 0);
+  const std::int64_t syncs = sim.host_syncs();
+  sim.step(10 * Simulation::kMaxCheckInterval);
+  // At rest: one read per kMaxCheckInterval steps (and nothing else reads the device).
+  CHECK(sim.host_syncs() - syncs <= 11);
+  const int rebuilds = sim.rebuilds();
+  // A sideways kick that crosses skin/2 in two steps.
+  auto v = Kokkos::create_mirror_view_and_copy(HostSpace(), sim.particles().velocity);
+  v(0) = Vec3{0.5 * sim.skin() / sim.timestep(), 0, 0};
+  Kokkos::deep_copy(sim.particles().velocity, v);
+  sim.step(2 * Simulation::kMaxCheckInterval);
+  CHECK(sim.late_rebuilds() >= 1);
+  CHECK(sim.late_rebuild_steps() >= 1);
+  CHECK(sim.rebuilds() > rebuilds);
+}
