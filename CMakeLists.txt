@@ -49,6 +49,7 @@ endfunction()
 add_subdirectory(core)
 add_subdirectory(breakage)
 add_subdirectory(kernels)
+add_subdirectory(engine)
 add_subdirectory(io)
 add_subdirectory(apps)
 

@@ -22,7 +22,7 @@
 #include "io/Checkpoint.hpp"
 #include "io/ParticleOutput.hpp"
 #include "io/SizeDistribution.hpp"
-#include "kernels/Simulation.hpp"
+#include "engine/Simulation.hpp"
 
 // Last: <signal.h> defines si_value, a parameter name in core/Units.hpp.
 #include <csignal>

@@ -8,7 +8,7 @@
 #include <cstdint>
 
 #include "io/CaseFile.hpp"
-#include "kernels/Simulation.hpp"
+#include "engine/Simulation.hpp"
 
 namespace oredem::cli {
 

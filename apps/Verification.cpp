@@ -30,7 +30,7 @@
 #include "core/WallMotion.hpp"
 #include "io/Plot.hpp"
 #include "kernels/RigidBody.hpp"
-#include "kernels/Simulation.hpp"
+#include "engine/Simulation.hpp"
 
 namespace oredem::verification {
 

@@ -2,7 +2,7 @@ find_package(benchmark REQUIRED)
 file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 if(bench_sources)
   add_executable(oredem-bench ${bench_sources})
-  target_link_libraries(oredem-bench PRIVATE oredem_kernels oredem_breakage oredem_core benchmark::benchmark oredem_warnings)
+  target_link_libraries(oredem-bench PRIVATE oredem_engine oredem_kernels oredem_breakage oredem_core benchmark::benchmark oredem_warnings)
 endif()
 
 # Short runs of the benchmarks as ctests (OpenMP, 2 threads, label "bench"): each settled bed,

@@ -30,7 +30,7 @@
 
 #include "kernels/NarrowPhase.hpp"
 #include "kernels/NeighborList.hpp"
-#include "kernels/Simulation.hpp"
+#include "engine/Simulation.hpp"
 #include "tests/dem/Fixtures.hpp"
 
 namespace {

@@ -12,7 +12,7 @@
 ///   breaks(state, d, ek, u)             the draw: u < breakage_probability (or deterministic)
 ///   t10(state, d, ek)                   t10 (percent) of a breakage in that event
 ///   state_after_event(state, d, ek)     the state after an event that did not break it
-/// and, for the DEM (kernels/BreakageTrigger.hpp, kernels/SimulationBreakage.cpp):
+/// and, for the DEM (kernels/BreakageTrigger.hpp, engine/stages/Breakage.cpp):
 ///   on_step(ecs, d, key, state, event_peak, in_event)  the model's device trigger, once a step per
 ///                                       particle with its specific strain energy ecs: keeps the
 ///                                       event bookkeeping (an event starts when ecs rises above

@@ -576,4 +576,34 @@ TriangleMesh make_cylinder_mesh(double radius, double height, int segments, Faci
   return make_frustum_mesh(radius, radius, height, segments, facing, ends);
 }
 
+std::vector<int> sharp_edge_flags(const std::vector<Triangle>& triangles, double cos_flat) {
+  // Edges matched by their end points (exact coordinates: meshes share vertices).
+  auto key = [](const Vec3& a, const Vec3& b) {
+    std::array<double, 6> k{a.x, a.y, a.z, b.x, b.y, b.z};
+    std::array<double, 6> r{b.x, b.y, b.z, a.x, a.y, a.z};
+    return std::min(k, r);
+  };
+  std::map<std::array<double, 6>, std::vector<std::pair<int, int>>> edges;
+  const int nt = static_cast<int>(triangles.size());
+  auto vertex = [&](int t, int e) { return e == 0 ? triangles[t].a : e == 1 ? triangles[t].b : triangles[t].c; };
+  for (int t = 0; t < nt; ++t)
+    for (int e = 0; e < 3; ++e) edges[key(vertex(t, e), vertex(t, (e + 1) % 3))].push_back({t, e});
+  std::vector<int> flags(nt, 0);
+  for (const auto& [k, uses] : edges) {
+    for (const auto& [t, e] : uses) {
+      bool sharp = uses.size() < 2;  // a boundary edge
+      for (const auto& [u, f] : uses) {
+        if (u == t) continue;
+        const Vec3 opposite = vertex(u, (f + 2) % 3);
+        const bool flat = dot(triangles[t].normal, triangles[u].normal) >= cos_flat;
+        // Convex when the neighbour bends away behind this triangle's plane.
+        const bool convex = dot(triangles[t].normal, opposite - triangles[t].a) < 0;
+        if (!flat && convex) sharp = true;
+      }
+      if (sharp) flags[t] |= 1 << e;
+    }
+  }
+  return flags;
+}
+
 }  // namespace oredem

@@ -138,4 +138,9 @@ TriangleMesh make_frustum_mesh(double bottom_radius, double top_radius, double h
 /// \brief A cylinder: make_frustum_mesh(radius, radius, height, segments, facing, ends).
 TriangleMesh make_cylinder_mesh(double radius, double height, int segments, Facing facing, Ends ends);
 
+/// \brief Which edges of each triangle of a mesh are sharp (bit e for the edge from vertex e to
+/// e + 1): boundary edges and convex edges (the neighbour bends away from the normal side);
+/// flat and concave edges are not, so a particle sliding over them feels only faces.
+std::vector<int> sharp_edge_flags(const std::vector<Triangle>& triangles, double cos_flat = 0.9999);
+
 }  // namespace oredem

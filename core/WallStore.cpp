@@ -4,19 +4,13 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/DeviceCopy.hpp"
+
 namespace oredem {
 
 namespace {
 
 using Policy = Kokkos::RangePolicy<ExecutionSpace>;
-
-template <class T>
-Kokkos::View<T*, MemorySpace> to_device(const std::string& label, const std::vector<T>& v) {
-  Kokkos::View<const T*, Kokkos::HostSpace, Kokkos::MemoryTraits<Kokkos::Unmanaged>> host(v.data(), v.size());
-  Kokkos::View<T*, MemorySpace> d(Kokkos::view_alloc(Kokkos::WithoutInitializing, label), v.size());
-  Kokkos::deep_copy(d, host);
-  return d;
-}
 
 }  // namespace
 

@@ -80,6 +80,7 @@
 #include <string>
 #include <vector>
 
+#include "core/DeviceCopy.hpp"
 #include "core/ShapeView.hpp"
 #include "core/Types.hpp"
 #include "core/Vec3.hpp"
@@ -321,14 +322,6 @@ inline double maxVertexDisplacement2(const Kokkos::View<const Triangle*, MemoryS
       },
       Kokkos::Max<double>(wall2));
   return wall2;
-}
-
-/// \brief A device copy of a host vector of ints.
-inline IntView uploadInts(const std::string& label, const std::vector<int>& v) {
-  IntView d(Kokkos::view_alloc(Kokkos::WithoutInitializing, label), v.size());
-  Kokkos::View<const int*, Kokkos::HostSpace, Kokkos::MemoryTraits<Kokkos::Unmanaged>> h(v.data(), v.size());
-  Kokkos::deep_copy(d, h);
-  return d;
 }
 
 }  // namespace broadphase
@@ -693,7 +686,7 @@ inline void BroadPhase::displacement2(const PositionView& x, const RadiusView& r
         const Triangle a = triangles(k - n), b = t_ref(k - n);
         m = math::max(m, math::max(norm2(a.a - b.a), math::max(norm2(a.b - b.b), norm2(a.c - b.c))));
       },
-      Kokkos::Max<double>(out));
+      Kokkos::Max<double, MemorySpace>(out));
 }
 
 inline bool BroadPhase::needsRebuild(const PositionView& x, const RadiusView& radius, const AliveView& alive,
@@ -752,7 +745,7 @@ inline bool BroadPhase::patch(const PositionView& x, const RadiusView& radius, c
   std::sort(slots.begin(), slots.end());
   slots.erase(std::unique(slots.begin(), slots.end()), slots.end());
   const int m = static_cast<int>(slots.size());
-  const IntView d_slots = uploadInts("oredem::broadphase::patch_slots", slots);
+  const IntView d_slots = to_device("oredem::broadphase::patch_slots", slots);
   IntView changed("oredem::broadphase::patch_changed", n);
   IntView live_now(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::patch_live"), m);
   Kokkos::parallel_for(
@@ -802,7 +795,7 @@ inline bool BroadPhase::patch(const PositionView& x, const RadiusView& radius, c
   std::sort(inserted.begin(), inserted.end());
   if (static_cast<int>(inserted.size()) > std::max(1024, stats_.alive / 8)) return false;
   const int k_rows = static_cast<int>(fresh.size());
-  const IntView rows = uploadInts("oredem::broadphase::patch_rows", fresh);
+  const IntView rows = to_device("oredem::broadphase::patch_rows", fresh);
 
   // Cost of the grid queries in cells (a big new particle scans many fine cells): less than a
   // build's own queries (up to 27 cells in each of its levels per particle and triangle).
@@ -853,7 +846,7 @@ inline bool BroadPhase::patch(const PositionView& x, const RadiusView& radius, c
         });
   }
   inserted_ = inserted;
-  const IntView d_inserted = uploadInts("oredem::broadphase::patch_inserted", inserted_);
+  const IntView d_inserted = to_device("oredem::broadphase::patch_inserted", inserted_);
 
   // The new rows: particle neighbours (both sides) and triangles.
   // Rows of both sides: twice the hint; a refill here does not grow the builds' hints.

@@ -110,7 +110,7 @@ inline std::vector<Triangle> open_box(double hx, double hy, double hz) {
 #include "core/TriangleMesh.hpp"
 #include "core/WallMotion.hpp"
 #include "kernels/RigidBody.hpp"
-#include "kernels/Simulation.hpp"
+#include "engine/Simulation.hpp"
 
 namespace oredem::test {
 

@@ -12,7 +12,7 @@
 #include "core/ShapeGenerators.hpp"
 #include "core/TriangleMesh.hpp"
 #include "core/WallMotion.hpp"
-#include "kernels/Simulation.hpp"
+#include "engine/Simulation.hpp"
 #include "tests/breakage/OreParameters.hpp"
 #include "tests/dem/Fixtures.hpp"
 

@@ -28,7 +28,7 @@
 #include <vector>
 
 #include "core/ShapeGenerators.hpp"
-#include "kernels/Simulation.hpp"
+#include "engine/Simulation.hpp"
 #include "tests/breakage/OreParameters.hpp"
 #include "tests/dem/Fixtures.hpp"
 

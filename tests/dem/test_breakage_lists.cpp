@@ -1,4 +1,4 @@
-// The lists after a breakage (kernels/SimulationBreakage.cpp): the fragments are patched into the
+// The lists after a breakage (engine/stages/Breakage.cpp): the fragments are patched into the
 // neighbour lists (BroadPhase::patch) instead of a rebuild. A run that patches is bit-identical to
 // the same run with a full build after every breakage step, and a run restarted from a checkpoint
 // taken after patches (the restart builds its lists in full) is bit-identical to the run that
@@ -17,7 +17,7 @@
 #include "core/TriangleMesh.hpp"
 #include "core/WallMotion.hpp"
 #include "io/Checkpoint.hpp"
-#include "kernels/Simulation.hpp"
+#include "engine/Simulation.hpp"
 #include "tests/breakage/OreParameters.hpp"
 #include "tests/dem/Fixtures.hpp"
 

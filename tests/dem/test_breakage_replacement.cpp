@@ -19,7 +19,7 @@
 #include "core/TriangleMesh.hpp"
 #include "core/WallMotion.hpp"
 #include "kernels/RigidBody.hpp"
-#include "kernels/Simulation.hpp"
+#include "engine/Simulation.hpp"
 #include "tests/breakage/OreParameters.hpp"
 #include "tests/dem/Fixtures.hpp"
 

@@ -11,7 +11,7 @@
 #include "breakage/FractureEnergy.hpp"
 #include "core/TriangleMesh.hpp"
 #include "core/WallMotion.hpp"
-#include "kernels/Simulation.hpp"
+#include "engine/Simulation.hpp"
 #include "tests/dem/Fixtures.hpp"
 
 using namespace oredem;

@@ -13,7 +13,7 @@
 #include "core/TriangleMesh.hpp"
 #include "core/WallMotion.hpp"
 #include "kernels/ContactHistory.hpp"
-#include "kernels/Simulation.hpp"
+#include "engine/Simulation.hpp"
 #include "tests/dem/Fixtures.hpp"
 
 using namespace oredem;

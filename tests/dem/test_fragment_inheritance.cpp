@@ -13,7 +13,7 @@
 #include "breakage/FractureEnergy.hpp"
 #include "core/ShapeGenerators.hpp"
 #include "core/SieveSize.hpp"
-#include "kernels/Simulation.hpp"
+#include "engine/Simulation.hpp"
 #include "tests/breakage/OreParameters.hpp"
 #include "tests/dem/Fixtures.hpp"
 

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "kernels/ContactLaws.hpp"
-#include "kernels/Simulation.hpp"
+#include "engine/Simulation.hpp"
 #include "tests/dem/Fixtures.hpp"
 
 using namespace oredem;

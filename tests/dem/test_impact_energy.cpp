@@ -10,7 +10,7 @@
 #include <cmath>
 
 #include "core/ShapeGenerators.hpp"
-#include "kernels/Simulation.hpp"
+#include "engine/Simulation.hpp"
 #include "tests/dem/Fixtures.hpp"
 
 using namespace oredem;

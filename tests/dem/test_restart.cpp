@@ -4,7 +4,7 @@
 #include <cstring>
 
 #include "core/WallMotion.hpp"
-#include "kernels/Simulation.hpp"
+#include "engine/Simulation.hpp"
 #include "tests/dem/Fixtures.hpp"
 
 using namespace oredem;

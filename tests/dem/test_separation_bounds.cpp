@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "kernels/Simulation.hpp"
+#include "engine/Simulation.hpp"
 #include "tests/dem/Fixtures.hpp"
 
 using namespace oredem;

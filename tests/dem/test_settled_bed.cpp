@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstring>
 
-#include "kernels/Simulation.hpp"
+#include "engine/Simulation.hpp"
 #include "tests/dem/Fixtures.hpp"
 
 using namespace oredem;

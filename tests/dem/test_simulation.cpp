@@ -6,7 +6,7 @@
 
 #include "core/ShapeGenerators.hpp"
 #include "kernels/RigidBody.hpp"
-#include "kernels/Simulation.hpp"
+#include "engine/Simulation.hpp"
 #include "tests/dem/Fixtures.hpp"
 
 using namespace oredem;

@@ -16,7 +16,7 @@
 
 #include "core/RestingPose.hpp"
 #include "core/ShapeGenerators.hpp"
-#include "kernels/Simulation.hpp"
+#include "engine/Simulation.hpp"
 #include "tests/dem/Fixtures.hpp"
 
 using namespace oredem;

@@ -1,4 +1,4 @@
-// The host side of breakage in the step pipeline (ARCHITECTURE.md): on a step where particles
+// Stage `breakage`, the host side of breakage in the step (ARCHITECTURE.md): on a step where particles
 // broke, their state is gathered on the device and copied to the host in one transfer, each is
 // cut by breakage::cut_parent (Laguerre cells of the parent, CGAL inside oredem_fragmenter), the
 // fragments become new shapes and particles inserted in one batch, cells below the minimum global
@@ -13,7 +13,7 @@
 #include "breakage/FractureEnergy.hpp"
 #include "breakage/TavaresModel.hpp"
 #include "core/MassProperties.hpp"
-#include "kernels/Simulation.hpp"
+#include "engine/Simulation.hpp"
 
 namespace oredem {
 
@@ -213,6 +213,10 @@ void Simulation::hand_over_stored_energy() {
   // The handed-over parents are done; the slots are reused by later fragments.
   Kokkos::deep_copy(handover_parent_, -1);
   handover_budget_.clear();
+}
+
+void Simulation::break_particles() {
+  if (queue_size_ > 0 && settings_.replace_broken) replace_broken();
 }
 
 void Simulation::replace_broken() {

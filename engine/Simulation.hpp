@@ -1,9 +1,11 @@
 #pragma once
 /// \file
-/// \brief The step pipeline of a DEM run (shared/design/ARCHITECTURE.md): broad phase (rebuilt
-/// when the Verlet skin is used up), contact history remap, narrow phase + contact law per
-/// pair, deterministic per-particle sums, integration. Device data stays on the device; the
-/// host sees scalars (energies, the rebuild decision) and whatever is copied for output.
+/// \brief The host engine of a DEM run (shared/design/ARCHITECTURE.md): what a run holds, and
+/// its step as a list of named stages (Simulation::step, engine/Simulation.cpp), each in a file of
+/// its name under engine/stages/: lists, contact_forces, breakage_trigger, integrate, walls,
+/// clock, breakage. The stages launch the device kernels of kernels/; device data stays on the
+/// device, and the host reads scalars only at the lists' checks, the breakage queue's count and
+/// output.
 
 #include <array>
 #include <cstdint>
@@ -258,8 +260,18 @@ class Simulation {
   /// when there is none).
   double rule_skin() const;
 
-  // Stages of a step, public because nvcc refuses device lambdas in private members.
+  // Stages of a step (in step()'s order: update_lists, compute_forces, trigger_breakage,
+  // integrate, update_walls, advance_clock, break_particles) and their parts, public because
+  // nvcc refuses device lambdas in private members.
   void upload_tables();
+  /// \brief Stage `lists`: a build when lists_outrun().
+  void update_lists();
+  /// \brief Stage `walls`: account_energy(), then the free-spinning walls turned by their torque.
+  void update_walls();
+  /// \brief Stage `clock`: the time and step count advanced, the walls moved to the new time.
+  void advance_clock();
+  /// \brief Stage `breakage`: replace_broken() on a step where particles broke (with replace_broken).
+  void break_particles();
   /// \brief Brings the neighbour lists and the per-pair data up to date: a full build, or, when
   /// \p changed lists the slots removed or inserted since the lists were made and the broad phase
   /// allows it, those slots patched in (BroadPhase::patch). The contact history is carried over
@@ -273,6 +285,8 @@ class Simulation {
   /// rebuilt on a step between two checks, the next check says so (late_rebuilds()) and rebuilds.
   bool lists_outrun();
   static constexpr int kMaxCheckInterval = 32;
+  /// \brief After a build: the guard cleared, and the next step checks.
+  void reset_list_guard();
   void compute_forces();
   /// \brief Adds to each particle's path its motion bound since the last force pass
   /// (kernels/SeparationBound.hpp) and keeps its pose now for the next; nothing without
@@ -373,17 +387,11 @@ class Simulation {
   std::int64_t next_check_ = 0;
   int check_interval_ = 1;
   std::int64_t host_syncs_ = 0, late_rebuilds_ = 0, late_rebuild_steps_ = 0;
-  void reset_list_guard();
   double dt_ = 0, skin_ = 0, time_ = 0;
   std::int64_t steps_ = 0;
   int rebuilds_ = 0;
   int patches_ = 0;
   double list_update_seconds_ = 0;
 };
-
-/// \brief Which edges of each triangle of a mesh are sharp (bit e for the edge from vertex e to
-/// e + 1): boundary edges and convex edges (the neighbour bends away from the normal side);
-/// flat and concave edges are not, so a particle sliding over them feels only faces.
-std::vector<int> sharp_edge_flags(const std::vector<Triangle>& triangles, double cos_flat = 0.9999);
 
 }  // namespace oredem

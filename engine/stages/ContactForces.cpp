@@ -1,0 +1,90 @@
+// Stage `contact_forces`: particle-particle and particle-wall contacts by each pair's law
+// (kernels/ContactForces.hpp), then each particle's deterministic sums; the separation bounds'
+// particle paths that let apart pairs skip the narrow phase.
+#include "engine/EngineDetail.hpp"
+#include "engine/Simulation.hpp"
+#include "kernels/ContactForces.hpp"
+
+namespace oredem {
+
+using engine_detail::Policy;
+
+ParticlePaths Simulation::particle_paths() const {
+  return {particles_.position, particles_.orientation, pose_x_, pose_q_, radius_, path_};
+}
+
+void Simulation::bound_motion() {
+  if (pp_horizon_.extent(0) == 0) return;
+  const ParticlePaths paths = particle_paths();
+  Kokkos::parallel_for(
+      "oredem::particle_paths", Policy(0, static_cast<int>(paths.path.extent(0))), KOKKOS_LAMBDA(const int i) {
+        if (paths.radius(i) < 0) return;  // dead at the last list update
+        paths.path(i) = paths.next(i);
+        paths.x_prev(i) = paths.x(i);
+        paths.q_prev(i) = paths.q(i);
+      });
+}
+
+std::int64_t Simulation::pairs_kept_apart() const {
+  if (pp_horizon_.extent(0) == 0) return 0;
+  const ParticlePaths paths = particle_paths();
+  auto horizon = pp_horizon_;
+  auto touching = pp_.touching;
+  auto row = pp_row_;
+  const NeighborList list = broad_.particlePairs();
+  std::int64_t count = 0;
+  Kokkos::parallel_reduce(
+      "oredem::pairs_kept_apart", Policy(0, list.numPairs()),
+      KOKKOS_LAMBDA(const int pair, std::int64_t& c) {
+        const int i = row(pair), j = list.neighbors(pair);
+        if (touching(pair) || paths.radius(i) < 0 || paths.radius(j) < 0) return;
+        const double reach = paths.radius(i) + paths.radius(j);
+        if (norm2(paths.x(j) - paths.x(i)) >= reach * reach) return;  // idle: not a candidate of the narrow phase
+        if (still_apart(horizon(pair), paths.next(i), paths.next(j))) ++c;  // the paths of the next force pass
+      },
+      count);
+  return count;
+}
+
+void Simulation::compute_forces() {
+  const int n = particles_.num_slots();
+  const ParticleState state{particles_.position, particles_.velocity, particles_.angular_velocity,
+                            particles_.orientation, particles_.size, particles_.mass, particles_.shape,
+                            particles_.material, particles_.alive, fresh_pending_ ? fresh_ : Kokkos::View<int*, MemorySpace>()};
+  const DeviceShapeAccessor shapes = shapes_.device_accessor();
+
+  const int num_pairs = broad_.particlePairs().numPairs();
+  using PairForces = ParticlePairForces;
+  bound_motion();
+  const PairForces pair_forces{state,   shapes, materials_, pair_table_, broad_.particlePairs(), pp_row_, pp_, dt_, radius_,
+                               pp_horizon_, path_};
+  // Dynamic chunks: the cost of a pair ranges from a distance test (bounding spheres apart) to
+  // GJK/EPA on two many-vertex fragments, and the fragments of a breakage sit in a few rows, so
+  // equal static shares leave one thread waiting for the other (a tenth of a fragmentation run).
+  // Each pair writes only its own entries: the result does not depend on the schedule.
+  Kokkos::parallel_for("oredem::particle_pair_forces",
+                       Kokkos::RangePolicy<ExecutionSpace, Kokkos::Schedule<Kokkos::Dynamic>>(
+                           0, PairChunks<PairForces>::num_chunks(num_pairs)),
+                       PairChunks<PairForces>{pair_forces, num_pairs});
+
+  WallContactInput<DeviceWallAccessor> walls{walls_.triangles(), walls_.triangle_wall(), sharp_edges_, wall_material_,
+                                             walls_.accessor()};
+  pw_storage_.swap_history(pw_);  // the wall kernel reads the previous step's history, writes this step's
+  ParticleWallForces<DeviceWallAccessor> wall_forces{state, shapes, materials_, pair_table_, broad_.particleTriangles(),
+                                                     pw_row_, walls, pw_, dt_};
+  Kokkos::parallel_for("oredem::particle_wall_forces", Policy(0, broad_.particleTriangles().numPairs()), wall_forces);
+
+  if (fresh_pending_ && !handover_budget_.empty()) hand_over_stored_energy();  // fragment_inheritance stored_energy
+
+  AccumulateContactForces sum{particles_.position, particles_.alive, broad_.particleFull(), pp_.force, pp_.point,
+                              pp_.touching, broad_.particleTriangles(), pw_.force, pw_.point, pw_.touching,
+                              particles_.force, particles_.torque};
+  Kokkos::parallel_for("oredem::accumulate_contact_forces", Policy(0, n), sum);
+  if (fresh_pending_) {
+    // The fragments' contacts have started; from now on they follow the law as any other.
+    Kokkos::deep_copy(fresh_, 0);
+    fresh_pending_ = false;
+  }
+}
+
+}  // namespace oredem
