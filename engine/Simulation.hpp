@@ -294,8 +294,12 @@ class Simulation {
   void bound_motion();
   /// \brief The separation bounds' particle paths and poses (empty without them).
   ParticlePaths particle_paths() const;
-  /// \brief E_cs, stressing events, damage and the breakage queue (kernels/BreakageTrigger.hpp).
+  /// \brief Stressing events, damage and the breakage queue from the E_cs compute_forces() wrote
+  /// (kernels/BreakageTrigger.hpp).
   void trigger_breakage();
+  /// \brief Whether the step needs each particle's E_cs: some particle can break, or
+  /// strain_energy_always.
+  bool strain_energy_wanted() const { return breakable_present_ || settings_.strain_energy_always; }
   void account_energy();
   void integrate();
   /// \brief Cuts the particles queued on this step into fragments (breakage/CutParent.hpp) and

@@ -22,6 +22,7 @@
 #include "kernels/NarrowPhase.hpp"
 #include "kernels/NeighborList.hpp"
 #include "kernels/SeparationBound.hpp"
+#include "kernels/StrainEnergy.hpp"
 
 namespace oredem {
 
@@ -142,25 +143,6 @@ KOKKOS_INLINE_FUNCTION ContactHistory fresh_contact_history(const ContactGeometr
   h.overlap = g.spring_overlap();
   h.normal = g.normal;
   return h;
-}
-
-/// \brief The side of particle \p i of material \p material in a contact.
-KOKKOS_INLINE_FUNCTION ContactSide particle_side(const MaterialProperties& material, double size, double mass) {
-  ContactSide s;
-  s.young = material.young_modulus;
-  s.poisson = material.poisson_ratio;
-  s.density = material.density;
-  s.size = size;
-  s.mass = mass;
-  return s;
-}
-
-/// \brief The wall side of a contact of a particle of size \p particle_size with a wall of
-/// material \p material.
-KOKKOS_INLINE_FUNCTION ContactSide wall_side(const MaterialProperties& material, double particle_size) {
-  ContactSide s = particle_side(material, particle_size, 0.0);
-  s.wall = true;
-  return s;
 }
 
 /// \brief One contact's force by the law of its material pair (kernels/ContactLaws.hpp), from
@@ -425,7 +407,8 @@ struct ParticleWallForces {
 };
 
 /// \brief Each particle sums its particle-particle pairs (full row, ascending neighbours) and
-/// its wall pairs (its particle-triangle row) into force and torque, in a fixed order.
+/// its wall pairs (its particle-triangle row) into force and torque, and where enabled its E_cs
+/// (kernels/StrainEnergy.hpp), in a fixed order.
 struct AccumulateContactForces {
   static constexpr int accumulate_chunk = 32;
   Kokkos::View<const Vec3*, MemorySpace> x;
@@ -437,6 +420,8 @@ struct AccumulateContactForces {
   Kokkos::View<const Vec3*, MemorySpace> pw_force, pw_point;
   Kokkos::View<const unsigned char*, MemorySpace> pw_touching;
   Kokkos::View<Vec3*, MemorySpace> force, torque;
+  /// Each particle's E_cs from the same contacts, where enabled (the breakage trigger reads it).
+  StrainEnergy ecs;
 
   /// \brief Asks for the forces and points of the pairs of row \p r that touch (a CPU hint, no
   /// effect on results). They lie scattered over pair arrays of several MB (a lower entry's pair
@@ -459,8 +444,11 @@ struct AccumulateContactForces {
     if constexpr (executes_on_host)
       if (i + 1 < full.numRows()) prefetch_row(i + 1);
     Vec3 f{}, t{};
+    const bool with_ecs = ecs.enabled();
+    StoredEnergySum stored;
     if (alive(i)) {
       const Vec3 xi = x(i);
+      const ContactSide own = with_ecs ? ecs.own(i) : ContactSide{};
       // The entries that touch, gathered a chunk at a time without a branch (a settled bed has
       // about three candidates per contact, in no predictable order: the branch of a test per
       // entry was mispredicted about as often as it was taken), then summed in row order. A pair
@@ -487,6 +475,7 @@ struct AccumulateContactForces {
           const Vec3 fi{s * fp.x, s * fp.y, s * fp.z};
           f += fi;
           t += cross(pp_point(pair) - xi, fi);
+          if (with_ecs) ecs.add_pair(i, j, pair, own, stored);
         }
       }
       for (int n = 0; n < walls.numNeighbor(i); ++n) {
@@ -495,10 +484,12 @@ struct AccumulateContactForces {
         const Vec3 fi = -pw_force(pair);
         f += fi;
         t += cross(pw_point(pair) - xi, fi);
+        if (with_ecs) ecs.add_wall(i, walls.getNeighbor(i, n), pair, own, stored);
       }
     }
     force(i) = f;
     torque(i) = t;
+    if (with_ecs) ecs.store(i, alive(i) != 0, stored);
   }
 };
 

@@ -10,7 +10,7 @@ namespace oredem {
 using engine_detail::Policy;
 
 void Simulation::trigger_breakage() {
-  if (!breakable_present_ && !settings_.strain_energy_always) {
+  if (!strain_energy_wanted()) {
     // Nothing can break: no E_cs, event or damage to follow (about 6% of a settled bed's step).
     queue_size_ = 0;
     return;
@@ -21,17 +21,11 @@ void Simulation::trigger_breakage() {
     queue_ = Kokkos::View<int*, MemorySpace>("oredem::breakage_queue", n);
   }
   BreakageTrigger trigger{particles_.alive, particles_.material, particles_.mass, particles_.size, materials_,
-                          broad_.particleFull(), pp_.history, pp_.touching, broad_.particleTriangles(), pw_.force,
-                          pw_.history,
-                          particles_.fracture_energy, particles_.event_peak, particles_.strain_energy,
+                          particles_.strain_energy, particles_.fracture_energy, particles_.event_peak,
                           particles_.in_event, particles_.broken, particles_.unbreakable_at_size, queued_,
-                          settings_.breakage_min_size, particles_.id, settings_.breakage_seed,
-                          other_laws_, pair_table_, walls_.triangle_wall(), wall_material_};
-  Kokkos::parallel_for("oredem::breakage_trigger", Policy(0, n), trigger);
+                          settings_.breakage_min_size, particles_.id, settings_.breakage_seed};
   int count = 0;
-  auto queued = queued_;
-  Kokkos::parallel_reduce(
-      "oredem::breakage_count", Policy(0, n), KOKKOS_LAMBDA(const int i, int& c) { c += queued(i); }, count);
+  Kokkos::parallel_reduce("oredem::breakage_trigger", Policy(0, n), trigger, count);
   ++host_syncs_;
   if (count > 0) Kokkos::parallel_scan("oredem::breakage_queue_fill", Policy(0, n), BreakageQueueFill{queued_, queue_});
   queue_size_ = count;

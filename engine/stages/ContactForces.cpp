@@ -79,6 +79,9 @@ void Simulation::compute_forces() {
   AccumulateContactForces sum{particles_.position, particles_.alive, broad_.particleFull(), pp_.force, pp_.point,
                               pp_.touching, broad_.particleTriangles(), pw_.force, pw_.point, pw_.touching,
                               particles_.force, particles_.torque};
+  if (strain_energy_wanted())
+    sum.ecs = StrainEnergy{particles_.strain_energy, particles_.mass, particles_.size, particles_.material, materials_,
+                           pp_.history, pw_.history, other_laws_, pair_table_, walls_.triangle_wall(), wall_material_};
   Kokkos::parallel_for("oredem::accumulate_contact_forces", Policy(0, n), sum);
   if (fresh_pending_) {
     // The fragments' contacts have started; from now on they follow the law as any other.

@@ -2,6 +2,7 @@
 /// \file
 /// \brief What a contact law knows of each side of a contact, whatever the law.
 
+#include "core/Material.hpp"
 #include "core/Math.hpp"
 
 namespace oredem {
@@ -18,6 +19,25 @@ struct ContactSide {
   double mass = 0;     ///< kg (unused for a wall)
   bool wall = false;
 };
+
+/// \brief The side of particle \p i of material \p material in a contact.
+KOKKOS_INLINE_FUNCTION ContactSide particle_side(const MaterialProperties& material, double size, double mass) {
+  ContactSide s;
+  s.young = material.young_modulus;
+  s.poisson = material.poisson_ratio;
+  s.density = material.density;
+  s.size = size;
+  s.mass = mass;
+  return s;
+}
+
+/// \brief The wall side of a contact of a particle of size \p particle_size with a wall of
+/// material \p material.
+KOKKOS_INLINE_FUNCTION ContactSide wall_side(const MaterialProperties& material, double particle_size) {
+  ContactSide s = particle_side(material, particle_size, 0.0);
+  s.wall = true;
+  return s;
+}
 
 /// \brief The reduced mass m_i m_j / (m_i + m_j); the particle's mass against a wall.
 KOKKOS_INLINE_FUNCTION double reduced_mass(const ContactSide& i, const ContactSide& j) {
