@@ -50,6 +50,7 @@ add_subdirectory(core)
 add_subdirectory(breakage)
 add_subdirectory(kernels)
 add_subdirectory(io)
+add_subdirectory(cases)
 add_subdirectory(apps)
 
 if(OREDEM_ENABLE_TESTS)

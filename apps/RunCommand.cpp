@@ -15,8 +15,8 @@
 
 #include "apps/Cli.hpp"
 #include "apps/Commands.hpp"
-#include "apps/Scene.hpp"
-#include "apps/Verification.hpp"
+#include "cases/scene/CaseScene.hpp"
+#include "cases/verification/driver/Verification.hpp"
 #include "core/Units.hpp"
 #include "io/CaseFile.hpp"
 #include "io/Checkpoint.hpp"
@@ -249,8 +249,8 @@ struct RunOptions {
 int run_case(const io::CaseDescription& c, const RunOptions& o) {
   using Clock = std::chrono::steady_clock;
   const auto wall_start = Clock::now();
-  Simulation sim(c.materials, simulation_settings(c));
-  SceneCounts counts;
+  Simulation sim(c.materials, scene::simulation_settings(c));
+  scene::SceneCounts counts;
   RunProgress run;
   SimulationSnapshot snapshot;
   const bool restart = !o.restart.empty();
@@ -265,9 +265,9 @@ int run_case(const io::CaseDescription& c, const RunOptions& o) {
     counts.particles = sim.particles().num_alive();
     counts.shapes = sim.shapes().num_shapes();
   } else {
-    counts = add_case_particles(c, sim);
+    counts = scene::add_case_particles(c, sim);
   }
-  add_case_walls(c, sim);
+  scene::add_case_walls(c, sim);
   sim.prepare();
   if (restart) {
     try {
@@ -276,7 +276,7 @@ int run_case(const io::CaseDescription& c, const RunOptions& o) {
       throw CliError("run: --restart " + o.restart + " does not fit " + c.file + ": " + e.what());
     }
   } else {
-    check_timestep(c, sim);
+    scene::check_timestep(c, sim);
   }
 
   // Output and checkpoints are scheduled in simulated time: the timestep shrinks when breakage
@@ -412,7 +412,15 @@ int run_command(int argc, char** argv) {
   if (verification::is_verification_case(o.case_file)) {
     if (!o.restart.empty() || o.checkpoint_every > 0)
       throw CliError("run: a verification case (" + o.case_file + ") takes neither --restart nor --checkpoint-every");
-    return verification::verification_command(o.case_file, opt.get("out", ""), o.quiet, argv[0]);
+    const verification::VerificationCase c = verification::read_verification_case(o.case_file);  // before Kokkos starts
+    verification::VerificationOptions vo;
+    vo.out_dir = opt.get("out", "");
+    vo.quiet = o.quiet;
+    int kokkos_argc = 1;
+    char* kokkos_argv[] = {argv[0], nullptr};
+    Kokkos::ScopeGuard kokkos(kokkos_argc, kokkos_argv);
+    verification::run_verification(c, vo);
+    return 0;
   }
 
   // The case is read (and every error in it reported) before Kokkos starts.

@@ -1,9 +1,10 @@
 #pragma once
 /// \file
 /// \brief Case files of `oredem run`: a YAML file parsed into a plain CaseDescription (materials,
-/// settings, named shapes, named walls, particle generators); apps/ builds the Simulation from it.
-/// Every error is a CaseError `FILE:LINE: key 'a.b': message` (one line). The shipped, commented
-/// examples are cases/examples/settling_bed.yaml and cases/examples/turntable.yaml.
+/// settings, named shapes, named walls, particle generators); cases/scene/CaseScene.hpp builds
+/// the Simulation from it. Every error is a CaseError `FILE:LINE: key 'a.b': message` (one line).
+/// The shipped, commented examples are cases/examples/settling_bed.yaml and
+/// cases/examples/turntable.yaml.
 ///
 /// Schema (SI values with units everywhere a dimension applies; unknown keys are errors):
 ///

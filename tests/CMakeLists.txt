@@ -51,8 +51,7 @@ if(TARGET oredem_test_fragmenter)
   target_link_libraries(oredem_test_fragmenter PRIVATE oredem_fragmenter)
 endif()
 
-# tests/verification runs the CI versions of cases/verification/ through the driver of apps/.
+# tests/verification runs the CI versions of cases/verification/ through their driver.
 if(TARGET oredem_test_verification)
-  target_sources(oredem_test_verification PRIVATE ${PROJECT_SOURCE_DIR}/apps/Verification.cpp
-                                                  ${PROJECT_SOURCE_DIR}/apps/VerificationCase.cpp)
+  target_link_libraries(oredem_test_verification PRIVATE oredem_verification)
 endif()

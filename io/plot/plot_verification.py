@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
-"""Plot of a breakage verification run (apps/Verification.hpp): the simulated points on the
-analytical curve, written next to the CSV as verification.png.
+"""Plot of a breakage verification run (cases/verification/driver/Verification.hpp): the simulated
+points on the analytical curve, written next to the CSV as verification.png.
 
 usage: plot_verification.py DIR/verification.csv TYPE [TITLE]
   TYPE: single_impact | drop_weight | repeated_impacts  (columns energy_J_per_kg, n_particles,

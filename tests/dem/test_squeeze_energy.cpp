@@ -1,8 +1,8 @@
 // A frictionless squeeze creates no energy: a shape #1 particle resting on a face on a steel
 // plate, crushed by a falling steel body 100 times heavier (the drop weight test of
-// apps/Verification.cpp). The light particle rattles and tumbles between the two (under a load
-// 1e5 times its weight it turns at thousands of rad/s), its wall contact running through tilted
-// patches of several submerged vertices. Whatever it does, each contact's spring energy
+// cases/verification/driver/Verification.cpp). The light particle rattles and tumbles between
+// the two (under a load 1e5 times its weight it turns at thousands of rad/s), its wall contact
+// running through tilted patches of several submerged vertices. Whatever it does, each contact's spring energy
 // F^2 / (2 K_c) cannot exceed the work the bodies did on that contact, and so the particle's
 // E_cs cannot exceed what the weight brought: E (K_c / K_i = 0.995) plus the gravity work of
 // the fall through the overlap. The depth-weighted spring overlap of the wall face contact used

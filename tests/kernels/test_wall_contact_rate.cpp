@@ -3,7 +3,8 @@
 // on the spring, F (n . v(point)) dt, equals the spring's own F ds only if spring_overlap()
 // changes at the rate n . v(point) under every rigid motion of the particle. A spring overlap
 // that changes faster than the point approaches stores energy that nobody supplied (the drop
-// weight squeezes, apps/Verification.cpp, reached 1.6 times the weight's energy that way).
+// weight squeezes, cases/verification/driver/Verification.cpp, reached 1.6 times the weight's
+// energy that way).
 #include <catch2/catch.hpp>
 
 #include <cmath>

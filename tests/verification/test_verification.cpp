@@ -15,7 +15,7 @@
 #include <sstream>
 #include <string>
 
-#include "apps/Verification.hpp"
+#include "cases/verification/driver/Verification.hpp"
 #include "breakage/AbT10.hpp"
 #include "breakage/FractureEnergy.hpp"
 #include "core/ShapeGenerators.hpp"

@@ -1,6 +1,6 @@
-// The verification runs (apps/Verification.hpp): single impacts, drop weight tests and repeated
+// The verification runs (Verification.hpp): single impacts, drop weight tests and repeated
 // impacts in the DEM, compared with the analytical Tavares model.
-#include "apps/Verification.hpp"
+#include "cases/verification/driver/Verification.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -20,6 +20,7 @@
 #include <Kokkos_Core.hpp>
 
 #include "breakage/BreakageModels.hpp"
+#include "cases/scene/ParticleDraws.hpp"
 #include "breakage/FractureEnergy.hpp"
 #include "breakage/Population.hpp"
 #include "breakage/Progeny.hpp"
@@ -40,23 +41,13 @@ namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
 constexpr double kGravity = 9.81;
-constexpr int kMaxSizeClasses = 64;
 constexpr int kPrismSides = 24;
 constexpr double kGuidedInertiaFactor = 1e12;  ///< a guided drop weight's moments of inertia over its own
 constexpr double kSpentEnergyFraction = 0.05;  ///< fragmentation: a weight with less energy left is done
 
-double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
-
 /// \brief \p part as a percentage of \p whole (0 when whole is not positive): the breakage host
 /// time's share of a run's wall time.
 double percent_of(double part, double whole) { return whole > 0 ? 100.0 * part / whole : 0.0; }
-
-/// A uniformly distributed rotation (Shoemake's method).
-Quat random_rotation(std::mt19937_64& rng) {
-  const double u1 = uniform01(rng), u2 = uniform01(rng), u3 = uniform01(rng);
-  const double a = std::sqrt(1 - u1), b = std::sqrt(u1), t2 = 2 * M_PI * u2, t3 = 2 * M_PI * u3;
-  return normalized(Quat{b * std::cos(t3), a * std::sin(t2), a * std::cos(t2), b * std::sin(t3)});
-}
 
 /// Lowest and highest z of a body-frame polyhedron turned by \p q, about its centroid.
 void z_extent(const ConvexPolyhedron& body, const Quat& q, double& lo, double& hi) {
@@ -481,13 +472,12 @@ void Driver::build_scene(Simulation& sim) {
   // Size classes: one stored shape per class (the same shape ids in every run's simulation).
   const bool first_run = originals_.empty();
   const ConvexPolyhedron prototype = generate_particle_shape(c_.shape, c_.shape_seed);
-  const int classes = c_.size_max > c_.size_min ? std::min(kMaxSizeClasses, n) : 1;
-  std::vector<int> class_shape(classes);
+  const scene::SizeClasses classes(c_.size_min, c_.size_max, n);
+  std::vector<int> class_shape(classes.count());
   double r_max = 0;
-  for (int k = 0; k < classes; ++k) {
-    const double size = classes == 1 ? c_.size_min : c_.size_min + (k + 0.5) * (c_.size_max - c_.size_min) / classes;
+  for (int k = 0; k < classes.count(); ++k) {
     ConvexPolyhedron p = prototype;
-    scale_to_sieve_size(p, size);
+    scale_to_sieve_size(p, classes.size(k));
     class_shape[k] = sim.shapes().add(p);
     if (first_run) body_.push_back(sim.shapes().polyhedron(class_shape[k]));
     r_max = std::max(r_max, body_[class_shape[k]].bounding_radius());
@@ -501,9 +491,8 @@ void Driver::build_scene(Simulation& sim) {
     for (int i = 0; i < n; ++i) {
       Original& p = originals_[i];
       p.energy = i / c_.particles_per_energy;
-      const int k = std::min(classes - 1, static_cast<int>(uniform01(rng_) * classes));
-      orientation_[i] = random_rotation(rng_);
-      p.shape = class_shape[k];
+      p.shape = class_shape[classes.draw(rng_)];
+      orientation_[i] = scene::random_rotation(rng_);
       // On the anvil: the stable face it tips onto from the drawn orientation (body frame: the
       // centre of mass is the origin).
       if (drop_weight && c_.resting) orientation_[i] = resting_pose(body_[p.shape], Vec3{}, orientation_[i]).orientation;
@@ -899,7 +888,7 @@ void Driver::place_for_drop(Simulation& sim) {
   auto q = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), ps.orientation);
   for (Original& p : originals_) {
     if (p.gone) continue;
-    const Quat o = random_rotation(rng_);
+    const Quat o = scene::random_rotation(rng_);
     double lo, hi;
     z_extent(body_[p.shape], o, lo, hi);
     x(p.slot) = p.site + Vec3{0, 0, c_.gap * p.size - lo};
@@ -951,7 +940,7 @@ void Driver::repeated_impacts(Simulation& sim, VerificationResult& r) {
           std::vector<double> energies(drops), cum(drops);
           for (int k = 0; k < sequences; ++k) {
             for (double& e : energies)
-              e = ek * rigid_impact_share(body_[p.shape], random_rotation(orientations), p.mass, inertia(p.slot),
+              e = ek * rigid_impact_share(body_[p.shape], scene::random_rotation(orientations), p.mass, inertia(p.slot),
                                           ore.young_modulus, steel.young_modulus);
             if (!varying_broken(ore, p.size, energies.data(), drops, cum.data())) converged[i] = 0;
             for (int d = 0; d < drops; ++d) per_particle[static_cast<std::size_t>(i) * drops + d] += cum[d] / sequences;

@@ -1,4 +1,4 @@
-#include "apps/Scene.hpp"
+#include "cases/scene/CaseScene.hpp"
 
 #include <algorithm>
 #include <array>
@@ -10,25 +10,15 @@
 #include <utility>
 #include <vector>
 
+#include "cases/scene/ParticleDraws.hpp"
 #include "core/MassProperties.hpp"
 #include "core/SieveSize.hpp"
 #include "core/ShapeGenerators.hpp"
 #include "core/Units.hpp"
 
-namespace oredem::cli {
+namespace oredem::scene {
 
 namespace {
-
-/// Uniform in [0, 1) from 53 random bits (the same on every standard library, unlike
-/// std::uniform_real_distribution).
-double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
-
-/// A uniformly distributed rotation (Shoemake's method).
-Quat random_rotation(std::mt19937_64& rng) {
-  const double u1 = uniform01(rng), u2 = uniform01(rng), u3 = uniform01(rng);
-  const double a = std::sqrt(1 - u1), b = std::sqrt(u1), t2 = 2 * M_PI * u2, t3 = 2 * M_PI * u3;
-  return normalized(Quat{b * std::cos(t3), a * std::sin(t2), a * std::cos(t2), b * std::sin(t3)});
-}
 
 /// Bounding radius (about the centroid) of a shape per unit sieve size.
 double bounding_radius_per_size(const io::CaseShape& s) {
@@ -182,12 +172,7 @@ SceneCounts add_case_particles(const io::CaseDescription& c, Simulation& sim) {
     }
     (void)nz;
 
-    // Size classes of a size_range.
-    const int classes = L.size_max > L.size_min ? static_cast<int>(std::min<long long>(kMaxSizeClasses, count)) : 1;
-    auto class_size = [&](int k) {
-      return classes == 1 && !(L.size_max > L.size_min) ? L.size_min
-                                                         : L.size_min + (k + 0.5) * (L.size_max - L.size_min) / classes;
-    };
+    const SizeClasses classes(L.size_min, L.size_max, count);
 
     std::vector<ParticleSpec> specs;
     specs.reserve(static_cast<std::size_t>(count));
@@ -205,12 +190,12 @@ SceneCounts add_case_particles(const io::CaseDescription& c, Simulation& sim) {
           break;
         }
       }
-      const int size_class = std::min(classes - 1, static_cast<int>(uniform01(rng) * classes));
+      const double size = classes.size(classes.draw(rng));
       const Quat random = random_rotation(rng);
       ParticleSpec s;
-      s.shape = shape_id(shape, class_size(size_class));
+      s.shape = shape_id(shape, size);
       s.material = L.material;
-      const double radius = radius_per_size[shape] * class_size(size_class);
+      const double radius = radius_per_size[shape] * size;
       if (L.random_placement) {
         // Random sequential placement: centres uniform in the box shrunk by the particle's
         // bounding radius, tried until its bounding sphere meets no other.
@@ -260,4 +245,4 @@ void check_timestep(const io::CaseDescription& c, const Simulation& sim) {
                                        std::to_string(c.settings.loading_steps) + "): use auto or a smaller value");
 }
 
-}  // namespace oredem::cli
+}  // namespace oredem::scene

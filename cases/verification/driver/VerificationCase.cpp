@@ -1,5 +1,5 @@
-// Verification case files (apps/Verification.hpp): the `verification:` section parsed with
-// io/CaseReader (FILE:LINE: key errors), the exact binomial band, and `oredem run` of such a case.
+// Verification case files (Verification.hpp): the `verification:` section parsed with
+// io/CaseReader (FILE:LINE: key errors), the exact binomial band and the rows' verdicts.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -7,10 +7,8 @@
 #include <string>
 #include <vector>
 
-#include <Kokkos_Core.hpp>
-
-#include "apps/Verification.hpp"
 #include "breakage/Parameters.hpp"
+#include "cases/verification/driver/Verification.hpp"
 #include "core/Units.hpp"
 #include "io/CaseFile.hpp"
 #include "io/CaseReader.hpp"
@@ -271,18 +269,6 @@ Verdict row_verdict(VerificationType t, const VerificationRow& row) {
     }
   }
   return Verdict::fail;
-}
-
-int verification_command(const std::string& case_file, const std::string& out_dir, bool quiet, char* argv0) {
-  const VerificationCase c = read_verification_case(case_file);  // errors before Kokkos starts
-  VerificationOptions o;
-  o.out_dir = out_dir;
-  o.quiet = quiet;
-  int kokkos_argc = 1;
-  char* kokkos_argv[] = {argv0, nullptr};
-  Kokkos::ScopeGuard kokkos(kokkos_argc, kokkos_argv);
-  run_verification(c, o);
-  return 0;
 }
 
 }  // namespace oredem::verification

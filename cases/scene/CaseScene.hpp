@@ -3,14 +3,15 @@
 /// \brief Builds the scene of a parsed case file (io/CaseFile.hpp) in a Simulation: shapes scaled
 /// to the generators' sieve sizes, particles on lattices, walls. Errors found only now (a lattice
 /// spacing below the particles' bounding diameter, a region too small, a timestep above the
-/// rule's) are CaseErrors at the case file's line.
+/// rule's) are CaseErrors at the case file's line. Used by `oredem run`; it sits with the cases
+/// because it is what turns a case file into its scene.
 
 #include <cstdint>
 
 #include "io/CaseFile.hpp"
 #include "kernels/Simulation.hpp"
 
-namespace oredem::cli {
+namespace oredem::scene {
 
 /// \brief The simulation settings of a case.
 SimulationSettings simulation_settings(const io::CaseDescription& c);
@@ -21,14 +22,10 @@ struct SceneCounts {
   int shapes = 0;  ///< shape store entries: one per distinct (shape, size class)
 };
 
-/// \brief Number of size classes a size_range is binned into (at most; fewer for fewer particles).
-constexpr int kMaxSizeClasses = 64;
-
 /// \brief Adds the shapes and particles of every generator to \p sim (reproducible from
 /// settings.seed). One shape store entry per distinct (shape, sieve size); a size_range is split
-/// into min(64, count) classes of equal width, each particle drawing its class uniformly and
-/// taking the class's central size. Lattice sites are filled x fastest, then y, then layer by
-/// layer in z.
+/// into size classes (SizeClasses, ParticleDraws.hpp). Lattice sites are filled x fastest, then
+/// y, then layer by layer in z.
 SceneCounts add_case_particles(const io::CaseDescription& c, Simulation& sim);
 
 /// \brief Adds the case's walls.
@@ -38,4 +35,4 @@ void add_case_walls(const io::CaseDescription& c, Simulation& sim);
 /// settings.timestep.
 void check_timestep(const io::CaseDescription& c, const Simulation& sim);
 
-}  // namespace oredem::cli
+}  // namespace oredem::scene

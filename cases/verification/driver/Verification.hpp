@@ -316,8 +316,4 @@ double rigid_impact_share(const ConvexPolyhedron& body, const Quat& q, double ma
 /// hi the 1 - alpha/2 quantile (smallest x with CDF(x) >= q).
 std::pair<int, int> binomial_band(int n, double p, double alpha);
 
-/// \brief `oredem run` of a verification case: reads it (errors before Kokkos starts), runs it
-/// with Kokkos; returns the exit code.
-int verification_command(const std::string& case_file, const std::string& out_dir, bool quiet, char* argv0);
-
 }  // namespace oredem::verification
