@@ -19,11 +19,11 @@
 
 #include <Kokkos_Core.hpp>
 
-#include "breakage/BreakageModels.hpp"
-#include "cases/scene/ParticleDraws.hpp"
-#include "breakage/FractureEnergy.hpp"
 #include "breakage/Population.hpp"
 #include "breakage/Progeny.hpp"
+#include "cases/scene/ParticleDraws.hpp"
+#include "cases/verification/driver/LedgerTracker.hpp"
+#include "cases/verification/driver/VerificationOutput.hpp"
 #include "core/ConvexPolyhedron.hpp"
 #include "core/RestingPose.hpp"
 #include "core/ShapeGenerators.hpp"
@@ -40,14 +40,9 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-constexpr double kGravity = 9.81;
 constexpr int kPrismSides = 24;
 constexpr double kGuidedInertiaFactor = 1e12;  ///< a guided drop weight's moments of inertia over its own
 constexpr double kSpentEnergyFraction = 0.05;  ///< fragmentation: a weight with less energy left is done
-
-/// \brief \p part as a percentage of \p whole (0 when whole is not positive): the breakage host
-/// time's share of a run's wall time.
-double percent_of(double part, double whole) { return whole > 0 ? 100.0 * part / whole : 0.0; }
 
 /// Lowest and highest z of a body-frame polyhedron turned by \p q, about its centroid.
 void z_extent(const ConvexPolyhedron& body, const Quat& q, double& lo, double& hi) {
@@ -94,242 +89,6 @@ struct HostParticles {
   }
 };
 
-/// \brief The drop weight's energy ledger of every station (DropWeightLedger), kept from host
-/// copies of the bodies and of the contacts' histories (Simulation::snapshot) on every step.
-/// Only the drop_weight driver asks for it: it costs a host pass over the contacts per step.
-class LedgerTracker {
- public:
-  struct LastContact {
-    std::int64_t a = -1, b = -1;
-    double force = 0, overlap = 0;
-  };
-  struct Station {
-    int particle = 0, weight = 0;  ///< slots
-    std::int64_t particle_id = 0, weight_id = 0;
-    DropWeightLedger* ledger = nullptr;
-    bool started = false;    ///< the step before first touch has been seen (prev_* hold it)
-    bool stopped = false;    ///< peak bookkeeping over (the station's weight turned back)
-    double prev_weight_ke = 0, prev_particle_ke = 0, prev_potential = 0;
-    double touch_time = 0, potential_touch = 0, absorbed = 0, normal_work = 0, peak_energy = -1;
-    Quat q_particle_touch, q_weight_touch;
-    bool in_contact = false;  ///< the weight touched the particle on the last step
-    double top_peak = 0;      ///< the largest energy of the particle's spring at the weight's contact, J
-    /// Its contacts (ids; a wall contact keyed by (particle id, -1): its triangle may change on a
-    /// flat wall while it goes on) with F_n and s_n: on the last step, and on this one.
-    std::vector<LastContact> last, now;
-  };
-
-  LedgerTracker(const VerificationCase& c, double dt) : dt_(dt) {
-    const MaterialLibrary& lib = c.materials;
-    y_ore_ = lib.materials[c.material].props.young_modulus;
-    y_steel_ = lib.materials[c.plate_material].props.young_modulus;
-    auto ratio = [&](int a, int b) {
-      for (const MaterialPair& pr : lib.pairs)
-        if ((pr.first == lib.materials[a].name && pr.second == lib.materials[b].name) ||
-            (pr.second == lib.materials[a].name && pr.first == lib.materials[b].name))
-          return pr.props.tangential_stiffness_ratio;
-      return 1.0;
-    };
-    rk_ore_steel_ = ratio(c.material, c.plate_material);
-    rk_steel_steel_ = ratio(c.plate_material, c.plate_material);
-  }
-
-  void add(int particle, int weight, std::int64_t particle_id, std::int64_t weight_id, DropWeightLedger* ledger) {
-    Station s;
-    s.particle = particle;
-    s.weight = weight;
-    s.particle_id = particle_id;
-    s.weight_id = weight_id;
-    s.ledger = ledger;
-    *ledger = DropWeightLedger{};
-    stations_.push_back(s);
-    // Ids of one run are dense (the originals, then their weights).
-    std::int64_t lo = first_id_, hi = first_id_ + static_cast<std::int64_t>(role_.size());
-    if (role_.empty()) lo = hi = particle_id;
-    const std::int64_t new_lo = std::min({lo, particle_id, weight_id}), new_hi = std::max({hi, particle_id + 1, weight_id + 1});
-    std::vector<Role> grown(new_hi - new_lo);
-    for (std::int64_t i = lo; i < hi; ++i) grown[i - new_lo] = role_[i - lo];
-    grown[particle_id - new_lo] = Role{static_cast<int>(stations_.size()) - 1, 0};
-    grown[weight_id - new_lo] = Role{static_cast<int>(stations_.size()) - 1, 1};
-    role_.swap(grown);
-    first_id_ = new_lo;
-  }
-  Station& station(int k) { return stations_[k]; }
-  int size() const { return static_cast<int>(stations_.size()); }
-
-  /// \brief One step's bookkeeping, after the step (\p strain_energy: the trigger's E_cs per slot).
-  void update(const Simulation& sim, const Kokkos::View<double*, Kokkos::HostSpace>& strain_energy);
-
- private:
-  struct Energies {
-    double stored = 0, top = 0, bottom = 0, steel = 0, tangential = 0, normal_work = 0;
-    int contacts = 0;
-    bool weight_touches = false;
-  };
-  double dt_ = 0, y_ore_ = 0, y_steel_ = 0, rk_ore_steel_ = 1, rk_steel_steel_ = 1;
-  struct Role {
-    int station = -1, weight = 0;
-  };
-  std::vector<Station> stations_;
-  std::int64_t first_id_ = 0;
-  std::vector<Role> role_;  ///< per id - first_id_: its station and whether it is the weight
-  Role role(std::int64_t id) const {
-    const std::int64_t k = id - first_id_;
-    return k >= 0 && k < static_cast<std::int64_t>(role_.size()) ? role_[k] : Role{};
-  }
-  std::vector<ContactKey> pp_keys_, pw_keys_;
-  std::vector<ContactHistory> pp_history_, pw_history_;
-  std::vector<Vec3> v_prev_, w_prev_;
-};
-
-void LedgerTracker::update(const Simulation& sim, const Kokkos::View<double*, Kokkos::HostSpace>& strain_energy) {
-  const ParticleStore& ps = sim.particles();
-  auto x = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), ps.position);
-  auto v = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), ps.velocity);
-  auto w = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), ps.angular_velocity);
-  auto q = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), ps.orientation);
-  auto inertia = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), ps.inertia);
-  auto mass = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), ps.mass);
-  auto size = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), ps.size);
-  auto force = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), ps.force);
-  auto torque = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), ps.torque);
-  const bool first = v_prev_.empty();
-  sim.touching_contacts(false, pp_keys_, pp_history_);
-  sim.touching_contacts(true, pw_keys_, pw_history_);
-  std::vector<Energies> e(stations_.size());
-  for (Station& st : stations_) st.now.clear();
-  auto contact = [&](std::int64_t a, std::int64_t b, int k, const ContactHistory& h, double k_i, double k_j,
-                     double rk, bool ore_side, int where) {
-    const double kc = k_i * k_j / (k_i + k_j), fn = h.normal_force;
-    if (!(fn > 0) && !(h.overlap > 0)) return;
-    Energies& s = e[k];
-    if (ore_side) {
-      s.stored += fn * fn / (2 * k_i);
-      (where == 0 ? s.top : s.bottom) += fn * fn / (2 * k_i);
-      s.steel += fn * fn / (2 * k_j);
-      s.contacts += fn > 0;
-    } else {
-      s.steel += fn * fn / (2 * kc);  // steel on steel: the weight on the anvil
-    }
-    s.tangential += norm2(h.tangential_force) / (2 * rk * kc);
-    if (where == 0 && fn > 0) s.weight_touches = true;
-    double f0 = 0, s0 = 0;
-    for (const LastContact& l : stations_[k].last)
-      if (l.a == a && l.b == b) {
-        f0 = l.force;
-        s0 = l.overlap;
-      }
-    s.normal_work += 0.5 * (fn + f0) * (h.overlap - s0);
-    stations_[k].now.push_back(LastContact{a, b, fn, h.overlap});
-  };
-  for (std::size_t c = 0; c < pp_keys_.size(); ++c) {
-    const ContactKey& key = pp_keys_[c];
-    const Role a = role(key.a), b = role(key.b);
-    if (a.station < 0 || a.station != b.station) continue;
-    const Station& st = stations_[a.station];
-    contact(key.a, key.b, a.station, pp_history_[c], y_ore_ * size(st.particle), y_steel_ * size(st.weight),
-            rk_ore_steel_, true, 0);
-  }
-  for (std::size_t c = 0; c < pw_keys_.size(); ++c) {
-    const ContactKey& key = pw_keys_[c];
-    const Role a = role(key.a);
-    if (a.station < 0) continue;
-    const Station& st = stations_[a.station];
-    const bool ore = a.weight == 0;
-    const double d = size(ore ? st.particle : st.weight);
-    contact(key.a, -1, a.station, pw_history_[c], (ore ? y_ore_ : y_steel_) * d, y_steel_ * d,
-            ore ? rk_ore_steel_ : rk_steel_steel_, ore, 1);
-  }
-  // A contact that ended since the last step: its force went to zero at about its last overlap.
-  for (Station& st : stations_) st.last.swap(st.now);
-
-  const int n = ps.num_slots();
-  if (first) {
-    v_prev_.assign(n, Vec3{});
-    w_prev_.assign(n, Vec3{});
-  }
-  for (std::size_t k = 0; k < stations_.size(); ++k) {
-    Station& st = stations_[k];
-    DropWeightLedger& L = *st.ledger;
-    const int ip = st.particle, iw = st.weight;
-    const double g = kGravity;
-    const double ke_pt = 0.5 * mass(ip) * norm2(v(ip)), ke_pr = rotational_energy(q(ip), inertia(ip), w(ip));
-    const double ke_wt = 0.5 * mass(iw) * norm2(v(iw)), ke_wr = rotational_energy(q(iw), inertia(iw), w(iw));
-    const double potential = g * (mass(ip) * x(ip).z + mass(iw) * x(iw).z);
-    if (!L.touched && st.started && e[k].weight_touches) {
-      L.touched = true;
-      L.weight_ke_touch = st.prev_weight_ke;
-      L.particle_ke_touch = st.prev_particle_ke;
-      st.potential_touch = st.prev_potential;
-      st.q_particle_touch = q(ip);
-      st.q_weight_touch = q(iw);
-      st.touch_time = sim.time() - sim.timestep();  // the start of the step of first contact
-    }
-    if (L.touched) {
-      // The contact work of this step on the two bodies (symplectic Euler: exactly their
-      // kinetic energy change but for gravity's).
-      double work = 0;
-      for (const int i : {ip, iw})
-        work += (dot(force(i), 0.5 * (v_prev_[i] + v(i))) + dot(torque(i), 0.5 * (w_prev_[i] + w(i)))) * dt_;
-      st.absorbed -= work;
-      st.normal_work += e[k].normal_work;
-      if (!st.stopped && strain_energy(ip) > st.peak_energy) {
-        st.peak_energy = strain_energy(ip);
-        L.stored = strain_energy(ip) * mass(ip);
-        L.stored_contacts = e[k].stored;
-        L.stored_top = e[k].top;
-        L.stored_bottom = e[k].bottom;
-        L.steel = e[k].steel;
-        L.tangential_spring = e[k].tangential;
-        L.particle_translational = ke_pt;
-        L.particle_rotational = ke_pr;
-        L.weight_translational = ke_wt;
-        L.weight_lateral = 0.5 * mass(iw) * (v(iw).x * v(iw).x + v(iw).y * v(iw).y);
-        L.weight_rotational = ke_wr;
-        L.gravity_work = st.potential_touch - potential;
-        L.absorbed = st.absorbed;
-        L.normal_work = st.normal_work;
-        L.normal_dissipation = st.normal_work - (e[k].stored + e[k].steel);
-        L.friction = st.absorbed - st.normal_work - e[k].tangential;
-        L.residual = L.weight_ke_touch + L.particle_ke_touch + L.gravity_work -
-                     (ke_pt + ke_pr + ke_wt + ke_wr + st.absorbed);
-        auto turn = [](const Quat& a, const Quat& b) {
-          const Quat d = a * conj(b);
-          return 2 * std::acos(std::min(1.0, std::fabs(d.w)));
-        };
-        L.particle_turn = turn(q(ip), st.q_particle_touch);
-        L.weight_turn = turn(q(iw), st.q_weight_touch);
-        L.contacts = e[k].contacts;
-        L.peak_time = sim.time() - st.touch_time;
-      }
-      // The weight has left: its contact with the particle ended, or its force fell to the floor
-      // of the unloading law, 0.001 K_c s (an eps = 0.3 contact unloads on the slope K_c / eps^2
-      // and keeps 91% of its peak overlap: the floor's force, a few 1e-4 of the peak, then holds
-      // the contact for the milliseconds the weight takes to rise clear of it, doing no work to
-      // speak of). Its spring energy below 1e-4 of its peak is a force below 1% of the peak's.
-      st.top_peak = std::max(st.top_peak, e[k].top);
-      const bool left = (st.in_contact && !e[k].weight_touches) || (st.stopped && e[k].top < 1e-4 * st.top_peak);
-      if (left && !L.rebounded) {
-        L.rebounded = true;
-        L.rebound = ke_wt + ke_wr;
-      }
-    }
-    st.in_contact = e[k].weight_touches;
-    st.started = true;
-    st.prev_weight_ke = ke_wt + ke_wr;
-    st.prev_particle_ke = ke_pt + ke_pr;
-    st.prev_potential = potential;
-  }
-  if (static_cast<int>(v_prev_.size()) < n) {
-    v_prev_.resize(n);
-    w_prev_.resize(n);
-  }
-  for (int i = 0; i < n; ++i) {
-    v_prev_[i] = v(i);
-    w_prev_[i] = w(i);
-  }
-}
-
 /// One original particle and where its first contact stands.
 struct Original {
   int slot = 0;
@@ -353,51 +112,6 @@ struct Original {
   /// Broken, and it has progeny to sieve (not a parent the fragmenter could not cut).
   bool sieved() const { return broken && progeny_mass > 0; }
 };
-
-/// Sets \p value to the analytical fraction \p p of a row of \p n particles and [\p low, \p high]
-/// to its 99% exact binomial band (fractions), Bonferroni-widened for \p rows rows: the band about
-/// P0(E) and the one about the rigid-body reference alike.
-void set_banded(double p, int n, int rows, double& value, double& low, double& high) {
-  value = p;
-  const auto band = binomial_band(n, p, 0.01 / rows);
-  low = double(band.first) / n;
-  high = double(band.second) / n;
-}
-
-/// Whether a case's rows carry the rigid-body reference (VerificationRow::analytical_rigid).
-bool has_rigid_reference(VerificationType t) {
-  return t == VerificationType::single_impact || t == VerificationType::repeated_impacts;
-}
-
-// The analytical references by the ore's breakage model (breakage/BreakageModels.hpp): Tavares or
-// Ab-t10 alike (the verification case refuses an unbreakable ore).
-
-/// The fraction of fresh particles of size \p d (m) broken by one event of peak \p e (J/kg):
-/// Tavares P0(e) of (3.7), Ab-t10 (3.39) at E_cum = max(0, e - E_min(d)).
-double fresh_broken(const MaterialProperties& ore, double d, double e) {
-  double p = 0;
-  breakage::visit_breakage_model(ore, [&](const auto& model) { p = model.fresh_breakage_probability(d, e); });
-  return p;
-}
-
-/// The cumulative fraction broken after 1..n impacts at \p ek (breakage::repeated_impact_broken of
-/// the ore's model); false when a root was not found.
-bool repeated_broken(const MaterialProperties& ore, double d, double ek, int n, double* cumulative) {
-  bool ok = false;
-  breakage::visit_breakage_model(ore, [&](const auto& model) {
-    ok = breakage::repeated_impact_broken(model, d, ek, n, cumulative);
-  });
-  return ok;
-}
-
-/// The same for impact energies \p ek[0..n-1] that vary (breakage::varying_impacts_broken).
-bool varying_broken(const MaterialProperties& ore, double d, const double* ek, int n, double* cumulative) {
-  bool ok = false;
-  breakage::visit_breakage_model(ore, [&](const auto& model) {
-    ok = breakage::varying_impacts_broken(model, d, ek, n, cumulative);
-  });
-  return ok;
-}
 
 class Driver {
  public:
@@ -1004,189 +718,6 @@ void Driver::repeated_impacts(Simulation& sim, VerificationResult& r) {
 }
 
 
-void write_csv(const VerificationCase& c, const VerificationResult& r, const std::string& path) {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error("verification: cannot write " + path);
-  const bool fragmentation = c.type == VerificationType::drop_weight_fragmentation;
-  const bool rigid = has_rigid_reference(c.type);
-  out << (fragmentation ? "energy_J_per_kg,n_particles,t10,t4,t2,t10_model,t4_model,t2_model,t10_se,t4_se,t2_se"
-                        : "energy_J_per_kg,n_particles,simulated,analytical,band_low,band_high")
-      << (rigid ? ",analytical_rigid,rigid_band_low,rigid_band_high,ratio_to_p0" : "")
-      << (fragmentation ? ",analytical" : "") << ",verdict\n";
-  char buf[320];
-  for (const VerificationRow& row : r.rows) {
-    if (fragmentation)
-      std::snprintf(buf, sizeof buf, "%.10g,%d,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g", row.energy,
-                    row.broken, row.t10, row.t4, row.t2, row.t10_model, row.t4_model, row.t2_model, row.t10_se,
-                    row.t4_se, row.t2_se);
-    else
-      std::snprintf(buf, sizeof buf, "%.10g,%d,%.10g,%.10g,%.10g,%.10g", row.energy, row.n_particles, row.simulated,
-                    row.analytical, row.band_low, row.band_high);
-    out << buf;
-    if (rigid) {
-      std::snprintf(buf, sizeof buf, ",%.10g,%.10g,%.10g,%.10g", row.analytical_rigid, row.rigid_band_low,
-                    row.rigid_band_high, ratio_to_p0(row));
-      out << buf;
-    }
-    if (fragmentation) {
-      std::snprintf(buf, sizeof buf, ",%.10g", row.analytical);
-      out << buf;
-    }
-    out << ',' << verdict_name(row_verdict(c.type, row)) << '\n';
-  }
-  if (!out) throw std::runtime_error("verification: error writing " + path);
-}
-
-/// The analytical curve at 61 log-spaced energies over the case's range (x 1/1.5 .. x 1.5), averaged
-/// over the actual particles, for the plot: verification_curve.csv.
-void write_curve_csv(const VerificationCase& c, const VerificationResult& r, const std::string& path) {
-  const MaterialProperties& ore = c.materials.materials[c.material].props;
-  const breakage::TavaresParameters& tp = ore.tavares;  // fragmentation only (a Tavares ore)
-  const bool fragmentation = c.type == VerificationType::drop_weight_fragmentation;
-  if (c.type == VerificationType::repeated_impacts || r.particles.empty()) return;
-  std::ofstream out(path);
-  if (!out) return;
-  const bool single = c.type == VerificationType::single_impact;
-  out << (fragmentation ? "energy_J_per_kg,t10_model,t4_model,t2_model" : "energy_J_per_kg,analytical")
-      << (single ? ",analytical_rigid" : "") << '\n';
-  const double lo = c.energies.front() / 1.5, hi = c.energies.back() * 1.5;
-  char buf[160];
-  for (int k = 0; k <= 60; ++k) {
-    const double e = lo * std::pow(hi / lo, k / 60.0);
-    double p_sum = 0, w_sum = 0, t[3] = {0, 0, 0}, rigid_sum = 0;
-    for (const ParticleOutcome& p : r.particles) {
-      const double p0 = fresh_broken(ore, p.size, e);
-      p_sum += p0;
-      if (single) rigid_sum += fresh_broken(ore, p.size, p.rigid_share * e);
-      if (!fragmentation) continue;
-      const double t10 = breakage::ufrj_t10(tp, e, p.size), w = p0 * p.mass;
-      w_sum += w;
-      t[0] += w * t10;
-      t[1] += w * breakage::tn_from_t10(tp, 3, t10);
-      t[2] += w * breakage::tn_from_t10(tp, 2, t10);
-    }
-    if (fragmentation)
-      std::snprintf(buf, sizeof buf, "%.8g,%.8g,%.8g,%.8g", e, t[0] / w_sum, t[1] / w_sum, t[2] / w_sum);
-    else if (single)
-      std::snprintf(buf, sizeof buf, "%.8g,%.8g,%.8g", e, p_sum / r.particles.size(), rigid_sum / r.particles.size());
-    else
-      std::snprintf(buf, sizeof buf, "%.8g,%.8g", e, p_sum / r.particles.size());
-    out << buf << '\n';
-  }
-}
-
-void write_particles_csv(const VerificationCase& c, const VerificationResult& r, const std::string& path) {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error("verification: cannot write " + path);
-  const bool fragmentation = c.type == VerificationType::drop_weight_fragmentation;
-  const bool single = c.type == VerificationType::single_impact;
-  out << "id,energy_index,energy_J_per_kg,size_m,mass_kg,fracture_energy_J_per_kg,peak_strain_energy_J_per_kg,broken"
-      << (fragmentation ? ",t10,t4,t2,progeny_mass_kg" : "") << (single ? ",rigid_share" : "") << '\n';
-  char buf[320];
-  for (const ParticleOutcome& p : r.particles) {
-    int n = std::snprintf(buf, sizeof buf, "%lld,%d,%.10g,%.10g,%.10g,%.10g,%.10g,%d", static_cast<long long>(p.id),
-                          p.energy_index, p.energy, p.size, p.mass, p.fracture_energy, p.peak, p.broken ? 1 : 0);
-    if (fragmentation && p.progeny_mass > 0)
-      std::snprintf(buf + n, sizeof buf - n, ",%.10g,%.10g,%.10g,%.10g", p.t10, p.t4, p.t2, p.progeny_mass);
-    else if (fragmentation)
-      std::snprintf(buf + n, sizeof buf - n, ",,,,");  // not broken: no progeny
-    else if (single)
-      std::snprintf(buf + n, sizeof buf - n, ",%.10g", p.rigid_share);
-    out << buf << '\n';
-  }
-}
-
-/// Drop weight: ledger.csv, one row per original (DropWeightLedger): the terms in J, then the
-/// shares of E0 (the weight's kinetic energy at first touch).
-void write_ledger_csv(const VerificationResult& r, const std::string& path) {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error("verification: cannot write " + path);
-  out << "id,energy_index,energy_J_per_kg,size_m,mass_kg,broken,touched,weight_ke_touch_J,particle_ke_touch_J,"
-         "peak_time_s,stored_J,stored_share,stored_contacts_J,stored_top_share,stored_bottom_share,steel_share,"
-         "tangential_spring_share,particle_translational_share,particle_rotational_share,weight_translational_share,"
-         "weight_lateral_share,weight_rotational_share,gravity_work_share,absorbed_share,normal_work_share,"
-         "normal_dissipation_share,friction_share,residual_share,particle_turn_rad,weight_turn_rad,contacts,rebounded,"
-         "rebound_share\n";
-  char buf[1024];
-  for (const ParticleOutcome& p : r.particles) {
-    const DropWeightLedger& L = p.ledger;
-    std::snprintf(buf, sizeof buf,
-                  "%lld,%d,%.10g,%.10g,%.10g,%d,%d,%.10g,%.10g,%.6g,%.10g,%.8g,%.10g,%.8g,%.8g,%.8g,%.8g,%.8g,%.8g,%.8g,"
-                  "%.8g,%.8g,%.8g,%.8g,%.8g,%.8g,%.8g,%.8g,%.6g,%.6g,%d,%d,%.8g\n",
-                  static_cast<long long>(p.id), p.energy_index, p.energy, p.size, p.mass, p.broken ? 1 : 0,
-                  L.touched ? 1 : 0, L.weight_ke_touch, L.particle_ke_touch, L.peak_time, L.stored, L.share(L.stored),
-                  L.stored_contacts, L.share(L.stored_top), L.share(L.stored_bottom), L.share(L.steel),
-                  L.share(L.tangential_spring), L.share(L.particle_translational), L.share(L.particle_rotational),
-                  L.share(L.weight_translational), L.share(L.weight_lateral), L.share(L.weight_rotational),
-                  L.share(L.gravity_work), L.share(L.absorbed), L.share(L.normal_work), L.share(L.normal_dissipation),
-                  L.share(L.friction), L.share(L.residual), L.particle_turn, L.weight_turn, L.contacts,
-                  L.rebounded ? 1 : 0, L.share(L.rebound));
-    out << buf;
-  }
-  if (!out) throw std::runtime_error("verification: error writing " + path);
-}
-
-/// The run as a whole (quantity,value rows): what scripts/verify puts beside each case's table.
-void write_summary_csv(const VerificationCase& c, const VerificationResult& r, const std::string& path) {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error("verification: cannot write " + path);
-  int failed = 0, reported = 0;
-  for (const VerificationRow& row : r.rows) {
-    const Verdict v = row_verdict(c.type, row);
-    failed += v == Verdict::fail;
-    reported += v == Verdict::reported;
-  }
-  char buf[512];
-  std::snprintf(buf, sizeof buf,
-                "quantity,value\ncase,%s\ntype,%s\nmaterial,%s\nthreads,%d\nrows,%zu\nrows_failed,%d\n"
-                "rows_reported,%d\nsteps,%lld\nsimulated_time_s,%.6g\nwall_time_s,%.6g\nbreakage_events,%lld\n"
-                "breakage_host_time_s,%.6g\nbreakage_host_share_percent,%.4g\n",
-                c.name.c_str(), type_name(c.type), c.materials.materials[c.material].name.c_str(),
-                Kokkos::DefaultExecutionSpace().concurrency(), r.rows.size(), failed, reported, r.steps,
-                r.simulated_time, r.wall_seconds, r.breakage_events, r.breakage_host_seconds,
-                percent_of(r.breakage_host_seconds, r.wall_seconds));
-  out << buf;
-  if (!out) throw std::runtime_error("verification: error writing " + path);
-}
-
-void print_table(const VerificationCase& c, const VerificationResult& r) {
-  const bool fragmentation = c.type == VerificationType::drop_weight_fragmentation;
-  const bool repeated = c.type == VerificationType::repeated_impacts;
-  std::printf("oredem verification %s (%s, %s): %lld steps, %.4g s simulated, dt %.3g..%.3g s, %.1f s wall time\n",
-              c.name.c_str(), type_name(c.type), c.materials.materials[c.material].name.c_str(), r.steps,
-              r.simulated_time, r.timestep_first, r.timestep_last, r.wall_seconds);
-  std::printf("  %lld breakage events; host time replacing broken particles %.3g s (%.1f%% of the wall time)\n",
-              r.breakage_events, r.breakage_host_seconds,
-              percent_of(r.breakage_host_seconds, r.wall_seconds));
-  if (fragmentation) {
-    // Simulated +- its standard error (over the broken originals), then the model.
-    // Verdict: t4 and t2 within 25% of the model where P0 >= 0.5 (E >= E50) and the model's t2 > 5%.
-    std::printf("  %10s %5s %6s %6s %14s %8s %14s %8s %14s %8s  %s\n", "E J/kg", "n", "broken", "P0", "t10 +- se",
-                "t10_mod", "t4 +- se", "t4_mod", "t2 +- se", "t2_mod", "verdict");
-    for (const VerificationRow& row : r.rows)
-      std::printf("  %10.4g %5d %6d %6.3f %7.3f +-%5.2f %8.3f %7.3f +-%5.2f %8.3f %7.3f +-%5.2f %8.3f  %s%s\n",
-                  row.energy, row.n_particles, row.broken, row.analytical, row.t10, row.t10_se, row.t10_model, row.t4,
-                  row.t4_se, row.t4_model, row.t2, row.t2_se, row.t2_model, verdict_name(row_verdict(c.type, row)),
-                  row.uncut ? "  (some uncut)" : "");
-  } else {
-    const bool rigid = has_rigid_reference(c.type);
-    // The verdict is against the decided reference: the rigid-body share's for impacts, P0(E) for
-    // the drop weight; impacts show P0(E) beside it, with simulated / P0(E).
-    std::printf("  %10s %5s %5s %6s %9s %10s %16s%s  %s\n", repeated ? "drop" : "E J/kg", "n", "broken", "sim",
-                rigid ? "P0(E)" : "analytical", "", "99% band", rigid ? "  sim/P0   rigid-body share of E: analytical, band" : "",
-                "verdict");
-    for (const VerificationRow& row : r.rows) {
-      std::printf("  %10.4g %5d %5d %6.3f %9.3f %10s [%.3f, %.3f]", repeated ? double(row.drop) : row.energy,
-                  row.n_particles, row.broken, row.simulated, row.analytical, row.in_band() ? "in band" : "OUT",
-                  row.band_low, row.band_high);
-      if (rigid)
-        std::printf("  %6.3f   %9.3f %10s [%.3f, %.3f]", ratio_to_p0(row), row.analytical_rigid,
-                    row.in_rigid_band() ? "in band" : "OUT", row.rigid_band_low, row.rigid_band_high);
-      std::printf("  %s\n", verdict_name(row_verdict(c.type, row)));
-    }
-  }
-}
-
 VerificationResult Driver::run() {
   VerificationResult r;
   start_ = Clock::now();
@@ -1286,31 +817,14 @@ VerificationResult Driver::run() {
 
 }  // namespace
 
-double rigid_impact_share(const ConvexPolyhedron& body, const Quat& q, double mass, const Vec3& inertia,
-                          double young_particle, double young_plate) {
-  Vec3 r = rotate(q, body.vertices.front());
-  for (const Vec3& v : body.vertices) {
-    const Vec3 w = rotate(q, v);
-    if (w.z < r.z) r = w;
-  }
-  const Vec3 b = rotate_inverse(q, cross(r, Vec3{0, 0, 1}));  // r x z in the body frame
-  const double inv_m_eff = 1 / mass + b.x * b.x / inertia.x + b.y * b.y / inertia.y + b.z * b.z / inertia.z;
-  return (1 / inv_m_eff) / mass * (young_plate / (young_particle + young_plate));
-}
-
 VerificationResult run_verification(const VerificationCase& c, const VerificationOptions& o) {
   Driver driver(c, o);
   VerificationResult r = driver.run();
   std::string dir = o.out_dir;
   if (dir.empty()) dir = c.output.empty() ? (fs::path("out") / c.name).string() : c.output;
   fs::create_directories(dir);
-  r.csv = (fs::path(dir) / "verification.csv").string();
-  write_csv(c, r, r.csv);
-  write_particles_csv(c, r, (fs::path(dir) / "particles.csv").string());
-  write_curve_csv(c, r, (fs::path(dir) / "verification_curve.csv").string());
-  write_summary_csv(c, r, (fs::path(dir) / "summary.csv").string());
-  if (c.type == VerificationType::drop_weight) write_ledger_csv(r, (fs::path(dir) / "ledger.csv").string());
-  print_table(c, r);
+  write_verification_files(c, r, dir);
+  print_verification_table(c, r);
   std::printf("  wrote %s\n", r.csv.c_str());
   if (o.plot) {
     char title[200];

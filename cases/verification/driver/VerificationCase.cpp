@@ -1,5 +1,5 @@
-// Verification case files (Verification.hpp): the `verification:` section parsed with
-// io/CaseReader (FILE:LINE: key errors), the exact binomial band and the rows' verdicts.
+// Verification case files (VerificationCase.hpp): the `verification:` section parsed with
+// io/CaseReader (FILE:LINE: key errors).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "breakage/Parameters.hpp"
-#include "cases/verification/driver/Verification.hpp"
+#include "cases/verification/driver/VerificationCase.hpp"
 #include "core/Units.hpp"
 #include "io/CaseFile.hpp"
 #include "io/CaseReader.hpp"
@@ -222,53 +222,6 @@ VerificationCase read_verification_case(const std::string& path) {
 VerificationCase read_verification_string(const std::string& text, const std::string& file_name,
                                           const std::string& base_dir) {
   return read_case(CaseReader::from_string(text, file_name), base_dir);
-}
-
-std::pair<int, int> binomial_band(int n, double p, double alpha) {
-  if (n <= 0) return {0, 0};
-  if (!(p > 0)) return {0, 0};
-  if (!(p < 1)) return {n, n};
-  // pmf by logs, CDF by summation (n is at most a few thousand here).
-  std::vector<double> cdf(n + 1);
-  const double lp = std::log(p), lq = std::log1p(-p);
-  double acc = 0;
-  for (int x = 0; x <= n; ++x) {
-    const double lpmf = std::lgamma(n + 1.0) - std::lgamma(x + 1.0) - std::lgamma(n - x + 1.0) + x * lp + (n - x) * lq;
-    acc += std::exp(lpmf);
-    cdf[x] = acc;
-  }
-  auto quantile = [&](double q) {
-    for (int x = 0; x <= n; ++x)
-      if (cdf[x] >= q * (1 - 1e-12)) return x;
-    return n;
-  };
-  return {quantile(0.5 * alpha), quantile(1 - 0.5 * alpha)};
-}
-
-const char* verdict_name(Verdict v) {
-  switch (v) {
-    case Verdict::pass: return "pass";
-    case Verdict::fail: return "fail";
-    case Verdict::reported: return "reported";
-  }
-  return "?";
-}
-
-Verdict row_verdict(VerificationType t, const VerificationRow& row) {
-  switch (t) {
-    case VerificationType::single_impact:
-    case VerificationType::repeated_impacts: return row.in_rigid_band() ? Verdict::pass : Verdict::fail;
-    case VerificationType::drop_weight: return row.in_band() ? Verdict::pass : Verdict::fail;
-    case VerificationType::drop_weight_fragmentation: {
-      // Below E50 few particles break, each about once, so their progeny stays near the primary
-      // breakage function, coarser than (3.23) says: those rows are reported, not barred.
-      if (!(row.analytical >= 0.5) || !(row.t2_model > 5)) return Verdict::reported;
-      const bool t4 = std::fabs(row.t4 - row.t4_model) <= 0.25 * row.t4_model;
-      const bool t2 = std::fabs(row.t2 - row.t2_model) <= 0.25 * row.t2_model;
-      return t4 && t2 ? Verdict::pass : Verdict::fail;
-    }
-  }
-  return Verdict::fail;
 }
 
 }  // namespace oredem::verification
