@@ -3,12 +3,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <string>
-#include <type_traits>
 #include <vector>
 
 #include <Kokkos_Core.hpp>
@@ -21,6 +18,9 @@
 #include "io/CaseFile.hpp"
 #include "io/Checkpoint.hpp"
 #include "io/ParticleOutput.hpp"
+#include "io/RunCheckpoint.hpp"
+#include "io/RunSeries.hpp"
+#include "io/SeriesFile.hpp"
 #include "io/SizeDistribution.hpp"
 #include "kernels/Simulation.hpp"
 
@@ -48,77 +48,6 @@ constexpr const char* kRunUsage =
 volatile std::sig_atomic_t g_stop_signal = 0;
 extern "C" void on_stop_signal(int sig) { g_stop_signal = sig; }
 
-/// CSV series of a run, opened for appending after the rows it keeps (17 significant digits).
-class SeriesFile {
- public:
-  /// Fresh: truncates and writes the header. Resumed: keeps the header and the first \p keep_rows
-  /// rows of the existing file (which must have the same header) and appends after them.
-  SeriesFile(const std::string& path, const std::vector<std::string>& columns, long long keep_rows) : path_(path) {
-    std::string header = "time_s";
-    for (const auto& c : columns) header += "," + c;
-    std::vector<std::string> kept;
-    if (keep_rows >= 0) {
-      std::ifstream in(path);
-      std::string line;
-      if (!in || !std::getline(in, line)) throw CliError("run: cannot resume " + path + ": missing or empty");
-      if (line != header) throw CliError("run: cannot resume " + path + ": its columns differ from this case's");
-      while (static_cast<long long>(kept.size()) < keep_rows && std::getline(in, line)) kept.push_back(line);
-      if (static_cast<long long>(kept.size()) < keep_rows)
-        throw CliError("run: cannot resume " + path + ": it has fewer rows than the checkpoint recorded");
-    }
-    out_.open(path, std::ios::trunc);
-    if (!out_) throw CliError("run: cannot write " + path);
-    out_ << header << '\n';
-    for (const auto& l : kept) out_ << l << '\n';
-    out_.flush();
-    rows_ = static_cast<long long>(kept.size());
-  }
-  void write(const std::vector<double>& values) {
-    char buf[32];
-    for (std::size_t i = 0; i < values.size(); ++i) {
-      std::snprintf(buf, sizeof buf, "%.17g", values[i]);
-      out_ << (i ? "," : "") << buf;
-    }
-    out_ << '\n';
-    out_.flush();
-    if (!out_) throw CliError("run: error writing " + path_);
-    ++rows_;
-  }
-  long long rows() const { return rows_; }
-
- private:
-  std::string path_;
-  std::ofstream out_;
-  long long rows_ = 0;
-};
-
-std::vector<std::string> series_columns(const WallStore& walls) {
-  std::vector<std::string> c{"translational_kinetic_energy_J", "rotational_kinetic_energy_J", "kinetic_energy_J",
-                             "potential_energy_J", "absorbed_energy_J", "wall_work_J", "particles",
-                             "particle_mass_kg", "fines_mass_kg", "fines_energy_J", "breakage_events", "timestep_s"};
-  for (int w = 0; w < walls.num_walls(); ++w) {
-    const std::string n = "wall_" + walls.wall(w).name + "_";
-    for (const char* k : {"force_x_N", "force_y_N", "force_z_N", "torque_x_N_m", "torque_y_N_m", "torque_z_N_m",
-                          "spin_torque_N_m", "power_W", "work_J"})
-      c.push_back(n + k);
-  }
-  return c;
-}
-
-std::vector<double> series_row(const Simulation& sim) {
-  const EnergyReport e = sim.energies();
-  std::vector<double> r{sim.time(), e.translational, e.rotational, e.translational + e.rotational, e.potential,
-                        e.absorbed, e.wall_work, static_cast<double>(sim.particles().num_alive()),
-                        e.particle_mass, sim.fines_mass(), e.fines, static_cast<double>(sim.breakage_events()),
-                        sim.timestep()};
-  for (const WallReport& w : sim.wall_reports()) {
-    for (int d = 0; d < 3; ++d) r.push_back(w.force[d]);
-    for (int d = 0; d < 3; ++d) r.push_back(w.torque[d]);
-    r.insert(r.end(), {w.spin_torque, w.power, w.work});
-  }
-  return r;
-}
-
 /// The product size distribution at the end of a run: every particle and the tracked fines, by
 /// square-hole sieve size, for the whole system, each material and each (material, particle
 /// group): DIR/size_distribution.csv (+ _mass.csv) and a PNG.
@@ -143,93 +72,6 @@ void write_size_distribution(const Simulation& sim, const io::CaseDescription& c
   const std::string csv = (dir / "size_distribution.csv").string();
   io::write_size_distribution_csv(csv, psd);
   io::plot_size_distribution(csv, (dir / "size_distribution.png").string(), "- " + c.name, "", quiet);
-}
-
-// ---- the simulation's state in a checkpoint ----
-
-template <class T>
-void add_records(CheckpointExtras& x, const std::string& name, const std::vector<T>& v) {
-  static_assert(std::is_trivially_copyable<T>::value, "checkpoint records must be trivially copyable");
-  x.add_bytes(name, v.data(), v.size() * sizeof(T));
-}
-
-template <class T>
-std::vector<T> records(const CheckpointExtras& x, const std::string& name) {
-  const std::vector<std::uint8_t>& b = x.bytes(name);
-  if (b.size() % sizeof(T) != 0) throw CliError("run: checkpoint array " + name + " has a size that is not a whole record");
-  std::vector<T> v(b.size() / sizeof(T));
-  if (!v.empty()) std::memcpy(static_cast<void*>(v.data()), b.data(), b.size());
-  return v;
-}
-
-/// What the run loop needs to continue besides the simulation: frames and series rows written.
-struct RunProgress {
-  long long particle_frames = 0, wall_frames = 0, series_rows = 0;
-};
-
-CheckpointExtras snapshot_extras(const Simulation& sim, const RunProgress& run, const std::string& case_name) {
-  const SimulationSnapshot s = sim.snapshot();
-  CheckpointExtras x;
-  x.add_doubles("simulation_time_timestep_skin_absorbed", std::vector<double>{s.time, s.timestep, s.skin, s.absorbed});
-  x.add_int64s("simulation_steps_rebuilds", std::vector<std::int64_t>{s.steps, s.rebuilds});
-  x.add_int64s("simulation_breakage_events", std::vector<std::int64_t>{s.breakage_events});
-  add_records(x, "contact_pp_keys", s.pp_keys);
-  add_records(x, "contact_pp_history", s.pp_history);
-  add_records(x, "contact_pw_keys", s.pw_keys);
-  add_records(x, "contact_pw_history", s.pw_history);
-  add_records(x, "wall_spins", s.wall_spins);
-  add_records(x, "wall_reports", s.wall_reports);
-  add_records(x, "breakage_log", s.breakage_log);
-  add_records(x, "tracked_fines", s.fines);
-  x.add_ints("fresh_fragment_slots", s.fresh_slots);
-  if (!s.handover_budget.empty()) {  // fragment_inheritance stored_energy, between a breakage and the next force pass
-    x.add_ints("fresh_fragment_handover_parent", s.handover_parent);
-    x.add_doubles("fresh_fragment_handover_budget", s.handover_budget);
-  }
-  x.add_int64s("run_frames_walls_rows", std::vector<std::int64_t>{run.particle_frames, run.wall_frames, run.series_rows});
-  x.add_bytes("run_case_name", case_name.data(), case_name.size());
-  return x;
-}
-
-SimulationSnapshot snapshot_from(const CheckpointExtras& x, RunProgress& run, const std::string& path) {
-  try {
-    SimulationSnapshot s;
-    const auto& d = x.doubles("simulation_time_timestep_skin_absorbed");
-    const auto& i = x.int64s("simulation_steps_rebuilds");
-    const auto& r = x.int64s("run_frames_walls_rows");
-    if (d.size() != 4 || i.size() != 2 || r.size() != 3) throw CliError("run: " + path + ": malformed run state");
-    s.time = d[0];
-    s.timestep = d[1];
-    s.skin = d[2];
-    s.absorbed = d[3];
-    s.steps = i[0];
-    s.rebuilds = static_cast<int>(i[1]);
-    // Checkpoints written before the breakage trigger have no breakage counter: none happened.
-    if (x.has_int64s("simulation_breakage_events")) {
-      const auto& b = x.int64s("simulation_breakage_events");
-      if (b.size() != 1) throw CliError("run: " + path + ": malformed breakage counter");
-      s.breakage_events = b[0];
-    }
-    s.pp_keys = records<ContactKey>(x, "contact_pp_keys");
-    s.pp_history = records<ContactHistory>(x, "contact_pp_history");
-    s.pw_keys = records<ContactKey>(x, "contact_pw_keys");
-    s.pw_history = records<ContactHistory>(x, "contact_pw_history");
-    s.wall_spins = records<FreeSpin>(x, "wall_spins");
-    s.wall_reports = records<WallReport>(x, "wall_reports");
-    // Checkpoints written before fragments were reinserted have no breakage log and no fines.
-    if (x.has_bytes("breakage_log")) s.breakage_log = records<BreakageRecord>(x, "breakage_log");
-    if (x.has_bytes("tracked_fines")) s.fines = records<FinesRecord>(x, "tracked_fines");
-    if (x.has_ints("fresh_fragment_slots")) s.fresh_slots = x.ints("fresh_fragment_slots");
-    if (x.has_doubles("fresh_fragment_handover_budget")) {
-      s.handover_budget = x.doubles("fresh_fragment_handover_budget");
-      s.handover_parent = x.ints("fresh_fragment_handover_parent");
-      if (s.handover_parent.size() != s.fresh_slots.size()) throw CliError("run: " + path + ": malformed fragment hand-over");
-    }
-    run = {r[0], r[1], r[2]};
-    return s;
-  } catch (const std::out_of_range& e) {
-    throw CliError("run: " + path + " is not a checkpoint of oredem run (" + e.what() + ")");
-  }
 }
 
 std::string clock(double seconds) {
@@ -261,7 +103,11 @@ int run_case(const io::CaseDescription& c, const RunOptions& o) {
     } catch (const std::runtime_error& e) {
       throw CliError(std::string("run: --restart: ") + e.what());
     }
-    snapshot = snapshot_from(extras, run, o.restart);
+    try {
+      snapshot = run_snapshot_from(extras, run, o.restart);
+    } catch (const std::runtime_error& e) {
+      throw CliError(std::string("run: ") + e.what());
+    }
     counts.particles = sim.particles().num_alive();
     counts.shapes = sim.shapes().num_shapes();
   } else {
@@ -302,18 +148,24 @@ int run_case(const io::CaseDescription& c, const RunOptions& o) {
       throw CliError(std::string("run: --restart: ") + e.what());
     }
   }
-  SeriesFile series((dir / "series.csv").string(), series_columns(sim.walls()), restart ? run.series_rows : -1);
+  SeriesFile series = [&] {
+    try {
+      return SeriesFile((dir / "series.csv").string(), run_series_columns(sim.walls()), restart ? run.series_rows : -1);
+    } catch (const std::exception& e) {
+      throw CliError(std::string("run: ") + e.what());
+    }
+  }();
 
   double last_output_time = -1;
   auto write_output = [&] {
     last_output_time = sim.time();
     out.write_particles(sim.time(), sim.particles(), sim.shapes());
     if (sim.walls().num_walls() > 0) out.write_walls(sim.time(), sim.walls().triangles_to_host(), wall_ids);
-    series.write(series_row(sim));
+    series.write(run_series_row(sim));
   };
   auto write_state = [&] {
     const RunProgress p{out.num_particle_frames(), out.num_wall_frames(), series.rows()};
-    write_checkpoint(checkpoint_path, sim.particles(), sim.shapes(), snapshot_extras(sim, p, c.name));
+    write_checkpoint(checkpoint_path, sim.particles(), sim.shapes(), run_checkpoint_extras(sim.snapshot(), p, c.name));
   };
 
   const long long start_steps = sim.steps();

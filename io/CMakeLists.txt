@@ -4,7 +4,9 @@
 # header that a kernel includes. PUBLIC so that the tests find the headers.
 enable_language(C)  # FindHDF5 try-compiles a C program for its C component
 find_package(HDF5 REQUIRED COMPONENTS C)
-oredem_module(oredem_io io oredem_core oredem_breakage yaml-cpp)
+# The run's checkpoint schema and series (RunCheckpoint, RunSeries) read the simulation's state:
+# io links the kernels (which never include io).
+oredem_module(oredem_io io oredem_kernels oredem_core oredem_breakage yaml-cpp)
 if(TARGET HDF5::HDF5)
   target_link_libraries(oredem_io PUBLIC HDF5::HDF5)
 else()

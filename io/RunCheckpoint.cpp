@@ -1,0 +1,95 @@
+#include "io/RunCheckpoint.hpp"
+
+#include <cstdint>
+#include <cstring>
+#include <stdexcept>
+#include <type_traits>
+#include <vector>
+
+namespace oredem {
+
+namespace {
+
+template <class T>
+void add_records(CheckpointExtras& x, const std::string& name, const std::vector<T>& v) {
+  static_assert(std::is_trivially_copyable<T>::value, "checkpoint records must be trivially copyable");
+  x.add_bytes(name, v.data(), v.size() * sizeof(T));
+}
+
+template <class T>
+std::vector<T> records(const CheckpointExtras& x, const std::string& name) {
+  const std::vector<std::uint8_t>& b = x.bytes(name);
+  if (b.size() % sizeof(T) != 0)
+    throw std::runtime_error("checkpoint array " + name + " has a size that is not a whole record");
+  std::vector<T> v(b.size() / sizeof(T));
+  if (!v.empty()) std::memcpy(static_cast<void*>(v.data()), b.data(), b.size());
+  return v;
+}
+
+}  // namespace
+
+CheckpointExtras run_checkpoint_extras(const SimulationSnapshot& s, const RunProgress& run, const std::string& case_name) {
+  CheckpointExtras x;
+  x.add_doubles("simulation_time_timestep_skin_absorbed", std::vector<double>{s.time, s.timestep, s.skin, s.absorbed});
+  x.add_int64s("simulation_steps_rebuilds", std::vector<std::int64_t>{s.steps, s.rebuilds});
+  x.add_int64s("simulation_breakage_events", std::vector<std::int64_t>{s.breakage_events});
+  add_records(x, "contact_pp_keys", s.pp_keys);
+  add_records(x, "contact_pp_history", s.pp_history);
+  add_records(x, "contact_pw_keys", s.pw_keys);
+  add_records(x, "contact_pw_history", s.pw_history);
+  add_records(x, "wall_spins", s.wall_spins);
+  add_records(x, "wall_reports", s.wall_reports);
+  add_records(x, "breakage_log", s.breakage_log);
+  add_records(x, "tracked_fines", s.fines);
+  x.add_ints("fresh_fragment_slots", s.fresh_slots);
+  if (!s.handover_budget.empty()) {  // fragment_inheritance stored_energy, between a breakage and the next force pass
+    x.add_ints("fresh_fragment_handover_parent", s.handover_parent);
+    x.add_doubles("fresh_fragment_handover_budget", s.handover_budget);
+  }
+  x.add_int64s("run_frames_walls_rows", std::vector<std::int64_t>{run.particle_frames, run.wall_frames, run.series_rows});
+  x.add_bytes("run_case_name", case_name.data(), case_name.size());
+  return x;
+}
+
+SimulationSnapshot run_snapshot_from(const CheckpointExtras& x, RunProgress& run, const std::string& path) {
+  try {
+    SimulationSnapshot s;
+    const auto& d = x.doubles("simulation_time_timestep_skin_absorbed");
+    const auto& i = x.int64s("simulation_steps_rebuilds");
+    const auto& r = x.int64s("run_frames_walls_rows");
+    if (d.size() != 4 || i.size() != 2 || r.size() != 3) throw std::runtime_error(path + ": malformed run state");
+    s.time = d[0];
+    s.timestep = d[1];
+    s.skin = d[2];
+    s.absorbed = d[3];
+    s.steps = i[0];
+    s.rebuilds = static_cast<int>(i[1]);
+    // Checkpoints written before the breakage trigger have no breakage counter: none happened.
+    if (x.has_int64s("simulation_breakage_events")) {
+      const auto& b = x.int64s("simulation_breakage_events");
+      if (b.size() != 1) throw std::runtime_error(path + ": malformed breakage counter");
+      s.breakage_events = b[0];
+    }
+    s.pp_keys = records<ContactKey>(x, "contact_pp_keys");
+    s.pp_history = records<ContactHistory>(x, "contact_pp_history");
+    s.pw_keys = records<ContactKey>(x, "contact_pw_keys");
+    s.pw_history = records<ContactHistory>(x, "contact_pw_history");
+    s.wall_spins = records<FreeSpin>(x, "wall_spins");
+    s.wall_reports = records<WallReport>(x, "wall_reports");
+    // Checkpoints written before fragments were reinserted have no breakage log and no fines.
+    if (x.has_bytes("breakage_log")) s.breakage_log = records<BreakageRecord>(x, "breakage_log");
+    if (x.has_bytes("tracked_fines")) s.fines = records<FinesRecord>(x, "tracked_fines");
+    if (x.has_ints("fresh_fragment_slots")) s.fresh_slots = x.ints("fresh_fragment_slots");
+    if (x.has_doubles("fresh_fragment_handover_budget")) {
+      s.handover_budget = x.doubles("fresh_fragment_handover_budget");
+      s.handover_parent = x.ints("fresh_fragment_handover_parent");
+      if (s.handover_parent.size() != s.fresh_slots.size()) throw std::runtime_error(path + ": malformed fragment hand-over");
+    }
+    run = {r[0], r[1], r[2]};
+    return s;
+  } catch (const std::out_of_range& e) {
+    throw std::runtime_error(path + " is not a checkpoint of oredem run (" + e.what() + ")");
+  }
+}
+
+}  // namespace oredem

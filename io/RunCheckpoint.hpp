@@ -1,0 +1,29 @@
+#pragma once
+/// \file
+/// \brief The checkpoint schema of `oredem run`: what checkpoint.h5 carries besides the particles
+/// and shapes (io/Checkpoint.hpp), so that a restart continues bit-identically: the simulation's
+/// snapshot (clock, counters, contact histories keyed by identity, wall spins and reports, the
+/// breakage log, tracked fines, fresh fragments) and how far the run's output has got.
+
+#include <string>
+
+#include "io/Checkpoint.hpp"
+#include "kernels/Simulation.hpp"
+
+namespace oredem {
+
+/// \brief What the run loop needs to continue besides the simulation: frames and series rows written.
+struct RunProgress {
+  long long particle_frames = 0, wall_frames = 0, series_rows = 0;
+};
+
+/// \brief The arrays of a checkpoint of \p s, \p run and \p case_name.
+CheckpointExtras run_checkpoint_extras(const SimulationSnapshot& s, const RunProgress& run, const std::string& case_name);
+
+/// \brief The snapshot and progress (into \p run) back from the arrays of the checkpoint at
+/// \p path. Arrays that older checkpoints lack (the breakage counter and log, tracked fines, fresh
+/// fragments) read as empty. Throws std::runtime_error naming \p path when an array is missing or
+/// malformed.
+SimulationSnapshot run_snapshot_from(const CheckpointExtras& x, RunProgress& run, const std::string& path);
+
+}  // namespace oredem
