@@ -4,6 +4,7 @@
 #include <cstdlib>
 
 #include "core/Units.hpp"
+#include "io/QuantityText.hpp"
 
 namespace oredem::cli {
 
@@ -67,6 +68,12 @@ double Options::quantity(const std::string& key, int quantity_kind) const {
   } catch (const UnitError& e) {
     throw CliError(command_ + ": option --" + key + ": " + e.what());
   }
+}
+
+std::string Options::in_given_unit(const std::string& key, double si_value, int quantity_kind,
+                                   int significant_digits) const {
+  return io::format_in_unit(si_value, static_cast<Quantity>(quantity_kind), io::unit_part(get(key, "")),
+                            significant_digits);
 }
 
 int Options::positive_integer(const std::string& key, int fallback) const {

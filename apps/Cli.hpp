@@ -36,6 +36,9 @@ class Options {
 
   /// \brief A quantity option (e.g. "5.5mm") in SI; CliError names the option on a bad value.
   double quantity(const std::string& key, int quantity_kind) const;
+  /// \brief \p si_value shown in the unit option \p key was written in: "5.5 mm" for --size 5.5mm
+  /// (%g with \p significant_digits).
+  std::string in_given_unit(const std::string& key, double si_value, int quantity_kind, int significant_digits = 6) const;
   /// \brief A positive integer option.
   int positive_integer(const std::string& key, int fallback) const;
 

@@ -126,24 +126,30 @@ int model_command(int argc, char** argv) {
   }
   write_rows(out_dir / "primary_progeny.csv", "size_mm,cumulative_passing_percent,t_series_percent", prog_rows);
 
-  // What a user reads on the terminal.
-  std::printf("oredem model: %s at %s (materials: %s)\n", name.c_str(), format_quantity(d, Quantity::length).c_str(),
-              materials_path.c_str());
+  // What a user reads on the terminal: lengths in the unit of --size (x_min in that of --min-size),
+  // the impact energy in that of --impact-energy when it is given.
+  const int length = static_cast<int>(Quantity::length);
+  const std::string size_text = opt.in_given_unit("size", d, length);
+  std::printf("oredem model: %s at %s (materials: %s)\n", name.c_str(), size_text.c_str(), materials_path.c_str());
   std::printf("  median fracture energy Em50(d)   %10.4g J/kg   (3.9)\n", breakage::median_fracture_energy(p, d));
   std::printf("  P0 = 0.1%% / 50%% / 99.9%% at       %10.4g / %.4g / %.4g J/kg   (3.7)\n", e_lo,
               breakage::fracture_energy_quantile(p, 0.5, d), e_hi);
   std::printf("  primary t10 = A(1 - exp(-b'))    %10.4g %%   (3.44)\n", t10_primary);
-  std::printf("  primary progeny truncated at     %10.4g mm  (r_b d, r_b = %g)\n", trunc * 1e3, p.min_breakage_ratio);
+  std::printf("  primary progeny truncated at     %13s  (r_b d, r_b = %g)\n",
+              opt.in_given_unit("size", trunc, length, 4).c_str(), p.min_breakage_ratio);
   if (x_min > 0)
-    std::printf("  of it below x_min = %.4g mm      %10.4g %%   (tracked fines in a DEM run)\n", x_min * 1e3,
-                primary.cumulative_passing(x_min));
-  std::printf("  repeated impacts at %.4g J/kg (P0 = %.4f):\n   ", ek, breakage::fracture_energy_cdf(p, ek, d));
+    std::printf("  of it below x_min = %s      %10.4g %%   (tracked fines in a DEM run)\n",
+                opt.in_given_unit("min-size", x_min, length).c_str(), primary.cumulative_passing(x_min));
+  const std::string ek_text = opt.has("impact-energy")
+                                  ? opt.in_given_unit("impact-energy", ek, static_cast<int>(Quantity::specific_energy))
+                                  : format_quantity(ek, Quantity::specific_energy, 4);
+  std::printf("  repeated impacts at %s (P0 = %.4f):\n   ", ek_text.c_str(), breakage::fracture_energy_cdf(p, ek, d));
   for (int i = 0; i < impacts; ++i) std::printf(" %d:%.3f", i + 1, broken[i]);
   std::printf("\n  wrote %s/{breakage_probability,t_values,repeated_impacts,primary_progeny}.csv\n", out_dir.c_str());
 
   if (opt.flag("no-plot")) return 0;
   char title[160];
-  std::snprintf(title, sizeof title, "- %s %.4g mm", name.c_str(), d * 1e3);
+  std::snprintf(title, sizeof title, "- %s %s", name.c_str(), size_text.c_str());
   std::string cmd;
   if (!io::run_python_script(io::plot_script("plot_model.py"), {out_dir.string(), title}, false, &cmd)) {
     std::fprintf(stderr, "oredem: model: the CSV files are written, but plotting failed (%s); install python3-matplotlib "

@@ -10,6 +10,7 @@
 #include "core/ShapeGenerators.hpp"
 #include "core/TriangleMesh.hpp"
 #include "io/MaterialsFile.hpp"
+#include "io/QuantityText.hpp"
 
 namespace oredem::io {
 
@@ -24,17 +25,6 @@ std::string join(const std::vector<std::string>& words) {
 }
 
 CaseLocation location(const CaseNode& n) { return {n.file(), n.line(), n.key()}; }
-
-/// The unit part of a scalar quantity text ("5.5 mm" -> "mm"; "5.5" -> "").
-std::string unit_part(const std::string& text) {
-  const char* begin = text.c_str();
-  char* end = nullptr;
-  std::strtod(begin, &end);
-  if (end == begin) return {};
-  std::string rest(end);
-  const auto first = rest.find_first_not_of(" \t");
-  return first == std::string::npos ? std::string() : rest.substr(first);
-}
 
 /// The quantities of elements \p e (of one sequence); bare numbers take the unit written last
 /// among them. \p example is a sequence like \p e with that unit once, for the error's hint.

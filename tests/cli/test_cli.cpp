@@ -287,6 +287,31 @@ TEST_CASE("oredem model: bad arguments give one line and exit code 2", "[cli]") 
   check_one_line_error(d, "model --material copper_ore --size 5.5mm --out m --colour red", "unknown option '--colour'");
 }
 
+TEST_CASE("oredem model echoes the size, x_min and impact energy in the units they were written in", "[cli]") {
+  const fs::path d = work_dir("model_units");
+  // The same quantities in two spellings: the echo follows each, the numbers (CSVs) do not change.
+  const std::vector<std::pair<std::string, std::vector<std::string>>> spellings{
+      {"--size 5.5mm --min-size 0.55mm --impact-energy 85.6J/kg",
+       {"copper_ore at 5.5 mm ", "x_min = 0.55 mm ", "repeated impacts at 85.6 J/kg ", "0.275 mm  (r_b d"}},
+      {"--size 0.55cm --min-size 550um --impact-energy 0.0856kJ/kg",
+       {"copper_ore at 0.55 cm ", "x_min = 550 um ", "repeated impacts at 0.0856 kJ/kg ", "0.0275 cm  (r_b d"}}};
+  for (std::size_t k = 0; k < spellings.size(); ++k) {
+    const std::string out = "m" + std::to_string(k);
+    const std::string cmd = "cd '" + d.string() + "' && '" + std::string(OREDEM_EXE) +
+                            "' model --material copper_ore --no-plot --out " + out + " " + spellings[k].first +
+                            " > " + out + ".txt";
+    REQUIRE(std::system(cmd.c_str()) == 0);
+    const std::string text = read_text(d / (out + ".txt"));
+    INFO(spellings[k].first << "\n" << text);
+    for (const std::string& echo : spellings[k].second) CHECK(text.find(echo) != std::string::npos);
+    CHECK(text.find("0.0055 m") == std::string::npos);
+  }
+  for (const char* csv : {"breakage_probability.csv", "t_values.csv", "repeated_impacts.csv", "primary_progeny.csv"}) {
+    INFO(csv);
+    CHECK(read_text(d / "m0" / csv) == read_text(d / "m1" / csv));
+  }
+}
+
 TEST_CASE("oredem report cut-progeny: a table per shape and x_min, one-line errors", "[cli][report]") {
   const fs::path d = work_dir("report");
   check_one_line_error(d, "report frobnicate", "unknown report 'frobnicate'");

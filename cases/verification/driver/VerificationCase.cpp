@@ -13,6 +13,7 @@
 #include "io/CaseFile.hpp"
 #include "io/CaseReader.hpp"
 #include "io/MaterialsFile.hpp"
+#include "io/QuantityText.hpp"
 
 namespace oredem::verification {
 
@@ -24,25 +25,14 @@ using io::CaseError;
 using io::CaseNode;
 using io::CaseReader;
 
-/// The unit written after the number of a scalar ("2000 J/kg" -> "J/kg"; "150" -> "").
-std::string unit_of(const CaseNode& n) {
-  if (!n.is_scalar()) return "";
-  const std::string s = n.as_string();
-  std::size_t k = 0;
-  while (k < s.size() && (std::isspace(static_cast<unsigned char>(s[k])) || std::isdigit(static_cast<unsigned char>(s[k])) ||
-                          s[k] == '.' || s[k] == '+' || s[k] == '-' ||
-                          ((s[k] == 'e' || s[k] == 'E') && k > 0 && std::isdigit(static_cast<unsigned char>(s[k - 1])))))
-    ++k;
-  return s.substr(k);
-}
-
 /// A sequence of quantities; a bare number takes the unit of the last element that has one.
 std::vector<double> quantities(const CaseNode& node, Quantity q, Bound bound) {
   const std::vector<CaseNode> e = node.expect_sequence().elements();
   if (e.empty()) node.fail("needs at least one value");
   std::string unit;
   for (const CaseNode& x : e)
-    if (!unit_of(x).empty()) unit = unit_of(x);
+    if (x.is_scalar())
+      if (std::string u = io::unit_part(x.as_string()); !u.empty()) unit = u;
   std::vector<double> out;
   for (const CaseNode& x : e) out.push_back(x.as_quantity(q, bound, unit));
   return out;
