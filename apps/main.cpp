@@ -1,5 +1,6 @@
 // oredem command-line program: `oredem <command> [options]`.
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <exception>
 #include <string>
@@ -18,9 +19,20 @@ constexpr const char* kUsage =
     "  report  studies printed as tables (cut-progeny: the fragmenter's progeny per shape and ore)\n"
     "run `oredem <command> --help` for its options\n";
 
+/// Kokkos' OpenMP start prints four lines of advice when OMP_PROC_BIND is not set. With neither
+/// OMP_PROC_BIND nor OMP_PLACES set, the OpenMP runtime does not bind its threads, which is also
+/// what suits a shared machine (a bound thread waits for its core while others are free); so say
+/// false, what the runtime does anyway, before any command starts Kokkos. A user's own binding
+/// (either variable) is kept.
+void default_thread_binding() {
+  if (std::getenv("OMP_PROC_BIND") == nullptr && std::getenv("OMP_PLACES") == nullptr)
+    ::setenv("OMP_PROC_BIND", "false", 0);
+}
+
 }  // namespace
 
 int main(int argc, char* argv[]) {
+  default_thread_binding();
   if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h")) {
     std::fputs(kUsage, argc < 2 ? stderr : stdout);
     return argc < 2 ? 2 : 0;

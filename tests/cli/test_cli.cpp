@@ -312,6 +312,20 @@ TEST_CASE("oredem model echoes the size, x_min and impact energy in the units th
   }
 }
 
+TEST_CASE("oredem run with no thread binding set prints only its own lines, not Kokkos' advice", "[cli]") {
+  const fs::path d = work_dir("binding");
+  write_case(d / "tiny.yaml", kTiny);
+  // Neither OMP_PROC_BIND nor OMP_PLACES in the child's environment (run() sets OMP_PROC_BIND).
+  const std::string cmd = "cd '" + d.string() + "' && env -u OMP_PROC_BIND -u OMP_PLACES '" + std::string(OREDEM_EXE) +
+                          "' run tiny.yaml --out out > all.txt 2>&1";
+  REQUIRE(std::system(cmd.c_str()) == 0);
+  const std::string text = read_text(d / "all.txt");
+  INFO(text);
+  CHECK(text.find("OMP_PROC_BIND") == std::string::npos);
+  CHECK(text.find("Kokkos") == std::string::npos);
+  CHECK(text.find("oredem run tiny.yaml: finished") != std::string::npos);
+}
+
 TEST_CASE("oredem report cut-progeny: a table per shape and x_min, one-line errors", "[cli][report]") {
   const fs::path d = work_dir("report");
   check_one_line_error(d, "report frobnicate", "unknown report 'frobnicate'");
