@@ -24,6 +24,7 @@
 #include "core/ParticleStore.hpp"
 #include "core/ShapeStore.hpp"
 #include "io/Checkpoint.hpp"
+#include "io/RunCheckpoint.hpp"
 
 // Last: <signal.h> defines si_value, a parameter name in core/Units.hpp.
 #include <csignal>
@@ -242,7 +243,8 @@ double checkpoint_time(const fs::path& checkpoint) {
   oredem::ShapeStore shapes;
   oredem::CheckpointExtras extras;
   oredem::read_checkpoint(checkpoint.string(), particles, shapes, &extras);
-  return extras.doubles("simulation_time_timestep_skin_absorbed").at(0);
+  oredem::RunProgress run;
+  return oredem::run_snapshot_from(extras, run, checkpoint.string()).time;
 }
 
 }  // namespace
