@@ -20,8 +20,8 @@
 #include "io/ParticleOutput.hpp"
 #include "io/RunCheckpoint.hpp"
 #include "io/RunSeries.hpp"
+#include "io/RunSizeDistribution.hpp"
 #include "io/SeriesFile.hpp"
-#include "io/SizeDistribution.hpp"
 #include "kernels/Simulation.hpp"
 
 // Last: <signal.h> defines si_value, a parameter name in core/Units.hpp.
@@ -47,32 +47,6 @@ constexpr const char* kRunUsage =
 
 volatile std::sig_atomic_t g_stop_signal = 0;
 extern "C" void on_stop_signal(int sig) { g_stop_signal = sig; }
-
-/// The product size distribution at the end of a run: every particle and the tracked fines, by
-/// square-hole sieve size, for the whole system, each material and each (material, particle
-/// group): DIR/size_distribution.csv (+ _mass.csv) and a PNG.
-void write_size_distribution(const Simulation& sim, const io::CaseDescription& c, const fs::path& dir, bool quiet) {
-  const ParticleStore& p = sim.particles();
-  const int n = p.num_slots();
-  const auto host = [n](const auto& v) {
-    return Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), Kokkos::subview(v, std::make_pair(0, n)));
-  };
-  std::vector<io::SizeRecord> records;
-  if (n > 0) {
-    const auto alive = host(p.alive), material = host(p.material), group = host(p.group);
-    const auto mass = host(p.mass), size = host(p.size);
-    for (int s = 0; s < n; ++s)
-      if (alive(s)) records.push_back({mass(s), size(s), material(s), group(s)});
-  }
-  for (const FinesRecord& f : sim.fines()) records.push_back({f.mass, f.size, f.material, f.group});
-  std::vector<std::string> material_names, group_names;
-  for (const auto& m : c.materials.materials) material_names.push_back(m.name);
-  for (std::size_t g = 0; g < c.particles.size(); ++g) group_names.push_back("particles" + std::to_string(g));
-  const io::SizeDistribution psd = io::size_distribution(records, material_names, group_names);
-  const std::string csv = (dir / "size_distribution.csv").string();
-  io::write_size_distribution_csv(csv, psd);
-  io::plot_size_distribution(csv, (dir / "size_distribution.png").string(), "- " + c.name, "", quiet);
-}
 
 std::string clock(double seconds) {
   if (!std::isfinite(seconds) || seconds < 0) return "?";
@@ -223,7 +197,7 @@ int run_case(const io::CaseDescription& c, const RunOptions& o) {
   // The final state is always in a frame, a series row and the checkpoint.
   if (!stopped && sim.steps() > start_steps && last_output_time != sim.time()) write_output();
   write_state();
-  write_size_distribution(sim, c, dir, o.quiet);
+  io::write_run_size_distribution(sim, c, o.out_dir, o.quiet);
 
   const double wall_s = std::chrono::duration<double>(Clock::now() - wall_start).count();
   std::printf("oredem run %s: %s at t = %.6g s after %lld steps (%lld this run), %d particles, %d neighbour-list "
