@@ -51,6 +51,7 @@ add_subdirectory(breakage)
 add_subdirectory(kernels)
 add_subdirectory(engine)
 add_subdirectory(io)
+add_subdirectory(cases)
 add_subdirectory(apps)
 
 if(OREDEM_ENABLE_TESTS)

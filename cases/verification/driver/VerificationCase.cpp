@@ -1,5 +1,5 @@
-// Verification case files (apps/Verification.hpp): the `verification:` section parsed with
-// io/CaseReader (FILE:LINE: key errors), the exact binomial band, and `oredem run` of such a case.
+// Verification case files (VerificationCase.hpp): the `verification:` section parsed with
+// io/CaseReader (FILE:LINE: key errors).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -7,14 +7,13 @@
 #include <string>
 #include <vector>
 
-#include <Kokkos_Core.hpp>
-
-#include "apps/Verification.hpp"
 #include "breakage/Parameters.hpp"
+#include "cases/verification/driver/VerificationCase.hpp"
 #include "core/Units.hpp"
 #include "io/CaseFile.hpp"
 #include "io/CaseReader.hpp"
 #include "io/MaterialsFile.hpp"
+#include "io/QuantityText.hpp"
 
 namespace oredem::verification {
 
@@ -26,25 +25,14 @@ using io::CaseError;
 using io::CaseNode;
 using io::CaseReader;
 
-/// The unit written after the number of a scalar ("2000 J/kg" -> "J/kg"; "150" -> "").
-std::string unit_of(const CaseNode& n) {
-  if (!n.is_scalar()) return "";
-  const std::string s = n.as_string();
-  std::size_t k = 0;
-  while (k < s.size() && (std::isspace(static_cast<unsigned char>(s[k])) || std::isdigit(static_cast<unsigned char>(s[k])) ||
-                          s[k] == '.' || s[k] == '+' || s[k] == '-' ||
-                          ((s[k] == 'e' || s[k] == 'E') && k > 0 && std::isdigit(static_cast<unsigned char>(s[k - 1])))))
-    ++k;
-  return s.substr(k);
-}
-
 /// A sequence of quantities; a bare number takes the unit of the last element that has one.
 std::vector<double> quantities(const CaseNode& node, Quantity q, Bound bound) {
   const std::vector<CaseNode> e = node.expect_sequence().elements();
   if (e.empty()) node.fail("needs at least one value");
   std::string unit;
   for (const CaseNode& x : e)
-    if (!unit_of(x).empty()) unit = unit_of(x);
+    if (x.is_scalar())
+      if (std::string u = io::unit_part(x.as_string()); !u.empty()) unit = u;
   std::vector<double> out;
   for (const CaseNode& x : e) out.push_back(x.as_quantity(q, bound, unit));
   return out;
@@ -224,65 +212,6 @@ VerificationCase read_verification_case(const std::string& path) {
 VerificationCase read_verification_string(const std::string& text, const std::string& file_name,
                                           const std::string& base_dir) {
   return read_case(CaseReader::from_string(text, file_name), base_dir);
-}
-
-std::pair<int, int> binomial_band(int n, double p, double alpha) {
-  if (n <= 0) return {0, 0};
-  if (!(p > 0)) return {0, 0};
-  if (!(p < 1)) return {n, n};
-  // pmf by logs, CDF by summation (n is at most a few thousand here).
-  std::vector<double> cdf(n + 1);
-  const double lp = std::log(p), lq = std::log1p(-p);
-  double acc = 0;
-  for (int x = 0; x <= n; ++x) {
-    const double lpmf = std::lgamma(n + 1.0) - std::lgamma(x + 1.0) - std::lgamma(n - x + 1.0) + x * lp + (n - x) * lq;
-    acc += std::exp(lpmf);
-    cdf[x] = acc;
-  }
-  auto quantile = [&](double q) {
-    for (int x = 0; x <= n; ++x)
-      if (cdf[x] >= q * (1 - 1e-12)) return x;
-    return n;
-  };
-  return {quantile(0.5 * alpha), quantile(1 - 0.5 * alpha)};
-}
-
-const char* verdict_name(Verdict v) {
-  switch (v) {
-    case Verdict::pass: return "pass";
-    case Verdict::fail: return "fail";
-    case Verdict::reported: return "reported";
-  }
-  return "?";
-}
-
-Verdict row_verdict(VerificationType t, const VerificationRow& row) {
-  switch (t) {
-    case VerificationType::single_impact:
-    case VerificationType::repeated_impacts: return row.in_rigid_band() ? Verdict::pass : Verdict::fail;
-    case VerificationType::drop_weight: return row.in_band() ? Verdict::pass : Verdict::fail;
-    case VerificationType::drop_weight_fragmentation: {
-      // Below E50 few particles break, each about once, so their progeny stays near the primary
-      // breakage function, coarser than (3.23) says: those rows are reported, not barred.
-      if (!(row.analytical >= 0.5) || !(row.t2_model > 5)) return Verdict::reported;
-      const bool t4 = std::fabs(row.t4 - row.t4_model) <= 0.25 * row.t4_model;
-      const bool t2 = std::fabs(row.t2 - row.t2_model) <= 0.25 * row.t2_model;
-      return t4 && t2 ? Verdict::pass : Verdict::fail;
-    }
-  }
-  return Verdict::fail;
-}
-
-int verification_command(const std::string& case_file, const std::string& out_dir, bool quiet, char* argv0) {
-  const VerificationCase c = read_verification_case(case_file);  // errors before Kokkos starts
-  VerificationOptions o;
-  o.out_dir = out_dir;
-  o.quiet = quiet;
-  int kokkos_argc = 1;
-  char* kokkos_argv[] = {argv0, nullptr};
-  Kokkos::ScopeGuard kokkos(kokkos_argc, kokkos_argv);
-  run_verification(c, o);
-  return 0;
 }
 
 }  // namespace oredem::verification
