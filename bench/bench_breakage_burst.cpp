@@ -218,7 +218,7 @@ void breakage_burst(benchmark::State& state, int n, int k) {
   Kokkos::parallel_reduce(
       "bench::touching_pairs", Kokkos::RangePolicy<ExecutionSpace>(0, static_cast<int>(t.extent(0))),
       KOKKOS_LAMBDA(const int q, int& c) { c += t(q) ? 1 : 0; }, touching);
-  state.counters["pairs_per_particle"] = alive ? 2.0 * sim.broad_phase().particlePairs().numPairs() / alive : 0.0;
+  state.counters["pairs_per_particle"] = alive ? 2.0 * sim.broad_phase().particle_pairs().num_pairs() / alive : 0.0;
   state.counters["contacts_per_particle"] = alive ? 2.0 * touching / alive : 0.0;
 }
 

@@ -21,7 +21,7 @@ struct BenchScene {
   double skin = 0;
 };
 
-BenchScene makeScene(int n, double ratio) {
+BenchScene make_scene(int n, double ratio) {
   std::mt19937_64 rng(12345u);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   BenchScene s;
@@ -46,7 +46,7 @@ BenchScene makeScene(int n, double ratio) {
 void BM_NeighborBuild(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   const double ratio = static_cast<double>(state.range(1));
-  const BenchScene s = makeScene(n, ratio);
+  const BenchScene s = make_scene(n, ratio);
   BroadPhase broad(s.skin);
   broad.build(s.x, s.r, Kokkos::View<int*, MemorySpace>(), s.triangles);  // warm-up: capacity settles
   double total = 0;
@@ -61,7 +61,7 @@ void BM_NeighborBuild(benchmark::State& state) {
   }
   state.counters["particles_per_s"] = benchmark::Counter(static_cast<double>(n) * state.iterations(), benchmark::Counter::kIsRate);
   state.counters["ns_per_particle"] = 1e9 * total / (static_cast<double>(state.iterations()) * n);
-  state.counters["pairs_per_particle"] = static_cast<double>(broad.particlePairs().numPairs()) / n;
+  state.counters["pairs_per_particle"] = static_cast<double>(broad.particle_pairs().num_pairs()) / n;
   state.counters["candidates_per_particle"] = static_cast<double>(broad.stats().particle_candidates) / n;
   state.counters["levels"] = broad.stats().particle_levels;
 }

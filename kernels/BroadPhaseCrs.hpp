@@ -23,7 +23,7 @@ struct CrsRows {
 };
 
 /// \brief First position p in [begin, end) of the ascending array a with a[p] >= value.
-KOKKOS_INLINE_FUNCTION int lowerBound(const int* a, int begin, int end, int value) {
+KOKKOS_INLINE_FUNCTION int first_not_less(const int* a, int begin, int end, int value) {
   while (begin < end) {
     const int mid = begin + (end - begin) / 2;
     if (a[mid] < value) {
@@ -37,7 +37,7 @@ KOKKOS_INLINE_FUNCTION int lowerBound(const int* a, int begin, int end, int valu
 
 /// \brief Sorts a[0 .. n-1] ascending in place: insertion sort for short rows, heapsort
 /// (iterative, no recursion, no extra memory) for long ones.
-KOKKOS_INLINE_FUNCTION void sortAscending(int* a, int n) {
+KOKKOS_INLINE_FUNCTION void sort_ascending(int* a, int n) {
   if (n <= 24) {
     for (int k = 1; k < n; ++k) {
       const int v = a[k];
@@ -70,7 +70,7 @@ KOKKOS_INLINE_FUNCTION void sortAscending(int* a, int n) {
 
 /// \brief offsets(i) = counts(0) + ... + counts(i-1) for i <= n (offsets has n+1 entries);
 /// returns the total offsets(n) on the host.
-inline int exclusiveScan(const std::string& label, const IntView& counts, const IntView& offsets) {
+inline int exclusive_scan(const std::string& label, const IntView& counts, const IntView& offsets) {
   const int n = static_cast<int>(counts.extent(0));
   if (n == 0) {
     Kokkos::deep_copy(offsets, 0);
@@ -107,7 +107,7 @@ struct SearchReport {
 /// writing at the offsets, and \p capacity grows to the longest row (plus a margin) so that the
 /// next build fits.
 template <class Search>
-CrsRows searchRows(const std::string& label, int num_rows, const Search& search, int& capacity, SearchReport& report) {
+CrsRows search_rows(const std::string& label, int num_rows, const Search& search, int& capacity, SearchReport& report) {
   Kokkos::Profiling::pushRegion(label);
   const int cap = math::max(capacity, 1);
   IntView counts(Kokkos::view_alloc(Kokkos::WithoutInitializing, label + "::count"), num_rows);
@@ -136,7 +136,7 @@ CrsRows searchRows(const std::string& label, int num_rows, const Search& search,
 
   CrsRows rows;
   rows.offsets = IntView(Kokkos::view_alloc(Kokkos::WithoutInitializing, label + "::offsets"), num_rows + 1);
-  const int total = exclusiveScan(label + "::scan", counts, rows.offsets);
+  const int total = exclusive_scan(label + "::scan", counts, rows.offsets);
   rows.items = IntView(Kokkos::view_alloc(Kokkos::WithoutInitializing, label + "::items"), total);
   auto offsets = rows.offsets;
   auto items = rows.items;
@@ -166,8 +166,8 @@ CrsRows searchRows(const std::string& label, int num_rows, const Search& search,
 
 /// \brief Rows over \p num_rows rows holding, for row i, the items of a's row i followed by
 /// every row index t of \p b whose row contains i (b's items are row indices of the result).
-/// Unsorted within a row (the transposed part lands in atomic order): call sortRows after.
-inline CrsRows mergeWithTranspose(const std::string& label, int num_rows, const CrsRows& a, const CrsRows& b) {
+/// Unsorted within a row (the transposed part lands in atomic order): call sort_rows after.
+inline CrsRows merge_with_transpose(const std::string& label, int num_rows, const CrsRows& a, const CrsRows& b) {
   Kokkos::Profiling::pushRegion(label);
   const int b_rows = static_cast<int>(b.offsets.extent(0)) - 1;
   auto a_off = a.offsets;
@@ -184,7 +184,7 @@ inline CrsRows mergeWithTranspose(const std::string& label, int num_rows, const 
       });
   CrsRows rows;
   rows.offsets = IntView(Kokkos::view_alloc(Kokkos::WithoutInitializing, label + "::offsets"), num_rows + 1);
-  const int total = exclusiveScan(label + "::scan", counts, rows.offsets);
+  const int total = exclusive_scan(label + "::scan", counts, rows.offsets);
   rows.items = IntView(Kokkos::view_alloc(Kokkos::WithoutInitializing, label + "::items"), total);
   auto offsets = rows.offsets;
   auto items = rows.items;
@@ -209,14 +209,14 @@ inline CrsRows mergeWithTranspose(const std::string& label, int num_rows, const 
 
 /// \brief Sorts every row of \p rows ascending (this makes the lists independent of the order
 /// in which threads found or scattered the entries).
-inline void sortRows(const std::string& label, const CrsRows& rows) {
+inline void sort_rows(const std::string& label, const CrsRows& rows) {
   const int n = static_cast<int>(rows.offsets.extent(0)) - 1;
   auto offsets = rows.offsets;
   auto items = rows.items;
   Kokkos::parallel_for(
       label, Policy(0, n), KOKKOS_LAMBDA(const int i) {
         const int begin = offsets(i);
-        sortAscending(items.data() + begin, offsets(i + 1) - begin);
+        sort_ascending(items.data() + begin, offsets(i + 1) - begin);
       });
 }
 

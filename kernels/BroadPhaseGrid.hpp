@@ -18,30 +18,30 @@ namespace oredem::broadphase {
 inline constexpr int max_levels = 40;
 
 /// \brief 64-bit finaliser of splitmix64: spreads neighbouring cells over the table.
-KOKKOS_INLINE_FUNCTION unsigned long long mixBits(unsigned long long z) {
+KOKKOS_INLINE_FUNCTION unsigned long long mix_bits(unsigned long long z) {
   z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
   z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
   return z ^ (z >> 31);
 }
 
 /// \brief Hash of the cell (cx, cy, cz) of a level (one multiply per coordinate, one mix).
-KOKKOS_INLINE_FUNCTION unsigned long long cellHash(int level, long long cx, long long cy, long long cz) {
-  return mixBits(static_cast<unsigned long long>(cx) * 0x9E3779B97F4A7C15ULL + static_cast<unsigned long long>(cy) * 0xC2B2AE3D27D4EB4FULL +
+KOKKOS_INLINE_FUNCTION unsigned long long cell_hash(int level, long long cx, long long cy, long long cz) {
+  return mix_bits(static_cast<unsigned long long>(cx) * 0x9E3779B97F4A7C15ULL + static_cast<unsigned long long>(cy) * 0xC2B2AE3D27D4EB4FULL +
                  static_cast<unsigned long long>(cz) * 0x165667B19E3779F9ULL + static_cast<unsigned long long>(level) * 0x27D4EB2F165667C5ULL);
 }
 
 /// \brief 1 / (h0 * 2^level), computed the same way wherever a cell is computed.
-KOKKOS_INLINE_FUNCTION double inverseCellSize(double h0, int level) {
+KOKKOS_INLINE_FUNCTION double inverse_cell_size(double h0, int level) {
   return 1.0 / (h0 * static_cast<double>(1LL << level));
 }
 
 /// \brief The cell coordinate of x along one axis.
-KOKKOS_INLINE_FUNCTION long long cellCoordinate(double x, double inverse_cell) {
+KOKKOS_INLINE_FUNCTION long long cell_coordinate(double x, double inverse_cell) {
   return static_cast<long long>(math::floor(x * inverse_cell));
 }
 
 /// \brief The level of a sphere of radius s: the finest one whose cells are at least 2 s wide.
-KOKKOS_INLINE_FUNCTION int levelOf(double s, double h0) {
+KOKKOS_INLINE_FUNCTION int level_of(double s, double h0) {
   int level = 0;
   double h = h0;
   while (2.0 * s > h && level < max_levels - 1) {
@@ -77,12 +77,12 @@ struct GridHierarchy {
   /// Returns the number of table entries looked at.
   /// \brief Number of cells query(x, s, l, f) scans without \p own_cell (0 for an empty level):
   /// its cost, for a caller that must decide whether a query is worth making.
-  KOKKOS_INLINE_FUNCTION double queryCells(const Vec3& x, double s, int l) const {
+  KOKKOS_INLINE_FUNCTION double query_cells(const Vec3& x, double s, int l) const {
     const double level_radius = level_max_radius(l);
     if (level_radius < 0) return 0;
-    const double inv = inverseCellSize(h0, l);
+    const double inv = inverse_cell_size(h0, l);
     const double reach = (s + level_radius) * (1.0 + 1e-12) + 1e-9 / inv;
-    auto span = [&](double c) { return static_cast<double>(cellCoordinate(c + reach, inv) - cellCoordinate(c - reach, inv) + 1); };
+    auto span = [&](double c) { return static_cast<double>(cell_coordinate(c + reach, inv) - cell_coordinate(c - reach, inv) + 1); };
     return span(x.x) * span(x.y) * span(x.z);
   }
 
@@ -90,13 +90,13 @@ struct GridHierarchy {
   KOKKOS_INLINE_FUNCTION int query(const Vec3& x, double s, int l, F& f, const long long* own_cell = nullptr) const {
     const double level_radius = level_max_radius(l);
     if (level_radius < 0) return 0;  // empty level
-    const double inv = inverseCellSize(h0, l);
+    const double inv = inverse_cell_size(h0, l);
     // Padded a little so that a pair exactly at the contact distance is never missed to rounding.
     const double reach = (s + level_radius) * (1.0 + 1e-12) + 1e-9 / inv;
-    long long lo2 = cellCoordinate(x.z - reach, inv);
-    const long long hi0 = cellCoordinate(x.x + reach, inv), lo0 = cellCoordinate(x.x - reach, inv);
-    const long long hi1 = cellCoordinate(x.y + reach, inv), lo1 = cellCoordinate(x.y - reach, inv);
-    const long long hi2 = cellCoordinate(x.z + reach, inv);
+    long long lo2 = cell_coordinate(x.z - reach, inv);
+    const long long hi0 = cell_coordinate(x.x + reach, inv), lo0 = cell_coordinate(x.x - reach, inv);
+    const long long hi1 = cell_coordinate(x.y + reach, inv), lo1 = cell_coordinate(x.y - reach, inv);
+    const long long hi2 = cell_coordinate(x.z + reach, inv);
     if (own_cell != nullptr) lo2 = own_cell[2];
     int looked_at = 0;
     for (long long c2 = lo2; c2 <= hi2; ++c2) {
@@ -105,7 +105,7 @@ struct GridHierarchy {
         const bool own_row = own_plane && c1 == own_cell[1];
         for (long long c0 = own_row ? own_cell[0] : lo0; c0 <= hi0; ++c0) {
           const bool same_cell = own_row && c0 == own_cell[0];
-          const int b = static_cast<int>(cellHash(l, c0, c1, c2) & mask);
+          const int b = static_cast<int>(cell_hash(l, c0, c1, c2) & mask);
           const int end = bucket_offsets(b + 1);
           for (int k = bucket_offsets(b); k < end; ++k) {
             ++looked_at;
@@ -121,7 +121,7 @@ struct GridHierarchy {
 
 /// \brief Builds the hierarchy of the spheres (centres(i), radii(i)) with finest cell size
 /// \p h0; spheres with radius < 0 are left out. Count per bucket, scan, fill.
-inline GridHierarchy buildGridHierarchy(const std::string& label, const Kokkos::View<const Vec3*, MemorySpace>& centres,
+inline GridHierarchy build_grid_hierarchy(const std::string& label, const Kokkos::View<const Vec3*, MemorySpace>& centres,
                                         const Kokkos::View<const double*, MemorySpace>& radii, double h0) {
   Kokkos::Profiling::pushRegion(label);
   const int n = static_cast<int>(centres.extent(0));
@@ -141,13 +141,13 @@ inline GridHierarchy buildGridHierarchy(const std::string& label, const Kokkos::
           level(i) = -1;
           return;
         }
-        const int l = levelOf(s, h0);
-        const double inv = inverseCellSize(h0, l);
+        const int l = level_of(s, h0);
+        const double inv = inverse_cell_size(h0, l);
         const Vec3 x = centres(i);
         level(i) = l;
-        cell(i, 0) = cellCoordinate(x.x, inv);
-        cell(i, 1) = cellCoordinate(x.y, inv);
-        cell(i, 2) = cellCoordinate(x.z, inv);
+        cell(i, 0) = cell_coordinate(x.x, inv);
+        cell(i, 1) = cell_coordinate(x.y, inv);
+        cell(i, 2) = cell_coordinate(x.z, inv);
         ++count;
       },
       num_inserted);
@@ -182,12 +182,12 @@ inline GridHierarchy buildGridHierarchy(const std::string& label, const Kokkos::
       label + "::count", Policy(0, n), KOKKOS_LAMBDA(const int i) {
         const int l = level(i);
         if (l < 0) return;
-        const int b = static_cast<int>(cellHash(l, cell(i, 0), cell(i, 1), cell(i, 2)) & mask);
+        const int b = static_cast<int>(cell_hash(l, cell(i, 0), cell(i, 1), cell(i, 2)) & mask);
         bucket_of(i) = b;
         Kokkos::atomic_add(&counts(b), 1);
       });
   g.bucket_offsets = IntView(Kokkos::view_alloc(Kokkos::WithoutInitializing, label + "::bucket_offsets"), table + 1);
-  const int total = exclusiveScan(label + "::scan", counts, g.bucket_offsets);
+  const int total = exclusive_scan(label + "::scan", counts, g.bucket_offsets);
   g.bucket_items = IntView(Kokkos::view_alloc(Kokkos::WithoutInitializing, label + "::bucket_items"), total);
   auto offsets = g.bucket_offsets;
   auto items = g.bucket_items;

@@ -442,7 +442,7 @@ struct AccumulateContactForces {
 
   KOKKOS_INLINE_FUNCTION void operator()(const int i) const {
     if constexpr (executes_on_host)
-      if (i + 1 < full.numRows()) prefetch_row(i + 1);
+      if (i + 1 < full.num_rows()) prefetch_row(i + 1);
     Vec3 f{}, t{};
     const bool with_ecs = ecs.enabled();
     StoredEnergySum stored;
@@ -478,13 +478,13 @@ struct AccumulateContactForces {
           if (with_ecs) ecs.add_pair(i, j, pair, own, stored);
         }
       }
-      for (int n = 0; n < walls.numNeighbor(i); ++n) {
-        const int pair = walls.getPair(i, n);
+      for (int n = 0; n < walls.num_neighbors(i); ++n) {
+        const int pair = walls.pair_index(i, n);
         if (!pw_touching(pair)) continue;
         const Vec3 fi = -pw_force(pair);
         f += fi;
         t += cross(pw_point(pair) - xi, fi);
-        if (with_ecs) ecs.add_wall(i, walls.getNeighbor(i, n), pair, own, stored);
+        if (with_ecs) ecs.add_wall(i, walls.neighbor(i, n), pair, own, stored);
       }
     }
     force(i) = f;

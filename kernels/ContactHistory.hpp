@@ -26,7 +26,7 @@ struct ContactKey {
 inline void fill_pair_rows(const NeighborList& list, const Kokkos::View<int*, MemorySpace>& row) {
   const auto offsets = list.offsets;
   Kokkos::parallel_for(
-      "oredem::fill_pair_rows", Kokkos::RangePolicy<ExecutionSpace>(0, list.numRows()), KOKKOS_LAMBDA(const int i) {
+      "oredem::fill_pair_rows", Kokkos::RangePolicy<ExecutionSpace>(0, list.num_rows()), KOKKOS_LAMBDA(const int i) {
         for (int p = offsets(i); p < offsets(i + 1); ++p) row(p) = i;
       });
 }
@@ -38,7 +38,7 @@ inline void fill_contact_keys(const NeighborList& list, const Kokkos::View<const
                               const Kokkos::View<ContactKey*, MemorySpace>& keys) {
   const auto neighbors = list.neighbors;
   Kokkos::parallel_for(
-      "oredem::fill_contact_keys", Kokkos::RangePolicy<ExecutionSpace>(0, list.numPairs()), KOKKOS_LAMBDA(const int p) {
+      "oredem::fill_contact_keys", Kokkos::RangePolicy<ExecutionSpace>(0, list.num_pairs()), KOKKOS_LAMBDA(const int p) {
         const int j = neighbors(p);
         keys(p) = ContactKey{id(row(p)), second_is_particle ? id(j) : static_cast<std::int64_t>(j)};
       });
@@ -46,7 +46,7 @@ inline void fill_contact_keys(const NeighborList& list, const Kokkos::View<const
 
 /// \brief New history for the pairs of \p new_list from the old list's history, and each new
 /// pair's touching byte: 1 where its history is not the no-contact form (history_apart).
-/// \p kept_rows (optional, BroadPhase::rowsKeptPairs after a patch): rows whose pairs are the old
+/// \p kept_rows (optional, BroadPhase::rows_kept_pairs after a patch): rows whose pairs are the old
 /// row's, in order, between slots the patch did not change (the same particles): their history
 /// is copied by position, without a key search.
 inline void remap_contact_history(const NeighborList& old_list, const Kokkos::View<const ContactKey*, MemorySpace>& old_keys,
@@ -56,14 +56,14 @@ inline void remap_contact_history(const NeighborList& old_list, const Kokkos::Vi
                                   const Kokkos::View<ContactHistory*, MemorySpace>& new_history,
                                   const Kokkos::View<unsigned char*, MemorySpace>& new_touching,
                                   const Kokkos::View<const int*, MemorySpace>& kept_rows = {}) {
-  const int old_rows = old_list.numRows();
+  const int old_rows = old_list.num_rows();
   const auto old_offsets = old_list.offsets;
   const auto old_neighbors = old_list.neighbors;
   const auto new_neighbors = new_list.neighbors;
   const auto new_offsets = new_list.offsets;
   const int num_kept = static_cast<int>(kept_rows.extent(0));
   Kokkos::parallel_for(
-      "oredem::remap_contact_history", Kokkos::RangePolicy<ExecutionSpace>(0, new_list.numPairs()),
+      "oredem::remap_contact_history", Kokkos::RangePolicy<ExecutionSpace>(0, new_list.num_pairs()),
       KOKKOS_LAMBDA(const int p) {
         const int i = new_row(p), j = new_neighbors(p);
         ContactHistory h{};

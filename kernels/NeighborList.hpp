@@ -1,7 +1,7 @@
 #pragma once
 /// \file
 /// \brief The broad phase: candidate particle-particle pairs and particle-triangle pairs as
-/// neighbour lists behind one interface (numNeighbor(i), getNeighbor(i, n), getPair(i, n)),
+/// neighbour lists behind one interface (num_neighbors(i), neighbor(i, n), pair_index(i, n)),
 /// and the Verlet-skin rule that says when to rebuild them.
 ///
 /// Algorithm: a hierarchy of hashed uniform grids (kernels/BroadPhaseGrid.hpp). A particle's
@@ -42,7 +42,7 @@
 /// stored triangle grid (reference triangles). The result is the list a build would make over
 /// the reference state, pair for pair, in the same sorted layout, so every invariant above holds.
 ///
-/// Margin: none beyond the skin. needsRebuild() asks, before every use of the lists, that every
+/// Margin: none beyond the skin. needs_rebuild() asks, before every use of the lists, that every
 /// particle (a patched-in one included, from the position it was patched in at) and every
 /// triangle vertex be within skin/2 of its reference. Two bounding spheres touching at time t,
 /// |x_i(t) - x_j(t)| <= r_i + r_j, then had |x_ref_i - x_ref_j| <= r_i + r_j + skin, which is
@@ -63,10 +63,10 @@
 /// Compute the pair's force into a per-pair array f(p) in a loop over the half list; then each
 /// particle sums its pairs in the fixed order of its full row:
 ///
-///     const auto full = broad.particleFull();
-///     for (int n = 0; n < full.numNeighbor(i); ++n) {
-///       const int j = full.getNeighbor(i, n);  // ascending
-///       const int p = full.getPair(i, n);      // index into the half list's pairs
+///     const auto full = broad.particle_full();
+///     for (int n = 0; n < full.num_neighbors(i); ++n) {
+///       const int j = full.neighbor(i, n);  // ascending
+///       const int p = full.pair_index(i, n);      // index into the half list's pairs
 ///       force_i += (i < j ? 1.0 : -1.0) * f(p); // f(p) is the force on the row's particle
 ///     }
 ///
@@ -96,15 +96,15 @@ struct NeighborList {
   Kokkos::View<int*, MemorySpace> neighbors;  ///< ascending within each row
 
   /// \brief Number of rows (particles), on host or device.
-  KOKKOS_INLINE_FUNCTION int numRows() const { return offsets.extent(0) > 0 ? static_cast<int>(offsets.extent(0)) - 1 : 0; }
+  KOKKOS_INLINE_FUNCTION int num_rows() const { return offsets.extent(0) > 0 ? static_cast<int>(offsets.extent(0)) - 1 : 0; }
   /// \brief Number of pairs (entries), on host or device.
-  KOKKOS_INLINE_FUNCTION int numPairs() const { return static_cast<int>(neighbors.extent(0)); }
+  KOKKOS_INLINE_FUNCTION int num_pairs() const { return static_cast<int>(neighbors.extent(0)); }
   /// \brief Number of neighbours of row i.
-  KOKKOS_INLINE_FUNCTION int numNeighbor(int i) const { return offsets(i + 1) - offsets(i); }
+  KOKKOS_INLINE_FUNCTION int num_neighbors(int i) const { return offsets(i + 1) - offsets(i); }
   /// \brief The n-th neighbour of row i (ascending in n).
-  KOKKOS_INLINE_FUNCTION int getNeighbor(int i, int n) const { return neighbors(offsets(i) + n); }
+  KOKKOS_INLINE_FUNCTION int neighbor(int i, int n) const { return neighbors(offsets(i) + n); }
   /// \brief The pair index (into per-pair arrays) of row i's n-th neighbour.
-  KOKKOS_INLINE_FUNCTION int getPair(int i, int n) const { return offsets(i) + n; }
+  KOKKOS_INLINE_FUNCTION int pair_index(int i, int n) const { return offsets(i) + n; }
 };
 
 /// \brief A neighbour list whose entries refer to pairs stored elsewhere: the full
@@ -115,20 +115,20 @@ struct PairIncidenceList {
   Kokkos::View<int*, MemorySpace> pairs;      ///< pair index of each entry
 
   /// \brief Number of rows, on host or device.
-  KOKKOS_INLINE_FUNCTION int numRows() const { return offsets.extent(0) > 0 ? static_cast<int>(offsets.extent(0)) - 1 : 0; }
+  KOKKOS_INLINE_FUNCTION int num_rows() const { return offsets.extent(0) > 0 ? static_cast<int>(offsets.extent(0)) - 1 : 0; }
   /// \brief Number of entries, on host or device.
-  KOKKOS_INLINE_FUNCTION int numEntries() const { return static_cast<int>(neighbors.extent(0)); }
+  KOKKOS_INLINE_FUNCTION int num_entries() const { return static_cast<int>(neighbors.extent(0)); }
   /// \brief Number of neighbours of row i.
-  KOKKOS_INLINE_FUNCTION int numNeighbor(int i) const { return offsets(i + 1) - offsets(i); }
+  KOKKOS_INLINE_FUNCTION int num_neighbors(int i) const { return offsets(i + 1) - offsets(i); }
   /// \brief The n-th neighbour of row i (ascending in n).
-  KOKKOS_INLINE_FUNCTION int getNeighbor(int i, int n) const { return neighbors(offsets(i) + n); }
+  KOKKOS_INLINE_FUNCTION int neighbor(int i, int n) const { return neighbors(offsets(i) + n); }
   /// \brief The index of the pair (row i, its n-th neighbour) in the owning list.
-  KOKKOS_INLINE_FUNCTION int getPair(int i, int n) const { return pairs(offsets(i) + n); }
+  KOKKOS_INLINE_FUNCTION int pair_index(int i, int n) const { return pairs(offsets(i) + n); }
 };
 
 /// \brief Squared distance from p to the triangle (a, b, c) (Ericson, Real-Time Collision
 /// Detection, 5.1.5); also right for degenerate triangles.
-KOKKOS_INLINE_FUNCTION double squaredDistancePointTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+KOKKOS_INLINE_FUNCTION double squared_distance_point_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
   const Vec3 ab = b - a, ac = c - a, ap = p - a;
   const double d1 = dot(ab, ap), d2 = dot(ac, ap);
   if (d1 <= 0 && d2 <= 0) return norm2(ap);
@@ -213,7 +213,7 @@ struct ParticleToTriangleSearch {
     for (int l = a; l < triangle_grid.num_levels; ++l) {
       auto visit = [&](int t, const Vec3&, double, bool) {
         const Triangle tri = triangles(t);
-        if (squaredDistancePointTriangle(xi, tri.a, tri.b, tri.c) <= reach2) emit(t);
+        if (squared_distance_point_triangle(xi, tri.a, tri.b, tri.c) <= reach2) emit(t);
       };
       looked_at += triangle_grid.query(xi, si, l, visit);
     }
@@ -240,7 +240,7 @@ struct TriangleToParticleSearch {
     int looked_at = 0;
     for (int l = b + 1; l < particle_grid.num_levels; ++l) {
       auto visit = [&](int i, const Vec3& xi, double si, bool) {
-        if (squaredDistancePointTriangle(xi, tri.a, tri.b, tri.c) <= math::square(si + 0.5 * skin)) emit(i);
+        if (squared_distance_point_triangle(xi, tri.a, tri.b, tri.c) <= math::square(si + 0.5 * skin)) emit(i);
       };
       looked_at += particle_grid.query(c, rt, l, visit);
     }
@@ -302,7 +302,7 @@ struct PatchTriangleSearch {
     const double reach2 = math::square(sf + 0.5 * skin);  // r + skin
     auto visit = [&](int t, const Vec3&, double, bool) {
       const Triangle tri = triangles(t);
-      if (squaredDistancePointTriangle(xf, tri.a, tri.b, tri.c) <= reach2) emit(t);
+      if (squared_distance_point_triangle(xf, tri.a, tri.b, tri.c) <= reach2) emit(t);
     };
     int looked_at = 0;
     for (int l = 0; l < triangle_grid.num_levels; ++l) looked_at += triangle_grid.query(xf, sf, l, visit);
@@ -311,7 +311,7 @@ struct PatchTriangleSearch {
 };
 
 /// \brief Largest squared displacement of any vertex of \p now from \p ref (same length).
-inline double maxVertexDisplacement2(const Kokkos::View<const Triangle*, MemorySpace>& now,
+inline double max_vertex_displacement2(const Kokkos::View<const Triangle*, MemorySpace>& now,
                                      const Kokkos::View<const Triangle*, MemorySpace>& ref) {
   double wall2 = 0;
   Kokkos::parallel_reduce(
@@ -340,7 +340,7 @@ struct BroadPhaseStats {
 ///
 /// A particle is dead (no pairs) when alive(i) == 0 (an empty alive View means all alive) or
 /// radius(i) <= 0. Lists stay valid while no particle and no triangle vertex has moved more than
-/// skin/2 since the build and neither the slots nor the radii have changed (needsRebuild); a
+/// skin/2 since the build and neither the slots nor the radii have changed (needs_rebuild); a
 /// patch (see "Patching" above) makes them valid again after declared slot changes.
 class BroadPhase {
  public:
@@ -368,56 +368,56 @@ class BroadPhase {
              const std::vector<int>& changed_slots);
 
   /// \brief True when the lists built last may miss a pair now (or nothing was built yet).
-  bool needsRebuild(const PositionView& x, const RadiusView& radius, const AliveView& alive,
+  bool needs_rebuild(const PositionView& x, const RadiusView& radius, const AliveView& alive,
                     const TriangleView& triangles) const;
 
-  /// \brief needsRebuild's test of what the host knows without reading the device: true when
+  /// \brief needs_rebuild's test of what the host knows without reading the device: true when
   /// nothing was built or the numbers of slots or triangles differ from the lists'.
-  bool shapeChanged(const PositionView& x, const RadiusView& radius, const TriangleView& triangles) const;
+  bool shape_changed(const PositionView& x, const RadiusView& radius, const TriangleView& triangles) const;
 
-  /// \brief needsRebuild's displacement test left on the device: \p out() becomes the largest
+  /// \brief needs_rebuild's displacement test left on the device: \p out() becomes the largest
   /// squared displacement since the reference of a live particle or a triangle vertex (1e300 for
   /// a slot whose radius changed), and the host reads nothing. The lists may miss a pair once it
-  /// exceeds (skin/2)^2. Call only when shapeChanged() is false.
+  /// exceeds (skin/2)^2. Call only when shape_changed() is false.
   void displacement2(const PositionView& x, const RadiusView& radius, const AliveView& alive,
                      const TriangleView& triangles, const Kokkos::View<double, MemorySpace>& out) const;
 
   /// \brief Particle-particle pairs i < j, row i ascending; entry index = pair index.
-  const NeighborList& particlePairs() const { return half_; }
+  const NeighborList& particle_pairs() const { return half_; }
   /// \brief Every particle's pairs (both sides), ascending neighbour, with the pair index.
-  const PairIncidenceList& particleFull() const { return full_; }
+  const PairIncidenceList& particle_full() const { return full_; }
   /// \brief Per particle, the triangles (ascending); entry index = particle-triangle pair index.
-  const NeighborList& particleTriangles() const { return particle_triangles_; }
+  const NeighborList& particle_triangles() const { return particle_triangles_; }
   /// \brief Per triangle, the particles (ascending) with the particle-triangle pair index.
-  const PairIncidenceList& triangleParticles() const { return triangle_particles_; }
+  const PairIncidenceList& triangle_particles() const { return triangle_particles_; }
 
   /// \brief Statistics of the last build.
   const BroadPhaseStats& stats() const { return stats_; }
   /// \brief The current capacity hint of the particle-particle search (grows when a refill happens).
   int capacity() const { return capacity_; }
   /// \brief The current capacity hint of the two particle-triangle searches.
-  int triangleCapacity() const { return triangle_capacity_; }
+  int triangle_capacity() const { return triangle_capacity_; }
   /// \brief Replaces both capacity hints (a test sets 1 to force the refill paths).
-  void setCapacity(int capacity) {
+  void set_capacity(int capacity) {
     capacity_ = capacity;
     triangle_capacity_ = capacity;
   }
   /// \brief The skin distance.
   double skin() const { return skin_; }
   /// \brief Changes the skin; the lists must be built again before they are used (or patched).
-  void setSkin(double skin) {
+  void set_skin(double skin) {
     skin_ = skin;
     built_ = false;
   }
   /// \brief Patches made since the last build.
-  int patchesSinceBuild() const { return patches_since_build_; }
+  int patches_since_build() const { return patches_since_build_; }
   /// \brief Live slots patched in since the last build (they are not in the stored grid).
-  int insertedSinceBuild() const { return static_cast<int>(inserted_.size()); }
+  int inserted_since_build() const { return static_cast<int>(inserted_.size()); }
   /// \brief After a patch, per row of the particle-pair lists: 1 where the row's entries are
   /// exactly those before the patch (so its pairs are the old ones, in the old order); empty
-  /// after a build. rowsKeptTriangles(): the same for the particle-triangle list.
-  const Kokkos::View<int*, MemorySpace>& rowsKeptPairs() const { return kept_pairs_; }
-  const Kokkos::View<int*, MemorySpace>& rowsKeptTriangles() const { return kept_triangles_; }
+  /// after a build. rows_kept_triangles(): the same for the particle-triangle list.
+  const Kokkos::View<int*, MemorySpace>& rows_kept_pairs() const { return kept_pairs_; }
+  const Kokkos::View<int*, MemorySpace>& rows_kept_triangles() const { return kept_triangles_; }
 
  private:
   double skin_;
@@ -428,7 +428,7 @@ class BroadPhase {
   PairIncidenceList full_;
   NeighborList particle_triangles_;
   PairIncidenceList triangle_particles_;
-  Kokkos::View<int*, MemorySpace> kept_pairs_, kept_triangles_;  ///< see rowsKeptPairs()
+  Kokkos::View<int*, MemorySpace> kept_pairs_, kept_triangles_;  ///< see rows_kept_pairs()
   // Reference state of the last build.
   bool built_ = false;
   Kokkos::View<Vec3*, MemorySpace> x_ref_;
@@ -445,7 +445,7 @@ class BroadPhase {
 namespace broadphase {
 
 /// \brief Search radii r + skin/2 of the particles, -1 for dead slots.
-inline Kokkos::View<double*, MemorySpace> searchRadii(const BroadPhase::RadiusView& radius, const BroadPhase::AliveView& alive,
+inline Kokkos::View<double*, MemorySpace> search_radii(const BroadPhase::RadiusView& radius, const BroadPhase::AliveView& alive,
                                                       double skin) {
   const int n = static_cast<int>(radius.extent(0));
   const bool has_alive = alive.extent(0) > 0;
@@ -471,7 +471,7 @@ struct PreviousLists {
 /// \brief From the full list \p merged (both sides of every pair, rows sorted ascending): the
 /// half list as the upper part of each row, then each full entry's half-list pair index
 /// (\p previous: optional, see PreviousLists).
-inline void halfListOfFull(int n, const CrsRows& merged, NeighborList& half, PairIncidenceList& full,
+inline void half_list_of_full(int n, const CrsRows& merged, NeighborList& half, PairIncidenceList& full,
                            const PreviousLists& previous = PreviousLists{}) {
   auto fo = merged.offsets;
   auto fn = merged.items;
@@ -479,12 +479,12 @@ inline void halfListOfFull(int n, const CrsRows& merged, NeighborList& half, Pai
   IntView upper(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::upper"), n);
   Kokkos::parallel_for(
       "oredem::broadphase::split_rows", Policy(0, n), KOKKOS_LAMBDA(const int i) {
-        const int m = lowerBound(fn.data(), fo(i), fo(i + 1), i) - fo(i);
+        const int m = first_not_less(fn.data(), fo(i), fo(i + 1), i) - fo(i);
         lower(i) = m;
         upper(i) = fo(i + 1) - fo(i) - m;
       });
   half.offsets = IntView(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::half_offsets"), n + 1);
-  const int num_pairs = exclusiveScan("oredem::broadphase::half_scan", upper, half.offsets);
+  const int num_pairs = exclusive_scan("oredem::broadphase::half_scan", upper, half.offsets);
   half.neighbors = IntView(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::half_neighbors"), num_pairs);
   full.offsets = fo;
   full.neighbors = fn;
@@ -513,7 +513,7 @@ inline void halfListOfFull(int n, const CrsRows& merged, NeighborList& half, Pai
             fp(k) = ho(j) + (old_fp(old_fo(i) + (k - begin)) - old_ho(j));
             continue;
           }
-          const int pos = lowerBound(fn.data(), fo(j), fo(j + 1), i);
+          const int pos = first_not_less(fn.data(), fo(j), fo(j + 1), i);
           fp(k) = ho(j) + (pos - fo(j) - lower(j));
         }
       });
@@ -521,17 +521,17 @@ inline void halfListOfFull(int n, const CrsRows& merged, NeighborList& half, Pai
 
 /// \brief Full list (merge of the pairs found once with their transpose, rows sorted), then the
 /// half list as the upper part of each row, then each full entry's half-list pair index.
-inline void halfAndFullLists(int n, const CrsRows& found, NeighborList& half, PairIncidenceList& full) {
-  const CrsRows merged = mergeWithTranspose("oredem::broadphase::full_list", n, found, found);
-  sortRows("oredem::broadphase::sort_full", merged);
-  halfListOfFull(n, merged, half, full);
+inline void half_and_full_lists(int n, const CrsRows& found, NeighborList& half, PairIncidenceList& full) {
+  const CrsRows merged = merge_with_transpose("oredem::broadphase::full_list", n, found, found);
+  sort_rows("oredem::broadphase::sort_full", merged);
+  half_list_of_full(n, merged, half, full);
 }
 
 /// \brief The transpose of \p rows (num_cols rows), each entry carrying its entry index in
 /// \p rows; rows ascending.
-inline PairIncidenceList transposeWithPairs(const std::string& label, const NeighborList& rows, int num_cols) {
+inline PairIncidenceList transpose_with_pairs(const std::string& label, const NeighborList& rows, int num_cols) {
   Kokkos::Profiling::pushRegion(label);
-  const int n = rows.numRows();
+  const int n = rows.num_rows();
   auto ro = rows.offsets;
   auto rn = rows.neighbors;
   IntView counts(label + "::count", num_cols);
@@ -541,7 +541,7 @@ inline PairIncidenceList transposeWithPairs(const std::string& label, const Neig
       });
   PairIncidenceList t;
   t.offsets = IntView(Kokkos::view_alloc(Kokkos::WithoutInitializing, label + "::offsets"), num_cols + 1);
-  const int total = exclusiveScan(label + "::scan", counts, t.offsets);
+  const int total = exclusive_scan(label + "::scan", counts, t.offsets);
   t.neighbors = IntView(Kokkos::view_alloc(Kokkos::WithoutInitializing, label + "::neighbors"), total);
   t.pairs = IntView(Kokkos::view_alloc(Kokkos::WithoutInitializing, label + "::pairs"), total);
   auto to = t.offsets;
@@ -560,8 +560,8 @@ inline PairIncidenceList transposeWithPairs(const std::string& label, const Neig
   Kokkos::parallel_for(
       label + "::sort", Policy(0, num_cols), KOKKOS_LAMBDA(const int c) {
         const int begin = to(c), end = to(c + 1);
-        sortAscending(tp.data() + begin, end - begin);
-        for (int k = begin; k < end; ++k) tn(k) = lowerBound(ro.data(), 0, n + 1, tp(k) + 1) - 1;
+        sort_ascending(tp.data() + begin, end - begin);
+        for (int k = begin; k < end; ++k) tn(k) = first_not_less(ro.data(), 0, n + 1, tp(k) + 1) - 1;
       });
   Kokkos::Profiling::popRegion();
   return t;
@@ -578,7 +578,7 @@ inline void BroadPhase::build(const PositionView& x, const RadiusView& radius, c
   const double skin = skin_;
   stats_ = BroadPhaseStats{};
 
-  const Kokkos::View<double*, MemorySpace> s = searchRadii(radius, alive, skin);
+  const Kokkos::View<double*, MemorySpace> s = search_radii(radius, alive, skin);
   double s_min = 0;
   int alive_count = 0;
   Kokkos::parallel_reduce(
@@ -593,11 +593,11 @@ inline void BroadPhase::build(const PositionView& x, const RadiusView& radius, c
   const double h0 = alive_count > 0 ? 2.0 * s_min : 1.0;
 
   // Particle-particle.
-  const GridHierarchy grid = buildGridHierarchy("oredem::broadphase::particle_grid", x, s, h0);
+  const GridHierarchy grid = build_grid_hierarchy("oredem::broadphase::particle_grid", x, s, h0);
   stats_.particle_levels = grid.num_levels;
   SearchReport pp;
-  const CrsRows found = searchRows("oredem::broadphase::particle_pairs", n, ParticlePairSearch{grid, x, s}, capacity_, pp);
-  halfAndFullLists(n, found, half_, full_);
+  const CrsRows found = search_rows("oredem::broadphase::particle_pairs", n, ParticlePairSearch{grid, x, s}, capacity_, pp);
+  half_and_full_lists(n, found, half_, full_);
   stats_.particle_candidates = pp.tests;
   stats_.refills += pp.refilled ? 1 : 0;
 
@@ -614,23 +614,23 @@ inline void BroadPhase::build(const PositionView& x, const RadiusView& radius, c
         centre(t) = 0.5 * (lo + hi);
         rho(t) = 0.5 * norm(hi - lo) + 0.5 * skin;
       });
-  const GridHierarchy tgrid = buildGridHierarchy("oredem::broadphase::triangle_grid", centre, rho, h0);
+  const GridHierarchy tgrid = build_grid_hierarchy("oredem::broadphase::triangle_grid", centre, rho, h0);
   stats_.triangle_levels = tgrid.num_levels;
   SearchReport pt;
-  const CrsRows from_particles = searchRows("oredem::broadphase::particle_triangles", n,
+  const CrsRows from_particles = search_rows("oredem::broadphase::particle_triangles", n,
                                             ParticleToTriangleSearch{tgrid, grid.level, x, s, triangles, skin}, triangle_capacity_, pt);
   const CrsRows from_triangles =
-      searchRows("oredem::broadphase::triangle_particles", nt,
+      search_rows("oredem::broadphase::triangle_particles", nt,
                  TriangleToParticleSearch{grid, tgrid.level, centre, rho, triangles, skin}, triangle_capacity_, pt);
-  const CrsRows merged = mergeWithTranspose("oredem::broadphase::particle_triangle_list", n, from_particles, from_triangles);
-  sortRows("oredem::broadphase::sort_particle_triangles", merged);
+  const CrsRows merged = merge_with_transpose("oredem::broadphase::particle_triangle_list", n, from_particles, from_triangles);
+  sort_rows("oredem::broadphase::sort_particle_triangles", merged);
   particle_triangles_.offsets = merged.offsets;
   particle_triangles_.neighbors = merged.items;
-  triangle_particles_ = transposeWithPairs("oredem::broadphase::triangle_side", particle_triangles_, nt);
+  triangle_particles_ = transpose_with_pairs("oredem::broadphase::triangle_side", particle_triangles_, nt);
   stats_.triangle_candidates = pt.tests;
   stats_.refills += pt.refilled ? 1 : 0;
 
-  // Reference state for needsRebuild, and what a patch needs.
+  // Reference state for needs_rebuild, and what a patch needs.
   grid_ = grid;
   triangle_grid_ = tgrid;
   grid_valid_ = IntView(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::grid_valid"), n);
@@ -655,7 +655,7 @@ inline void BroadPhase::build(const PositionView& x, const RadiusView& radius, c
   Kokkos::Profiling::popRegion();
 }
 
-inline bool BroadPhase::shapeChanged(const PositionView& x, const RadiusView& radius, const TriangleView& triangles) const {
+inline bool BroadPhase::shape_changed(const PositionView& x, const RadiusView& radius, const TriangleView& triangles) const {
   const int n = static_cast<int>(x.extent(0));
   return !built_ || n != static_cast<int>(x_ref_.extent(0)) || static_cast<int>(radius.extent(0)) != n ||
          static_cast<int>(triangles.extent(0)) != static_cast<int>(triangles_ref_.extent(0));
@@ -669,7 +669,7 @@ inline void BroadPhase::displacement2(const PositionView& x, const RadiusView& r
   const auto x_ref = x_ref_;
   const auto r_ref = r_ref_;
   const auto t_ref = triangles_ref_;
-  // One pass over the particles, then the triangles: needsRebuild's two reductions in one.
+  // One pass over the particles, then the triangles: needs_rebuild's two reductions in one.
   Kokkos::parallel_reduce(
       "oredem::broadphase::guard_displacement", broadphase::Policy(0, n + nt),
       KOKKOS_LAMBDA(const int k, double& m) {
@@ -689,7 +689,7 @@ inline void BroadPhase::displacement2(const PositionView& x, const RadiusView& r
       Kokkos::Max<double, MemorySpace>(out));
 }
 
-inline bool BroadPhase::needsRebuild(const PositionView& x, const RadiusView& radius, const AliveView& alive,
+inline bool BroadPhase::needs_rebuild(const PositionView& x, const RadiusView& radius, const AliveView& alive,
                                      const TriangleView& triangles) const {
   const int n = static_cast<int>(x.extent(0));
   const int nt = static_cast<int>(triangles.extent(0));
@@ -716,7 +716,7 @@ inline bool BroadPhase::needsRebuild(const PositionView& x, const RadiusView& ra
         }
       },
       Kokkos::Max<double>(moved2));
-  const double wall2 = broadphase::maxVertexDisplacement2(triangles, t_ref);
+  const double wall2 = broadphase::max_vertex_displacement2(triangles, t_ref);
   Kokkos::Profiling::popRegion();
   const double half_skin2 = math::square(0.5 * skin_);
   return !(moved2 <= half_skin2) || !(wall2 <= half_skin2);
@@ -755,7 +755,7 @@ inline bool BroadPhase::patch(const PositionView& x, const RadiusView& radius, c
         live_now(k) = radius(i) > 0 && (!has_alive || alive(i) != 0) ? 1 : 0;
       });
 
-  // Every other slot must be as needsRebuild() wants it (same radius, within skin/2 of its
+  // Every other slot must be as needs_rebuild() wants it (same radius, within skin/2 of its
   // reference), and so must the walls: otherwise the next step rebuilds anyway (or a change
   // was not declared), so build now.
   {
@@ -777,7 +777,7 @@ inline bool BroadPhase::patch(const PositionView& x, const RadiusView& radius, c
           }
         },
         Kokkos::Max<double>(moved2));
-    const double wall2 = maxVertexDisplacement2(triangles, triangles_ref_);
+    const double wall2 = max_vertex_displacement2(triangles, triangles_ref_);
     const double half_skin2 = math::square(0.5 * skin);
     if (!(moved2 <= half_skin2) || !(wall2 <= half_skin2)) return false;
   }
@@ -807,8 +807,8 @@ inline bool BroadPhase::patch(const PositionView& x, const RadiusView& radius, c
         KOKKOS_LAMBDA(const int k, double& c) {
           const int f = rows(k);
           const double sf = radius(f) + 0.5 * skin;
-          for (int l = 0; l < grid.num_levels; ++l) c += grid.queryCells(x(f), sf, l);
-          for (int l = 0; l < tgrid.num_levels; ++l) c += tgrid.queryCells(x(f), sf, l);
+          for (int l = 0; l < grid.num_levels; ++l) c += grid.query_cells(x(f), sf, l);
+          for (int l = 0; l < tgrid.num_levels; ++l) c += tgrid.query_cells(x(f), sf, l);
         },
         cells);
     if (!(cells <= 32.0 * (stats_.alive + nt) + 4096.0)) return false;
@@ -852,9 +852,9 @@ inline bool BroadPhase::patch(const PositionView& x, const RadiusView& radius, c
   // Rows of both sides: twice the hint; a refill here does not grow the builds' hints.
   int capacity = 2 * capacity_, triangle_capacity = triangle_capacity_;
   SearchReport pp, pt;
-  const CrsRows new_pairs = searchRows("oredem::broadphase::patch_pairs", k_rows,
+  const CrsRows new_pairs = search_rows("oredem::broadphase::patch_pairs", k_rows,
                                        PatchPairSearch{grid_, grid_valid_, x_ref_, r_ref_, rows, d_inserted, skin}, capacity, pp);
-  const CrsRows new_triangles = searchRows("oredem::broadphase::patch_triangles", k_rows,
+  const CrsRows new_triangles = search_rows("oredem::broadphase::patch_triangles", k_rows,
                                            PatchTriangleSearch{triangle_grid_, x_ref_, r_ref_, rows, triangles_ref_, skin},
                                            triangle_capacity, pt);
   IntView row_of_slot(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::patch_row_of_slot"), n);
@@ -888,7 +888,7 @@ inline bool BroadPhase::patch(const PositionView& x, const RadiusView& radius, c
         });
     CrsRows merged;
     merged.offsets = IntView(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::full_offsets"), n + 1);
-    const int total = exclusiveScan("oredem::broadphase::patch_full_scan", counts, merged.offsets);
+    const int total = exclusive_scan("oredem::broadphase::patch_full_scan", counts, merged.offsets);
     merged.items = IntView(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::full_neighbors"), total);
     const auto mo = merged.offsets;
     const auto mi = merged.items;
@@ -920,14 +920,14 @@ inline bool BroadPhase::patch(const PositionView& x, const RadiusView& radius, c
     // none (sorting every row was a third of a patch of a dense fragment bed).
     // Rows whose entries are exactly the old ones: kept all of them, gained none.
     IntView same(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::patch_same_rows"), n);
-    const int old_rows = full_.numRows();
+    const int old_rows = full_.num_rows();
     Kokkos::parallel_for(
         "oredem::broadphase::patch_sort_full", Policy(0, n), KOKKOS_LAMBDA(const int i) {
           const int begin = mo(i), end = mo(i + 1);
           same(i) = !changed(i) && i < n_ref && i < old_rows && kept_end(i) == end &&
                     end - begin == fo(i + 1) - fo(i);
           if (changed(i)) {
-            sortAscending(mi.data() + begin, end - begin);
+            sort_ascending(mi.data() + begin, end - begin);
             return;
           }
           for (int k = kept_end(i); k < end; ++k) {
@@ -941,7 +941,7 @@ inline bool BroadPhase::patch(const PositionView& x, const RadiusView& radius, c
           }
         });
     const PreviousLists previous{full_, half_, same};
-    halfListOfFull(n, merged, half_, full_, previous);
+    half_list_of_full(n, merged, half_, full_, previous);
     kept_pairs_ = same;
   }
 
@@ -954,7 +954,7 @@ inline bool BroadPhase::patch(const PositionView& x, const RadiusView& radius, c
     const auto qi = new_triangles.items;
     IntView counts(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::patch_triangle_count"), n);
     IntView kept(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::patch_kept_triangle_rows"), n);
-    const int old_rows = particle_triangles_.numRows();
+    const int old_rows = particle_triangles_.num_rows();
     Kokkos::parallel_for(
         "oredem::broadphase::patch_triangle_count", Policy(0, n), KOKKOS_LAMBDA(const int i) {
           kept(i) = !changed(i) && i < n_ref && i < old_rows;  // untouched rows are copied as they were
@@ -969,7 +969,7 @@ inline bool BroadPhase::patch(const PositionView& x, const RadiusView& radius, c
         });
     CrsRows merged;
     merged.offsets = IntView(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::particle_triangle_offsets"), n + 1);
-    const int total = exclusiveScan("oredem::broadphase::patch_triangle_scan", counts, merged.offsets);
+    const int total = exclusive_scan("oredem::broadphase::patch_triangle_scan", counts, merged.offsets);
     merged.items = IntView(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::particle_triangle_items"), total);
     const auto mo = merged.offsets;
     const auto mi = merged.items;
@@ -980,7 +980,7 @@ inline bool BroadPhase::patch(const PositionView& x, const RadiusView& radius, c
             const int k = row_of_slot(i);
             if (k >= 0) {
               for (int e = qo(k); e < qo(k + 1); ++e) mi(p++) = qi(e);
-              sortAscending(mi.data() + mo(i), p - mo(i));
+              sort_ascending(mi.data() + mo(i), p - mo(i));
             }
           } else if (i < n_ref) {
             for (int e = to(i); e < to(i + 1); ++e) mi(p++) = tn(e);
@@ -989,7 +989,7 @@ inline bool BroadPhase::patch(const PositionView& x, const RadiusView& radius, c
     particle_triangles_.offsets = merged.offsets;
     particle_triangles_.neighbors = merged.items;
     kept_triangles_ = kept;
-    triangle_particles_ = transposeWithPairs("oredem::broadphase::triangle_side", particle_triangles_, nt);
+    triangle_particles_ = transpose_with_pairs("oredem::broadphase::triangle_side", particle_triangles_, nt);
   }
   ++patches_since_build_;
   return true;

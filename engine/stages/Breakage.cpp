@@ -134,8 +134,8 @@ void Simulation::hand_over_stored_energy() {
   auto pair_table = pair_table_;
   auto wall_material = wall_material_;
   auto triangle_wall = walls_.triangle_wall();
-  const PairIncidenceList full = broad_.particleFull();
-  const NeighborList pp_list = broad_.particlePairs(), pw_list = broad_.particleTriangles();
+  const PairIncidenceList full = broad_.particle_full();
+  const NeighborList pp_list = broad_.particle_pairs(), pw_list = broad_.particle_triangles();
   auto pp_row = pp_row_, pw_row = pw_row_;
   const PairArrays pp = pp_, pw = pw_;
   // Whether a contact of fresh fragment i with particle j takes part: j not fresh (a sibling, or a
@@ -189,7 +189,7 @@ void Simulation::hand_over_stored_energy() {
   auto d_lambda = Kokkos::create_mirror_view_and_copy(MemorySpace(), h_lambda);
   // The contacts that take part start at lambda K_c s (their normal force was 0: fresh history).
   Kokkos::parallel_for(
-      "oredem::handover_pp", Policy(0, pp_list.numPairs()), KOKKOS_LAMBDA(const int pair) {
+      "oredem::handover_pp", Policy(0, pp_list.num_pairs()), KOKKOS_LAMBDA(const int pair) {
         if (!pp.touching(pair)) return;
         const int i = pp_row(pair), j = pp_list.neighbors(pair);
         if (fresh(i) == fresh(j)) return;
@@ -201,7 +201,7 @@ void Simulation::hand_over_stored_energy() {
         start_loaded(pp, pair, d_lambda(f), k.kc);
       });
   Kokkos::parallel_for(
-      "oredem::handover_pw", Policy(0, pw_list.numPairs()), KOKKOS_LAMBDA(const int pair) {
+      "oredem::handover_pw", Policy(0, pw_list.num_pairs()), KOKKOS_LAMBDA(const int pair) {
         if (!pw.touching(pair)) return;
         const int i = pw_row(pair);
         if (!fresh(i) || !(d_lambda(i) > 0)) return;

@@ -31,10 +31,10 @@ std::int64_t Simulation::pairs_kept_apart() const {
   auto horizon = pp_horizon_;
   auto touching = pp_.touching;
   auto row = pp_row_;
-  const NeighborList list = broad_.particlePairs();
+  const NeighborList list = broad_.particle_pairs();
   std::int64_t count = 0;
   Kokkos::parallel_reduce(
-      "oredem::pairs_kept_apart", Policy(0, list.numPairs()),
+      "oredem::pairs_kept_apart", Policy(0, list.num_pairs()),
       KOKKOS_LAMBDA(const int pair, std::int64_t& c) {
         const int i = row(pair), j = list.neighbors(pair);
         if (touching(pair) || paths.radius(i) < 0 || paths.radius(j) < 0) return;
@@ -53,10 +53,10 @@ void Simulation::compute_forces() {
                             particles_.material, particles_.alive, fresh_pending_ ? fresh_ : Kokkos::View<int*, MemorySpace>()};
   const DeviceShapeAccessor shapes = shapes_.device_accessor();
 
-  const int num_pairs = broad_.particlePairs().numPairs();
+  const int num_pairs = broad_.particle_pairs().num_pairs();
   using PairForces = ParticlePairForces;
   bound_motion();
-  const PairForces pair_forces{state,   shapes, materials_, pair_table_, broad_.particlePairs(), pp_row_, pp_, dt_, radius_,
+  const PairForces pair_forces{state,   shapes, materials_, pair_table_, broad_.particle_pairs(), pp_row_, pp_, dt_, radius_,
                                pp_horizon_, path_};
   // Dynamic chunks: the cost of a pair ranges from a distance test (bounding spheres apart) to
   // GJK/EPA on two many-vertex fragments, and the fragments of a breakage sit in a few rows, so
@@ -70,14 +70,14 @@ void Simulation::compute_forces() {
   WallContactInput<DeviceWallAccessor> walls{walls_.triangles(), walls_.triangle_wall(), sharp_edges_, wall_material_,
                                              walls_.accessor()};
   pw_storage_.swap_history(pw_);  // the wall kernel reads the previous step's history, writes this step's
-  ParticleWallForces<DeviceWallAccessor> wall_forces{state, shapes, materials_, pair_table_, broad_.particleTriangles(),
+  ParticleWallForces<DeviceWallAccessor> wall_forces{state, shapes, materials_, pair_table_, broad_.particle_triangles(),
                                                      pw_row_, walls, pw_, dt_};
-  Kokkos::parallel_for("oredem::particle_wall_forces", Policy(0, broad_.particleTriangles().numPairs()), wall_forces);
+  Kokkos::parallel_for("oredem::particle_wall_forces", Policy(0, broad_.particle_triangles().num_pairs()), wall_forces);
 
   if (fresh_pending_ && !handover_budget_.empty()) hand_over_stored_energy();  // fragment_inheritance stored_energy
 
-  AccumulateContactForces sum{particles_.position, particles_.alive, broad_.particleFull(), pp_.force, pp_.point,
-                              pp_.touching, broad_.particleTriangles(), pw_.force, pw_.point, pw_.touching,
+  AccumulateContactForces sum{particles_.position, particles_.alive, broad_.particle_full(), pp_.force, pp_.point,
+                              pp_.touching, broad_.particle_triangles(), pw_.force, pw_.point, pw_.touching,
                               particles_.force, particles_.torque};
   if (strain_energy_wanted())
     sum.ecs = StrainEnergy{particles_.strain_energy, particles_.mass, particles_.size, particles_.material, materials_,

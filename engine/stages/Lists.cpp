@@ -29,7 +29,7 @@ void Simulation::build_lists(const std::vector<int>& changed) {
         "oredem::bounding_radii", Policy(0, n),
         KOKKOS_LAMBDA(const int i) { radius(i) = alive(i) ? shapes.bounding_radius(shape(i)) : -1.0; });
   }
-  const NeighborList old_pp = broad_.particlePairs(), old_pw = broad_.particleTriangles();
+  const NeighborList old_pp = broad_.particle_pairs(), old_pw = broad_.particle_triangles();
   const auto old_pp_keys = pp_keys_, old_pw_keys = pw_keys_;
   const PairArrays old_pp_arrays = pp_, old_pw_arrays = pw_;
 
@@ -50,7 +50,7 @@ void Simulation::build_lists(const std::vector<int>& changed) {
       const double skin = rule_skin();
       if (skin != skin_) {
         skin_ = skin;
-        broad_.setSkin(skin_);
+        broad_.set_skin(skin_);
       }
     }
     broad_.build(x, radius_, alive, walls_.triangles());
@@ -59,26 +59,26 @@ void Simulation::build_lists(const std::vector<int>& changed) {
 
   // The per-pair part: pair rows, contact keys, per-pair arrays, and the contact history
   // carried over from the lists before.
-  const NeighborList& pp = broad_.particlePairs();
-  const NeighborList& pw = broad_.particleTriangles();
+  const NeighborList& pp = broad_.particle_pairs();
+  const NeighborList& pw = broad_.particle_triangles();
 
-  pp_row_ = pp_row_buffer_.view(pp.numPairs(), "oredem::pp_row");
-  pw_row_ = pw_row_buffer_.view(pw.numPairs(), "oredem::pw_row");
+  pp_row_ = pp_row_buffer_.view(pp.num_pairs(), "oredem::pp_row");
+  pw_row_ = pw_row_buffer_.view(pw.num_pairs(), "oredem::pw_row");
   fill_pair_rows(pp, pp_row_);
   fill_pair_rows(pw, pw_row_);
   // The keys and the history in the buffers the old ones are not in (the remap reads those).
-  pp_keys_ = pp_key_buffers_.other(pp_keys_, pp.numPairs(), "oredem::pp_keys");
-  pw_keys_ = pw_key_buffers_.other(pw_keys_, pw.numPairs(), "oredem::pw_keys");
+  pp_keys_ = pp_key_buffers_.other(pp_keys_, pp.num_pairs(), "oredem::pp_keys");
+  pw_keys_ = pw_key_buffers_.other(pw_keys_, pw.num_pairs(), "oredem::pw_keys");
   fill_contact_keys(pp, pp_row_, particles_.id, true, pp_keys_);
   fill_contact_keys(pw, pw_row_, particles_.id, false, pw_keys_);
-  pp_storage_.resize(pp_, pp.numPairs(), lists_built_);  // remapped below: every pair's history written
-  pw_storage_.resize(pw_, pw.numPairs(), lists_built_);
+  pp_storage_.resize(pp_, pp.num_pairs(), lists_built_);  // remapped below: every pair's history written
+  pw_storage_.resize(pw_, pw.num_pairs(), lists_built_);
   if (lists_built_) {
     // After a patch, the rows it kept take their history by position (no key search).
     remap_contact_history(old_pp, old_pp_keys, old_pp_arrays.history, pp, pp_row_, pp_keys_, pp_.history, pp_.touching,
-                          broad_.rowsKeptPairs());
+                          broad_.rows_kept_pairs());
     remap_contact_history(old_pw, old_pw_keys, old_pw_arrays.history, pw, pw_row_, pw_keys_, pw_.history, pw_.touching,
-                          broad_.rowsKeptTriangles());
+                          broad_.rows_kept_triangles());
   }
   lists_built_ = true;
   reset_list_guard();
@@ -90,7 +90,7 @@ void Simulation::build_lists(const std::vector<int>& changed) {
     for (int s = 0; s < shapes_.num_shapes() && !polyhedra; ++s) polyhedra = shapes.kind(s) != ShapeKind::sphere;
   }
   if (polyhedra && n > 0) {
-    pp_horizon_ = horizon_buffer_.view(pp.numPairs(), "oredem::pp_separation_horizon");
+    pp_horizon_ = horizon_buffer_.view(pp.num_pairs(), "oredem::pp_separation_horizon");
     path_ = path_buffer_.view(n, "oredem::path");
     Kokkos::deep_copy(pp_horizon_, std::int64_t(0));
     Kokkos::deep_copy(path_, std::int64_t(0));
@@ -122,7 +122,7 @@ bool Simulation::lists_outrun() {
   const Kokkos::pair<int, int> slots(0, particles_.num_slots());
   const auto x = Kokkos::subview(particles_.position, slots);
   const auto alive = Kokkos::subview(particles_.alive, slots);
-  if (broad_.shapeChanged(x, radius_, walls_.triangles())) return true;
+  if (broad_.shape_changed(x, radius_, walls_.triangles())) return true;
   const auto guard = guard_;
   const auto moved = guard_moved_;
   broad_.displacement2(x, radius_, alive, walls_.triangles(), moved);

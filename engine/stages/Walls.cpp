@@ -26,7 +26,7 @@ void Simulation::account_energy() {
   }
 
   // Each wall sums its triangles' pairs in the fixed order of the triangle-side list.
-  const PairIncidenceList tp = broad_.triangleParticles();
+  const PairIncidenceList tp = broad_.triangle_particles();
   auto force = pw_.force, point = pw_.point;
   auto begin = wall_triangle_begin_;
   auto reports = wall_reports_;
@@ -38,8 +38,8 @@ void Simulation::account_energy() {
         WallReport r;
         r.work = reports(w).work;
         for (int t = begin(w); t < begin(w + 1); ++t) {
-          for (int k = 0; k < tp.numNeighbor(t); ++k) {
-            const int pair = tp.getPair(t, k);
+          for (int k = 0; k < tp.num_neighbors(t); ++k) {
+            const int pair = tp.pair_index(t, k);
             const Vec3 f = force(pair), c = point(pair);  // force on the wall
             r.force += f;
             r.torque += cross(c, f);

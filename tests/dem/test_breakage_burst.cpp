@@ -104,16 +104,16 @@ std::vector<typename V::non_const_value_type> to_vector(const V& v) {
 Lists lists_of(const Simulation& sim) {
   const BroadPhase& b = sim.broad_phase();
   Lists l;
-  l.half_offsets = to_vector(b.particlePairs().offsets);
-  l.half_neighbors = to_vector(b.particlePairs().neighbors);
-  l.full_offsets = to_vector(b.particleFull().offsets);
-  l.full_neighbors = to_vector(b.particleFull().neighbors);
-  l.full_pairs = to_vector(b.particleFull().pairs);
-  l.pt_offsets = to_vector(b.particleTriangles().offsets);
-  l.pt_neighbors = to_vector(b.particleTriangles().neighbors);
-  l.tp_offsets = to_vector(b.triangleParticles().offsets);
-  l.tp_neighbors = to_vector(b.triangleParticles().neighbors);
-  l.tp_pairs = to_vector(b.triangleParticles().pairs);
+  l.half_offsets = to_vector(b.particle_pairs().offsets);
+  l.half_neighbors = to_vector(b.particle_pairs().neighbors);
+  l.full_offsets = to_vector(b.particle_full().offsets);
+  l.full_neighbors = to_vector(b.particle_full().neighbors);
+  l.full_pairs = to_vector(b.particle_full().pairs);
+  l.pt_offsets = to_vector(b.particle_triangles().offsets);
+  l.pt_neighbors = to_vector(b.particle_triangles().neighbors);
+  l.tp_offsets = to_vector(b.triangle_particles().offsets);
+  l.tp_neighbors = to_vector(b.triangle_particles().neighbors);
+  l.tp_pairs = to_vector(b.triangle_particles().pairs);
   const std::vector<std::int64_t> id = to_vector(sim.particles().id);
   for (int i = 0; i + 1 < static_cast<int>(l.half_offsets.size()); ++i)
     for (int p = l.half_offsets[i]; p < l.half_offsets[i + 1]; ++p) {

@@ -76,19 +76,19 @@ TEST_CASE("remap_contact_history: lasting pairs keep their history, new and re-u
   const auto old_id = device_view(old_ids, "test::old_id");
   const auto new_id = device_view(new_ids, "test::new_id");
 
-  Kokkos::View<int*, MemorySpace> old_row("test::old_row", old_list.numPairs()), new_row("test::new_row", new_list.numPairs());
+  Kokkos::View<int*, MemorySpace> old_row("test::old_row", old_list.num_pairs()), new_row("test::new_row", new_list.num_pairs());
   fill_pair_rows(old_list, old_row);
   fill_pair_rows(new_list, new_row);
-  Kokkos::View<ContactKey*, MemorySpace> old_keys("test::old_keys", old_list.numPairs());
-  Kokkos::View<ContactKey*, MemorySpace> new_keys("test::new_keys", new_list.numPairs());
+  Kokkos::View<ContactKey*, MemorySpace> old_keys("test::old_keys", old_list.num_pairs());
+  Kokkos::View<ContactKey*, MemorySpace> new_keys("test::new_keys", new_list.num_pairs());
   fill_contact_keys(old_list, old_row, old_id, true, old_keys);
   fill_contact_keys(new_list, new_row, new_id, true, new_keys);
 
   std::vector<ContactHistory> old_h;
-  for (int k = 0; k < old_list.numPairs(); ++k) old_h.push_back(distinct_history(k));
+  for (int k = 0; k < old_list.num_pairs(); ++k) old_h.push_back(distinct_history(k));
   const auto old_history = device_view(old_h, "test::old_history");
-  Kokkos::View<ContactHistory*, MemorySpace> new_history("test::new_history", new_list.numPairs());
-  Kokkos::View<unsigned char*, MemorySpace> new_touching("test::new_touching", new_list.numPairs());
+  Kokkos::View<ContactHistory*, MemorySpace> new_history("test::new_history", new_list.num_pairs());
+  Kokkos::View<unsigned char*, MemorySpace> new_touching("test::new_touching", new_list.num_pairs());
   remap_contact_history(old_list, old_keys, old_history, new_list, new_row, new_keys, new_history, new_touching);
 
   auto h = host(new_history);
@@ -97,7 +97,7 @@ TEST_CASE("remap_contact_history: lasting pairs keep their history, new and re-u
   // New pair k: (0,1) was old pair 0; (0,2) and (2,3) are the old slots' pairs with another
   // particle in slot 2 (a new id: the key differs); (0,3) and (1,2) are new; (1,3) was old pair 2.
   const int from_old[6] = {0, -1, -1, -1, 2, -1};
-  for (int k = 0; k < new_list.numPairs(); ++k) {
+  for (int k = 0; k < new_list.num_pairs(); ++k) {
     INFO("new pair " << k);
     if (from_old[k] >= 0) {
       CHECK(same_history(h(k), old_h[from_old[k]]));

@@ -2,7 +2,7 @@
 // Host scenes for the broad-phase tests (test_neighbor_list.cpp, test_neighbor_patch.cpp):
 // particles and triangles in host vectors, their device copies, and the O(N^2) brute-force
 // candidate lists with the build's own arithmetic, and the invariants every built or patched
-// BroadPhase must keep (checkInvariants).
+// BroadPhase must keep (check_invariants).
 
 #include <catch2/catch.hpp>
 
@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "core/DeviceCopy.hpp"
 #include "kernels/NeighborList.hpp"
 
 namespace oredem::test {
@@ -25,7 +26,7 @@ struct Scene {
   double skin = 0;
 };
 
-inline Triangle makeTriangle(const Vec3& a, const Vec3& b, const Vec3& c) {
+inline Triangle make_triangle(const Vec3& a, const Vec3& b, const Vec3& c) {
   Triangle t;
   t.a = a;
   t.b = b;
@@ -34,16 +35,7 @@ inline Triangle makeTriangle(const Vec3& a, const Vec3& b, const Vec3& c) {
   return t;
 }
 
-template <class T>
-Kokkos::View<T*, MemorySpace> toDevice(const std::vector<T>& v, const char* label) {
-  Kokkos::View<T*, MemorySpace> d(std::string(label), v.size());
-  auto h = Kokkos::create_mirror_view(d);
-  for (std::size_t i = 0; i < v.size(); ++i) h(i) = v[i];
-  Kokkos::deep_copy(d, h);
-  return d;
-}
-
-inline std::vector<int> toHost(const Kokkos::View<int*, MemorySpace>& d) {
+inline std::vector<int> to_host(const Kokkos::View<int*, MemorySpace>& d) {
   auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), d);
   return std::vector<int>(h.data(), h.data() + h.extent(0));
 }
@@ -54,21 +46,21 @@ struct DeviceScene {
   Kokkos::View<int*, MemorySpace> alive;
   Kokkos::View<Triangle*, MemorySpace> tris;
   explicit DeviceScene(const Scene& s)
-      : x(toDevice(s.x, "x")), r(toDevice(s.r, "r")), alive(toDevice(s.alive, "alive")), tris(toDevice(s.tris, "tris")) {}
+      : x(to_device("x", s.x)), r(to_device("r", s.r)), alive(to_device("alive", s.alive)), tris(to_device("tris", s.tris)) {}
 };
 
 inline bool live(const Scene& s, int i) { return s.alive[i] != 0 && s.r[i] > 0; }
 
 using Rows = std::vector<std::vector<int>>;
 
-inline Rows rowsOf(const std::vector<int>& offsets, const std::vector<int>& items) {
+inline Rows rows_of(const std::vector<int>& offsets, const std::vector<int>& items) {
   Rows rows(offsets.size() - 1);
   for (std::size_t i = 0; i + 1 < offsets.size(); ++i) rows[i].assign(items.begin() + offsets[i], items.begin() + offsets[i + 1]);
   return rows;
 }
 
 /// Brute-force half list (rows of j > i) with the build's arithmetic: |xi - xj| <= ri + rj + skin.
-inline Rows brutePairs(const Scene& s) {
+inline Rows brute_pairs(const Scene& s) {
   const int n = static_cast<int>(s.x.size());
   Rows rows(n);
   for (int i = 0; i < n; ++i) {
@@ -83,7 +75,7 @@ inline Rows brutePairs(const Scene& s) {
 }
 
 /// Brute-force particle-triangle rows: the triangle within r + skin of the centre.
-inline Rows bruteTriangles(const Scene& s) {
+inline Rows brute_triangles(const Scene& s) {
   const int n = static_cast<int>(s.x.size());
   Rows rows(n);
   for (int i = 0; i < n; ++i) {
@@ -91,7 +83,7 @@ inline Rows bruteTriangles(const Scene& s) {
     const double reach = s.r[i] + 0.5 * s.skin + 0.5 * s.skin;
     for (int t = 0; t < static_cast<int>(s.tris.size()); ++t) {
       const Triangle& tr = s.tris[t];
-      if (squaredDistancePointTriangle(s.x[i], tr.a, tr.b, tr.c) <= reach * reach) rows[i].push_back(t);
+      if (squared_distance_point_triangle(s.x[i], tr.a, tr.b, tr.c) <= reach * reach) rows[i].push_back(t);
     }
   }
   return rows;
@@ -99,10 +91,10 @@ inline Rows bruteTriangles(const Scene& s) {
 
 /// The invariants of NeighborList.hpp: the full list is both sides of the half list with the
 /// pair index of each entry; the triangle side is the transpose with the entry index.
-inline void checkInvariants(const BroadPhase& bp) {
-  const auto half_off = toHost(bp.particlePairs().offsets);
-  const auto half_nb = toHost(bp.particlePairs().neighbors);
-  const Rows half = rowsOf(half_off, half_nb);
+inline void check_invariants(const BroadPhase& bp) {
+  const auto half_off = to_host(bp.particle_pairs().offsets);
+  const auto half_nb = to_host(bp.particle_pairs().neighbors);
+  const Rows half = rows_of(half_off, half_nb);
   const int n = static_cast<int>(half.size());
   Rows expected_full(n);
   for (int i = 0; i < n; ++i)
@@ -114,10 +106,10 @@ inline void checkInvariants(const BroadPhase& bp) {
       expected_full[j].push_back(i);
     }
   for (auto& row : expected_full) std::sort(row.begin(), row.end());
-  const auto full_off = toHost(bp.particleFull().offsets);
-  const auto full_nb = toHost(bp.particleFull().neighbors);
-  const auto full_pairs = toHost(bp.particleFull().pairs);
-  CHECK(rowsOf(full_off, full_nb) == expected_full);
+  const auto full_off = to_host(bp.particle_full().offsets);
+  const auto full_nb = to_host(bp.particle_full().neighbors);
+  const auto full_pairs = to_host(bp.particle_full().pairs);
+  CHECK(rows_of(full_off, full_nb) == expected_full);
   int bad = 0;
   for (int i = 0; i < n; ++i)
     for (int k = full_off[i]; k < full_off[i + 1]; ++k) {
@@ -126,20 +118,20 @@ inline void checkInvariants(const BroadPhase& bp) {
       if (p < 0 || p >= static_cast<int>(half_nb.size()) || row != std::min(i, j) || half_nb[p] != std::max(i, j)) ++bad;
     }
   CHECK(bad == 0);
-  const auto pt_off = toHost(bp.particleTriangles().offsets);
-  const auto pt_nb = toHost(bp.particleTriangles().neighbors);
-  const Rows pt = rowsOf(pt_off, pt_nb);
-  const int nt = bp.triangleParticles().numRows();
+  const auto pt_off = to_host(bp.particle_triangles().offsets);
+  const auto pt_nb = to_host(bp.particle_triangles().neighbors);
+  const Rows pt = rows_of(pt_off, pt_nb);
+  const int nt = bp.triangle_particles().num_rows();
   Rows expected_tp(nt);
   for (int i = 0; i < static_cast<int>(pt.size()); ++i)
     for (size_t k = 0; k < pt[i].size(); ++k) {
       if (k > 0) CHECK(pt[i][k - 1] < pt[i][k]);
       expected_tp[pt[i][k]].push_back(i);
     }
-  const auto tp_off = toHost(bp.triangleParticles().offsets);
-  const auto tp_nb = toHost(bp.triangleParticles().neighbors);
-  const auto tp_pairs = toHost(bp.triangleParticles().pairs);
-  CHECK(rowsOf(tp_off, tp_nb) == expected_tp);
+  const auto tp_off = to_host(bp.triangle_particles().offsets);
+  const auto tp_nb = to_host(bp.triangle_particles().neighbors);
+  const auto tp_pairs = to_host(bp.triangle_particles().pairs);
+  CHECK(rows_of(tp_off, tp_nb) == expected_tp);
   int bad_wall = 0;
   for (int t = 0; t < nt; ++t)
     for (int k = tp_off[t]; k < tp_off[t + 1]; ++k) {

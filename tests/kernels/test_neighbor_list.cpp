@@ -21,7 +21,7 @@ namespace {
 /// that fraction of radius ratio * r_min among fines of r_min), uniform in a cube sized so that
 /// the spheres fill \p fraction of it (overlaps allowed); some dead slots (alive 0, radius 0 or
 /// negative); random triangles of many sizes plus two faces of the cube and a degenerate one.
-Scene randomScene(int n, double ratio, double fraction, unsigned seed, int num_triangles = 0, double big_fraction = 0) {
+Scene random_scene(int n, double ratio, double fraction, unsigned seed, int num_triangles = 0, double big_fraction = 0) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   Scene s;
@@ -47,33 +47,33 @@ Scene randomScene(int n, double ratio, double fraction, unsigned seed, int num_t
     const double size = r_min * std::pow(200.0, u(rng)) * 0.2;  // 0.2 r_min .. 40 r_min
     auto corner = [&] { return c + size * Vec3{u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5}; };
     const Vec3 a = corner(), b = corner(), cc = corner();
-    s.tris.push_back(makeTriangle(a, b, cc));
+    s.tris.push_back(make_triangle(a, b, cc));
   }
   if (num_triangles > 0) {  // two faces of the cube, and a degenerate (collinear) triangle
     const Vec3 o{0, 0, 0}, ex{side, 0, 0}, ey{0, side, 0}, exy{side, side, 0};
-    s.tris.push_back(makeTriangle(o, ex, exy));
-    s.tris.push_back(makeTriangle(o, exy, ey));
-    s.tris.push_back(makeTriangle(Vec3{0, 0, 0.5 * side}, Vec3{side, side, 0.5 * side}, Vec3{0.5 * side, 0.5 * side, 0.5 * side}));
+    s.tris.push_back(make_triangle(o, ex, exy));
+    s.tris.push_back(make_triangle(o, exy, ey));
+    s.tris.push_back(make_triangle(Vec3{0, 0, 0.5 * side}, Vec3{side, side, 0.5 * side}, Vec3{0.5 * side, 0.5 * side, 0.5 * side}));
   }
   return s;
 }
 
 /// Checks every list of \p bp against brute force for the scene.
-void checkAgainstBruteForce(const Scene& s, const BroadPhase& bp) {
+void check_against_brute_force(const Scene& s, const BroadPhase& bp) {
   const int n = static_cast<int>(s.x.size());
   const int nt = static_cast<int>(s.tris.size());
   // Half list and particle-triangle list equal to brute force; the full list and the triangle
   // side as the invariants require (both sides of the half list with the pair index of each
   // entry; the transpose with the entry index), rows sorted.
-  const auto half = rowsOf(toHost(bp.particlePairs().offsets), toHost(bp.particlePairs().neighbors));
+  const auto half = rows_of(to_host(bp.particle_pairs().offsets), to_host(bp.particle_pairs().neighbors));
   REQUIRE(static_cast<int>(half.size()) == n);
-  CHECK(half == brutePairs(s));
-  CHECK(rowsOf(toHost(bp.particleTriangles().offsets), toHost(bp.particleTriangles().neighbors)) == bruteTriangles(s));
-  REQUIRE(bp.triangleParticles().numRows() == nt);
-  checkInvariants(bp);
+  CHECK(half == brute_pairs(s));
+  CHECK(rows_of(to_host(bp.particle_triangles().offsets), to_host(bp.particle_triangles().neighbors)) == brute_triangles(s));
+  REQUIRE(bp.triangle_particles().num_rows() == nt);
+  check_invariants(bp);
 }
 
-long long totalPairs(const std::vector<std::vector<int>>& rows) {
+long long total_pairs(const std::vector<std::vector<int>>& rows) {
   long long c = 0;
   for (const auto& r : rows) c += static_cast<long long>(r.size());
   return c;
@@ -96,13 +96,13 @@ TEST_CASE("broad phase equals brute force on polydisperse sets (25:1) with dead 
                         {"few big among many fines", 4000, 25.0, 0.5, 5u, 0.002}};
   for (const Case& c : cases) {
     SECTION(c.name) {
-      const Scene s = randomScene(c.n, c.ratio, c.fraction, c.seed, 300, c.big_fraction);
+      const Scene s = random_scene(c.n, c.ratio, c.fraction, c.seed, 300, c.big_fraction);
       const DeviceScene d(s);
       BroadPhase bp(s.skin);
       bp.build(d.x, d.r, d.alive, d.tris);
-      checkAgainstBruteForce(s, bp);
-      const long long pairs = totalPairs(brutePairs(s));
-      const long long wall_pairs = totalPairs(bruteTriangles(s));
+      check_against_brute_force(s, bp);
+      const long long pairs = total_pairs(brute_pairs(s));
+      const long long wall_pairs = total_pairs(brute_triangles(s));
       INFO("pairs " << pairs << ", particle-triangle pairs " << wall_pairs);
       CHECK(pairs > 0);
       CHECK(wall_pairs > 0);
@@ -130,67 +130,67 @@ TEST_CASE("broad phase: a big particle in a shell of fines (long rows, heapsort 
   s.alive.assign(s.x.size(), 1);
   // A wall mesh around it: a coarse box face and a fine strip of small triangles.
   const double a = big + 2 * r_min;
-  s.tris.push_back(makeTriangle({-a, -a, -a}, {a, -a, -a}, {a, a, -a}));
+  s.tris.push_back(make_triangle({-a, -a, -a}, {a, -a, -a}, {a, a, -a}));
   for (int k = 0; k < 100; ++k) {
     const double x0 = -a + 2 * a * k / 100.0, x1 = -a + 2 * a * (k + 1) / 100.0;
-    s.tris.push_back(makeTriangle({x0, -r_min, big + 1.5 * r_min}, {x1, -r_min, big + 1.5 * r_min}, {x1, r_min, big + 1.5 * r_min}));
+    s.tris.push_back(make_triangle({x0, -r_min, big + 1.5 * r_min}, {x1, -r_min, big + 1.5 * r_min}, {x1, r_min, big + 1.5 * r_min}));
   }
   const DeviceScene d(s);
   BroadPhase bp(s.skin);
   bp.build(d.x, d.r, d.alive, d.tris);
-  checkAgainstBruteForce(s, bp);
-  CHECK(bp.particleFull().numEntries() > 0);
-  const auto off = toHost(bp.particleFull().offsets);
+  check_against_brute_force(s, bp);
+  CHECK(bp.particle_full().num_entries() > 0);
+  const auto off = to_host(bp.particle_full().offsets);
   CHECK(off[1] - off[0] > 200);  // the big particle's row
-  const auto tp_off = toHost(bp.triangleParticles().offsets);
+  const auto tp_off = to_host(bp.triangle_particles().offsets);
   CHECK(tp_off[1] - tp_off[0] > 24);  // the coarse face's particles
 }
 
 TEST_CASE("broad phase without an alive view and without triangles", "[kernels][neighbor]") {
-  Scene s = randomScene(1500, 25.0, 0.3, 7u, 0);
+  Scene s = random_scene(1500, 25.0, 0.3, 7u, 0);
   s.alive.assign(s.x.size(), 1);  // radius <= 0 still marks dead slots
   const DeviceScene d(s);
   BroadPhase bp(s.skin);
   bp.build(d.x, d.r, Kokkos::View<int*, MemorySpace>(), d.tris);
-  checkAgainstBruteForce(s, bp);
-  CHECK(bp.particleTriangles().numPairs() == 0);
-  CHECK(bp.triangleParticles().numRows() == 0);
+  check_against_brute_force(s, bp);
+  CHECK(bp.particle_triangles().num_pairs() == 0);
+  CHECK(bp.triangle_particles().num_rows() == 0);
 
   SECTION("an empty set gives empty lists") {
     const Scene e;
     const DeviceScene de(e);
     BroadPhase empty(1e-3);
     empty.build(de.x, de.r, de.alive, de.tris);
-    CHECK(empty.particlePairs().numRows() == 0);
-    CHECK(empty.particlePairs().numPairs() == 0);
-    CHECK(empty.particleFull().numEntries() == 0);
+    CHECK(empty.particle_pairs().num_rows() == 0);
+    CHECK(empty.particle_pairs().num_pairs() == 0);
+    CHECK(empty.particle_full().num_entries() == 0);
   }
 }
 
 TEST_CASE("broad phase refill path: capacity 1 overflows, the lists are still exact", "[kernels][neighbor]") {
-  const Scene s = randomScene(2000, 25.0, 0.4, 11u, 200);
+  const Scene s = random_scene(2000, 25.0, 0.4, 11u, 200);
   const DeviceScene d(s);
   BroadPhase bp(s.skin, 1);
   REQUIRE(bp.capacity() == 1);
   bp.build(d.x, d.r, d.alive, d.tris);
   CHECK(bp.stats().refills > 0);
   CHECK(bp.capacity() > 1);
-  checkAgainstBruteForce(s, bp);
+  check_against_brute_force(s, bp);
   // The grown capacity fits the next build of the same state: no refill, same lists.
-  const auto first = toHost(bp.particlePairs().neighbors);
+  const auto first = to_host(bp.particle_pairs().neighbors);
   bp.build(d.x, d.r, d.alive, d.tris);
   CHECK(bp.stats().refills == 0);
-  CHECK(toHost(bp.particlePairs().neighbors) == first);
-  checkAgainstBruteForce(s, bp);
-  // Forcing it again with setCapacity.
-  bp.setCapacity(1);
+  CHECK(to_host(bp.particle_pairs().neighbors) == first);
+  check_against_brute_force(s, bp);
+  // Forcing it again with set_capacity.
+  bp.set_capacity(1);
   bp.build(d.x, d.r, d.alive, d.tris);
   CHECK(bp.stats().refills > 0);
-  checkAgainstBruteForce(s, bp);
+  check_against_brute_force(s, bp);
 }
 
 TEST_CASE("broad phase rebuild criterion (Verlet skin)", "[kernels][neighbor]") {
-  Scene s = randomScene(800, 25.0, 0.2, 21u, 50);
+  Scene s = random_scene(800, 25.0, 0.2, 21u, 50);
   const double skin = s.skin;
   const int i = [&] {
     for (int k = 0; k < static_cast<int>(s.x.size()); ++k)
@@ -207,13 +207,13 @@ TEST_CASE("broad phase rebuild criterion (Verlet skin)", "[kernels][neighbor]") 
   BroadPhase bp(skin);
   {
     const DeviceScene d(s);
-    CHECK(bp.needsRebuild(d.x, d.r, d.alive, d.tris));  // nothing built yet
+    CHECK(bp.needs_rebuild(d.x, d.r, d.alive, d.tris));  // nothing built yet
     bp.build(d.x, d.r, d.alive, d.tris);
-    CHECK_FALSE(bp.needsRebuild(d.x, d.r, d.alive, d.tris));
+    CHECK_FALSE(bp.needs_rebuild(d.x, d.r, d.alive, d.tris));
   }
   auto check = [&](const Scene& changed) {
     const DeviceScene d(changed);
-    return bp.needsRebuild(d.x, d.r, d.alive, d.tris);
+    return bp.needs_rebuild(d.x, d.r, d.alive, d.tris);
   };
   const Vec3 dir = normalized(Vec3{1, 2, -2});
   Scene m = s;
@@ -267,7 +267,7 @@ TEST_CASE("broad phase scaling: candidates per particle stay bounded as N grows"
     double per_particle[2] = {0, 0};
     const int sizes[2] = {2000, 16000};
     for (int k = 0; k < 2; ++k) {
-      const Scene s = randomScene(sizes[k], ratio, 0.3, 100u + k, 0, mix.big_fraction);
+      const Scene s = random_scene(sizes[k], ratio, 0.3, 100u + k, 0, mix.big_fraction);
       const DeviceScene d(s);
       BroadPhase bp(s.skin);
       bp.build(d.x, d.r, d.alive, d.tris);
@@ -283,24 +283,24 @@ TEST_CASE("broad phase scaling: candidates per particle stay bounded as N grows"
 TEST_CASE("broad phase lists drive a deterministic per-particle sum on the device", "[kernels][neighbor]") {
   // The documented pattern: one value per pair from the half list, then each particle sums its
   // pairs in the fixed order of its full row; compared with the same sum on the host.
-  const Scene s = randomScene(2000, 25.0, 0.5, 41u, 100);
+  const Scene s = random_scene(2000, 25.0, 0.5, 41u, 100);
   const DeviceScene d(s);
   BroadPhase bp(s.skin);
   bp.build(d.x, d.r, d.alive, d.tris);
-  const NeighborList half = bp.particlePairs();
-  const PairIncidenceList full = bp.particleFull();
-  const NeighborList wall = bp.particleTriangles();
-  const PairIncidenceList wall_side = bp.triangleParticles();
-  const int n = half.numRows();
-  const int nt = wall_side.numRows();
-  Kokkos::View<Vec3*, MemorySpace> pair_force("pair_force", half.numPairs());
+  const NeighborList half = bp.particle_pairs();
+  const PairIncidenceList full = bp.particle_full();
+  const NeighborList wall = bp.particle_triangles();
+  const PairIncidenceList wall_side = bp.triangle_particles();
+  const int n = half.num_rows();
+  const int nt = wall_side.num_rows();
+  Kokkos::View<Vec3*, MemorySpace> pair_force("pair_force", half.num_pairs());
   Kokkos::parallel_for(
       "test::pair_forces", Kokkos::RangePolicy<ExecutionSpace>(0, n), KOKKOS_LAMBDA(const int i) {
-        for (int m = 0; m < half.numNeighbor(i); ++m) {
-          const int j = half.getNeighbor(i, m);
+        for (int m = 0; m < half.num_neighbors(i); ++m) {
+          const int j = half.neighbor(i, m);
           // A value whose sum depends on the order (z) but with no room for contraction into
           // FMAs, so host and device (also CUDA) agree bitwise.
-          pair_force(half.getPair(i, m)) = Vec3{static_cast<double>(i), static_cast<double>(j), 1.0 / (1.0 + i + j)};
+          pair_force(half.pair_index(i, m)) = Vec3{static_cast<double>(i), static_cast<double>(j), 1.0 / (1.0 + i + j)};
         }
       });
   Kokkos::View<Vec3*, MemorySpace> force("force", n);
@@ -308,25 +308,25 @@ TEST_CASE("broad phase lists drive a deterministic per-particle sum on the devic
   Kokkos::parallel_for(
       "test::sum_forces", Kokkos::RangePolicy<ExecutionSpace>(0, n), KOKKOS_LAMBDA(const int i) {
         Vec3 f{};
-        for (int m = 0; m < full.numNeighbor(i); ++m) {
-          const int j = full.getNeighbor(i, m);
-          f += (i < j ? 1.0 : -1.0) * pair_force(full.getPair(i, m));
+        for (int m = 0; m < full.num_neighbors(i); ++m) {
+          const int j = full.neighbor(i, m);
+          f += (i < j ? 1.0 : -1.0) * pair_force(full.pair_index(i, m));
         }
         force(i) = f;
       });
   Kokkos::parallel_for(
       "test::sum_wall", Kokkos::RangePolicy<ExecutionSpace>(0, nt), KOKKOS_LAMBDA(const int t) {
         double load = 0;
-        for (int m = 0; m < wall_side.numNeighbor(t); ++m) {
-          const int p = wall_side.getPair(t, m);  // the pair's entry in the per-particle list
-          load += 1.0 + 1e-3 * (wall_side.getNeighbor(t, m) + p % 7);
+        for (int m = 0; m < wall_side.num_neighbors(t); ++m) {
+          const int p = wall_side.pair_index(t, m);  // the pair's entry in the per-particle list
+          load += 1.0 + 1e-3 * (wall_side.neighbor(t, m) + p % 7);
         }
         wall_load(t) = load;
       });
   auto force_h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), force);
   auto load_h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), wall_load);
   // Host: the same sums, pairs in ascending neighbour order, from brute force.
-  const auto pairs = brutePairs(s);
+  const auto pairs = brute_pairs(s);
   std::vector<std::vector<int>> nb(n);
   for (int i = 0; i < n; ++i)
     for (int j : pairs[i]) {
@@ -346,8 +346,8 @@ TEST_CASE("broad phase lists drive a deterministic per-particle sum on the devic
   }
   CHECK(mismatches == 0);
   // Wall side: pair p of triangle t's m-th particle i is i's entry for t in the per-particle list.
-  const auto tri_rows = bruteTriangles(s);
-  const auto wall_off = toHost(wall.offsets);
+  const auto tri_rows = brute_triangles(s);
+  const auto wall_off = to_host(wall.offsets);
   std::vector<double> load(nt, 0.0);
   for (int i = 0; i < n; ++i)
     for (size_t m = 0; m < tri_rows[i].size(); ++m) {

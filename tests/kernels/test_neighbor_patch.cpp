@@ -1,7 +1,7 @@
 // BroadPhase::patch (kernels/NeighborList.hpp): fragments inserted into the lists instead of a
 // rebuild. Checked against O(N^2) brute force on the reference state (the untouched particles at
 // the positions of the last build, the changed slots at their current ones), against a build
-// over that state (the same arrays), and against the contact guarantee: while needsRebuild() is
+// over that state (the same arrays), and against the contact guarantee: while needs_rebuild() is
 // false, no pair of touching bounding spheres (nor sphere-triangle) is missing.
 #include <catch2/catch.hpp>
 
@@ -26,7 +26,7 @@ namespace {
 /// n particles, radii r_min 25^(u^3) (u uniform: from r_min to 25 r_min, most of them small, so
 /// that new particles meet particles of every level), in a cube filled to \p fraction, a few dead
 /// slots; random triangles of many sizes and two faces of the cube.
-Scene randomScene(int n, double fraction, unsigned seed, int num_triangles) {
+Scene random_scene(int n, double fraction, unsigned seed, int num_triangles) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   Scene s;
@@ -48,17 +48,17 @@ Scene randomScene(int n, double fraction, unsigned seed, int num_triangles) {
     const double size = r_min * std::pow(200.0, u(rng)) * 0.2;
     auto corner = [&] { return c + size * Vec3{u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5}; };
     const Vec3 a = corner(), b = corner(), cc = corner();
-    s.tris.push_back(makeTriangle(a, b, cc));
+    s.tris.push_back(make_triangle(a, b, cc));
   }
   const Vec3 o{0, 0, 0}, ex{side, 0, 0}, ey{0, side, 0}, exy{side, side, 0};
-  s.tris.push_back(makeTriangle(o, ex, exy));
-  s.tris.push_back(makeTriangle(o, exy, ey));
+  s.tris.push_back(make_triangle(o, ex, exy));
+  s.tris.push_back(make_triangle(o, exy, ey));
   return s;
 }
 
-Rows halfRows(const BroadPhase& bp) { return rowsOf(toHost(bp.particlePairs().offsets), toHost(bp.particlePairs().neighbors)); }
-Rows triangleRows(const BroadPhase& bp) {
-  return rowsOf(toHost(bp.particleTriangles().offsets), toHost(bp.particleTriangles().neighbors));
+Rows half_rows(const BroadPhase& bp) { return rows_of(to_host(bp.particle_pairs().offsets), to_host(bp.particle_pairs().neighbors)); }
+Rows triangle_rows(const BroadPhase& bp) {
+  return rows_of(to_host(bp.particle_triangles().offsets), to_host(bp.particle_triangles().neighbors));
 }
 
 
@@ -77,7 +77,7 @@ long long missing(const Rows& expected, const Rows& got) {
 /// are smaller than the smallest particle of the last build); the first fragment takes the
 /// parent's slot, the others the lowest dead slots, then new slots at the end, as the particle
 /// store does. Returns the changed slots.
-std::vector<int> breakSome(Scene& now, int count, std::mt19937_64& rng, double max_parent_radius = 8e-3) {
+std::vector<int> break_some(Scene& now, int count, std::mt19937_64& rng, double max_parent_radius = 8e-3) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   const int n = static_cast<int>(now.x.size());
   std::vector<int> parents;
@@ -127,7 +127,7 @@ std::vector<int> breakSome(Scene& now, int count, std::mt19937_64& rng, double m
 
 /// The reference state of a patched broad phase: \p ref for the untouched slots, \p now for the
 /// changed ones (and for the slots beyond the reference's); \p ref's triangles.
-Scene referenceState(const Scene& ref, const Scene& now, const std::vector<int>& changed) {
+Scene reference_state(const Scene& ref, const Scene& now, const std::vector<int>& changed) {
   Scene r = now;
   r.tris = ref.tris;
   const std::set<int> c(changed.begin(), changed.end());
@@ -161,14 +161,14 @@ Scene jiggled(const Scene& s, double max_move, double wall_move, std::mt19937_64
 std::pair<Rows, Rows> touching(const Scene& s) {
   Scene t = s;
   t.skin = 0;
-  return {brutePairs(t), bruteTriangles(t)};
+  return {brute_pairs(t), brute_triangles(t)};
 }
 
 }  // namespace
 
 TEST_CASE("broad phase patch: fragments inserted into the lists equal a build over the reference state",
           "[kernels][neighbor][patch]") {
-  Scene ref = randomScene(3000, 0.5, 71u, 200);
+  Scene ref = random_scene(3000, 0.5, 71u, 200);
   std::mt19937_64 rng(9);
   BroadPhase bp(ref.skin);
   {
@@ -177,40 +177,40 @@ TEST_CASE("broad phase patch: fragments inserted into the lists equal a build ov
   }
   // The particles and walls move within the skin (no rebuild due), then 40 particles break.
   Scene now = jiggled(ref, 0.45 * ref.skin, 0.3 * ref.skin, rng);
-  const std::vector<int> changed = breakSome(now, 60, rng);
+  const std::vector<int> changed = break_some(now, 60, rng);
   REQUIRE(now.x.size() > ref.x.size());  // some fragments beyond the last build's slots
-  const Scene expected_state = referenceState(ref, now, changed);
+  const Scene expected_state = reference_state(ref, now, changed);
 
   // The lists as they were miss pairs of the new state: the comparison below can fail.
-  CHECK(missing(brutePairs(expected_state), halfRows(bp)) > 0);
+  CHECK(missing(brute_pairs(expected_state), half_rows(bp)) > 0);
 
   {
     const DeviceScene d(now);
     REQUIRE(bp.patch(d.x, d.r, d.alive, d.tris, changed));
-    CHECK_FALSE(bp.needsRebuild(d.x, d.r, d.alive, d.tris));
+    CHECK_FALSE(bp.needs_rebuild(d.x, d.r, d.alive, d.tris));
   }
-  CHECK(bp.patchesSinceBuild() == 1);
-  CHECK(bp.insertedSinceBuild() > 40);
-  const Rows expected = brutePairs(expected_state);
-  CHECK(halfRows(bp) == expected);
-  CHECK(triangleRows(bp) == bruteTriangles(expected_state));
-  checkInvariants(bp);
+  CHECK(bp.patches_since_build() == 1);
+  CHECK(bp.inserted_since_build() > 40);
+  const Rows expected = brute_pairs(expected_state);
+  CHECK(half_rows(bp) == expected);
+  CHECK(triangle_rows(bp) == brute_triangles(expected_state));
+  check_invariants(bp);
   // ... the same arrays as a build over the reference state.
   {
     const DeviceScene d(expected_state);
     BroadPhase fresh(ref.skin);
     fresh.build(d.x, d.r, d.alive, d.tris);
-    CHECK(toHost(bp.particleFull().offsets) == toHost(fresh.particleFull().offsets));
-    CHECK(toHost(bp.particleFull().neighbors) == toHost(fresh.particleFull().neighbors));
-    CHECK(toHost(bp.particleFull().pairs) == toHost(fresh.particleFull().pairs));
-    CHECK(toHost(bp.particleTriangles().offsets) == toHost(fresh.particleTriangles().offsets));
-    CHECK(toHost(bp.particleTriangles().neighbors) == toHost(fresh.particleTriangles().neighbors));
-    CHECK(toHost(bp.triangleParticles().pairs) == toHost(fresh.triangleParticles().pairs));
+    CHECK(to_host(bp.particle_full().offsets) == to_host(fresh.particle_full().offsets));
+    CHECK(to_host(bp.particle_full().neighbors) == to_host(fresh.particle_full().neighbors));
+    CHECK(to_host(bp.particle_full().pairs) == to_host(fresh.particle_full().pairs));
+    CHECK(to_host(bp.particle_triangles().offsets) == to_host(fresh.particle_triangles().offsets));
+    CHECK(to_host(bp.particle_triangles().neighbors) == to_host(fresh.particle_triangles().neighbors));
+    CHECK(to_host(bp.triangle_particles().pairs) == to_host(fresh.triangle_particles().pairs));
   }
 
   SECTION("a second patch breaks fragments of the first and untouched particles") {
     Scene later = now;
-    std::vector<int> changed2 = breakSome(later, 30, rng);
+    std::vector<int> changed2 = break_some(later, 30, rng);
     // Also one fragment of the first patch, for sure.
     const int f = changed.back();
     later.alive[f] = 0;
@@ -218,16 +218,16 @@ TEST_CASE("broad phase patch: fragments inserted into the lists equal a build ov
     std::vector<int> all = changed;
     all.insert(all.end(), changed2.begin(), changed2.end());
     // Reference: the first patch's slots at their patch-time positions, the second's now.
-    Scene state2 = referenceState(ref, later, all);
+    Scene state2 = reference_state(ref, later, all);
     const std::set<int> second(changed2.begin(), changed2.end());
     for (int c : changed)
       if (!second.count(c)) state2.x[c] = now.x[c];
     const DeviceScene d(later);
     REQUIRE(bp.patch(d.x, d.r, d.alive, d.tris, changed2));
-    CHECK(bp.patchesSinceBuild() == 2);
-    CHECK(halfRows(bp) == brutePairs(state2));
-    CHECK(triangleRows(bp) == bruteTriangles(state2));
-    checkInvariants(bp);
+    CHECK(bp.patches_since_build() == 2);
+    CHECK(half_rows(bp) == brute_pairs(state2));
+    CHECK(triangle_rows(bp) == brute_triangles(state2));
+    check_invariants(bp);
   }
 
   SECTION("while no rebuild is due, no touching pair is missing") {
@@ -236,17 +236,17 @@ TEST_CASE("broad phase patch: fragments inserted into the lists equal a build ov
     for (int k = 0; k < 6; ++k) {
       Scene moved = jiggled(expected_state, 0.499 * ref.skin, (k % 2 ? 0.499 : 0.2) * ref.skin, rng);
       const DeviceScene d(moved);
-      if (bp.needsRebuild(d.x, d.r, d.alive, d.tris)) continue;
+      if (bp.needs_rebuild(d.x, d.r, d.alive, d.tris)) continue;
       ++draws;
       const auto [pairs, walls] = touching(moved);
-      CHECK(missing(pairs, halfRows(bp)) == 0);
-      CHECK(missing(walls, triangleRows(bp)) == 0);
+      CHECK(missing(pairs, half_rows(bp)) == 0);
+      CHECK(missing(walls, triangle_rows(bp)) == 0);
     }
     CHECK(draws == 6);
     // The worst case: pairs of the reference state just inside the candidate distance pushed
     // straight at each other by 0.499 skin each now touch, and are listed.
     Scene pushed = expected_state;
-    const Rows cand = brutePairs(expected_state);
+    const Rows cand = brute_pairs(expected_state);
     std::vector<int> moved(pushed.x.size(), 0);
     int pushed_pairs = 0;
     for (size_t i = 0; i < cand.size(); ++i)
@@ -263,15 +263,15 @@ TEST_CASE("broad phase patch: fragments inserted into the lists equal a build ov
       }
     CHECK(pushed_pairs > 10);
     const DeviceScene d(pushed);
-    REQUIRE_FALSE(bp.needsRebuild(d.x, d.r, d.alive, d.tris));
+    REQUIRE_FALSE(bp.needs_rebuild(d.x, d.r, d.alive, d.tris));
     const auto [pairs, walls] = touching(pushed);
-    CHECK(missing(pairs, halfRows(bp)) == 0);
-    CHECK(missing(walls, triangleRows(bp)) == 0);
+    CHECK(missing(pairs, half_rows(bp)) == 0);
+    CHECK(missing(walls, triangle_rows(bp)) == 0);
   }
 }
 
 TEST_CASE("broad phase patch: refused (lists unchanged) where a build is needed", "[kernels][neighbor][patch]") {
-  const Scene ref = randomScene(1500, 0.3, 72u, 50);
+  const Scene ref = random_scene(1500, 0.3, 72u, 50);
   std::mt19937_64 rng(3);
   BroadPhase bp(ref.skin);
   {
@@ -279,13 +279,13 @@ TEST_CASE("broad phase patch: refused (lists unchanged) where a build is needed"
     CHECK_FALSE(bp.patch(d.x, d.r, d.alive, d.tris, {0}));  // nothing built yet
     bp.build(d.x, d.r, d.alive, d.tris);
   }
-  const Rows before = halfRows(bp);
+  const Rows before = half_rows(bp);
   Scene now = ref;
-  const std::vector<int> changed = breakSome(now, 5, rng);
+  const std::vector<int> changed = break_some(now, 5, rng);
   auto refused = [&](const Scene& s, const std::vector<int>& c) {
     const DeviceScene d(s);
     const bool ok = bp.patch(d.x, d.r, d.alive, d.tris, c);
-    return !ok && halfRows(bp) == before && bp.patchesSinceBuild() == 0;
+    return !ok && half_rows(bp) == before && bp.patches_since_build() == 0;
   };
   SECTION("a rebuild is due: an untouched particle moved more than skin/2") {
     Scene m = now;
@@ -318,9 +318,9 @@ TEST_CASE("broad phase patch: refused (lists unchanged) where a build is needed"
   SECTION("the declared changes are accepted, also an empty set") {
     const DeviceScene d(ref);
     CHECK(bp.patch(d.x, d.r, d.alive, d.tris, {}));
-    CHECK(halfRows(bp) == before);
+    CHECK(half_rows(bp) == before);
     const DeviceScene dn(now);
     CHECK(bp.patch(dn.x, dn.r, dn.alive, dn.tris, changed));
-    CHECK(halfRows(bp) == brutePairs(referenceState(ref, now, changed)));
+    CHECK(half_rows(bp) == brute_pairs(reference_state(ref, now, changed)));
   }
 }
