@@ -3,7 +3,7 @@
 /// \brief The list of breakage models: the one place that maps a material's BreakageModelKind to
 /// its model, for the device trigger (kernels/BreakageTrigger.hpp), the host (a new particle's
 /// state, a broken particle's progeny: engine/Simulation.cpp, engine/stages/Breakage.cpp) and
-/// the verification's analytical references (apps/Verification.cpp).
+/// the verification's analytical references (cases/verification/driver/Comparison.cpp).
 ///
 /// A model is a trivially copyable struct of its parameters with KOKKOS_INLINE_FUNCTION members
 /// (the interface is listed in breakage/TavaresModel.hpp): initial_state, its device trigger

@@ -119,20 +119,20 @@ void Simulation::upload_tables() {
       const std::string names = library_.materials[a].name + " / " + library_.materials[b].name;
       if (!known[a][b])
         throw std::invalid_argument("no contact parameters for the material pair " + names + " (add it under pairs:)");
-      const MaterialPairProperties& pp = *known[a][b];
-      if (pp.law == ContactLawKind::hysteretic_linear) continue;
+      const MaterialPairProperties& props = *known[a][b];
+      if (props.law == ContactLawKind::hysteretic_linear) continue;
       other_laws_ = true;
       for (int m : {a, b}) {
         const double nu = library_.materials[m].props.poisson_ratio;
         if (!(nu > -1 && nu < 0.5))
-          throw std::invalid_argument("material pair " + names + ": contact_law " + contact_law_name(pp.law) +
+          throw std::invalid_argument("material pair " + names + ": contact_law " + contact_law_name(props.law) +
                                       " needs the Poisson's ratio of " + library_.materials[m].name +
                                       " (poisson_ratio, between -1 and 0.5)");
       }
       if (settings_.fragment_inheritance == FragmentInheritance::stored_energy)
         throw std::invalid_argument("material pair " + names + ": fragment_inheritance stored_energy hands the parent's "
                                     "energy over as linear springs (K_c s), which contact_law " +
-                                    contact_law_name(pp.law) + " does not have; use hysteretic_linear or another "
+                                    contact_law_name(props.law) + " does not have; use hysteretic_linear or another "
                                     "fragment_inheritance");
     }
   // Tsuji's damping ratio of each Hertz-Mindlin pair, from its restitution (once per table).

@@ -245,7 +245,7 @@ class Simulation {
   /// \brief Host copies of the contacts that carry a force or an overlap after the last step, keyed
   /// by identity (ContactKey: the particles' ids; a wall contact: particle id, triangle), with
   /// their histories: particle-particle (\p walls false) or particle-wall contacts. For diagnostics
-  /// (the drop weight's energy ledger, apps/Verification.hpp): it copies the list's whole pair
+  /// (the drop weight's energy ledger, cases/verification/driver/LedgerTracker.hpp): it copies the list's whole pair
   /// arrays to the host (no copy on a host backend), not a thing for every step of a production run.
   void touching_contacts(bool walls, std::vector<ContactKey>& keys, std::vector<ContactHistory>& history) const;
 

@@ -49,19 +49,19 @@ double Simulation::timestep_for(const std::map<std::pair<int, double>, double>& 
     const MaterialProperties& props_i = library_.materials[mi].props;
     const ContactSide side_i = particle_side(props_i, d, m);
     for (int mj : particle_materials) {
-      const MaterialPairProperties* pp = pair_of(mi, mj);
-      if (!pp) continue;
+      const MaterialPairProperties* props = pair_of(mi, mj);
+      if (!props) continue;
       const ContactSide side_j = particle_side(library_.materials[mj].props, d, m);
-      visit_contact_law(pp->law, [&](auto law) {
-        dt = std::min(dt, law.critical_timestep(side_i, side_j, 0.5 * m, *pp, settings_.loading_steps));
+      visit_contact_law(props->law, [&](auto law) {
+        dt = std::min(dt, law.critical_timestep(side_i, side_j, 0.5 * m, *props, settings_.loading_steps));
       });
     }
     for (int mw : wall_materials) {
-      const MaterialPairProperties* pp = pair_of(mi, mw);
-      if (!pp) continue;
+      const MaterialPairProperties* props = pair_of(mi, mw);
+      if (!props) continue;
       const ContactSide side_w = wall_side(library_.materials[mw].props, d);
-      visit_contact_law(pp->law, [&](auto law) {
-        dt = std::min(dt, law.critical_timestep(side_i, side_w, m, *pp, settings_.loading_steps));
+      visit_contact_law(props->law, [&](auto law) {
+        dt = std::min(dt, law.critical_timestep(side_i, side_w, m, *props, settings_.loading_steps));
       });
     }
   }

@@ -151,9 +151,9 @@ KOKKOS_INLINE_FUNCTION ContactHistory fresh_contact_history(const ContactGeometr
 /// \p side_j(), called inside the law's branch, so that what a law does not use is never loaded.
 template <class SideI, class SideJ>
 KOKKOS_INLINE_FUNCTION Vec3 contact_force(const ContactGeometry& g, const Vec3& v_rel, const SideI& side_i,
-                                          const SideJ& side_j, const MaterialPairProperties& pp, double dt,
+                                          const SideJ& side_j, const MaterialPairProperties& props, double dt,
                                           ContactHistory& h) {
-  return visit_contact_law(pp.law, [&](auto law) { return law.force(g, v_rel, side_i(), side_j(), pp, dt, h); });
+  return visit_contact_law(props.law, [&](auto law) { return law.force(g, v_rel, side_i(), side_j(), props, dt, h); });
 }
 
 /// \brief Particle-particle contacts over the half list.
@@ -269,13 +269,13 @@ struct ParticlePairForces {
       return;
     }
     const int mi = p.material(i), mj = p.material(j);
-    const MaterialPairProperties pp = pairs(mi, mj);
+    const MaterialPairProperties props = pairs(mi, mj);
     const Vec3 vi = p.v(i) + cross(p.w(i), g.point - xi);
     const Vec3 vj = p.v(j) + cross(p.w(j), g.point - xj);
     if (p.is_fresh(i) || p.is_fresh(j)) h = fresh_contact_history(g);
     out.force(pair) = contact_force(
         g, vj - vi, [&] { return particle_side(materials(mi), p.size(i), p.mass(i)); },
-        [&] { return particle_side(materials(mj), p.size(j), p.mass(j)); }, pp, dt, h);
+        [&] { return particle_side(materials(mj), p.size(j), p.mass(j)); }, props, dt, h);
     out.point(pair) = g.point;
     out.touching(pair) = 1;
     out.history(pair) = h;
@@ -379,7 +379,7 @@ struct ParticleWallForces {
       return;
     }
     const int mi = p.material(i), mw = walls.wall_material(w);
-    const MaterialPairProperties pp = pairs(mi, mw);
+    const MaterialPairProperties props = pairs(mi, mw);
     // Both sides of a particle-wall contact use the particle's size (spec section 7).
     const Vec3 vi = p.v(i) + cross(p.w(i), g.point - xi);
     const Vec3 vw = walls.kinematics.velocity_at(w, g.point);
@@ -399,7 +399,7 @@ struct ParticleWallForces {
     }
     out.force(pair) = contact_force(
         g, vw - vi, [&] { return particle_side(materials(mi), p.size(i), p.mass(i)); },
-        [&] { return wall_side(materials(mw), p.size(i)); }, pp, dt, h);
+        [&] { return wall_side(materials(mw), p.size(i)); }, props, dt, h);
     out.point(pair) = g.point;
     out.touching(pair) = 1;
     out.history(pair) = h;

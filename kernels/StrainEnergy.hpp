@@ -45,9 +45,9 @@ struct StrainEnergy {
       return;
     }
     const int mi = material(i), mj = material(j);
-    const MaterialPairProperties& pp = pairs(mi, mj);
+    const MaterialPairProperties& props = pairs(mi, mj);
     const ContactSide other = particle_side(materials(mj), size(j), mass(j));
-    visit_contact_law(pp.law, [&](auto law) { law.add_stored_energy(h, own_side, other, pp, sum); });
+    visit_contact_law(props.law, [&](auto law) { law.add_stored_energy(h, own_side, other, props, sum); });
   }
 
   /// \brief Adds \p i's contact \p pair with wall triangle \p t.
@@ -58,9 +58,9 @@ struct StrainEnergy {
       return;
     }
     const int mi = material(i), mw = wall_material(triangle_wall(t));
-    const MaterialPairProperties& pp = pairs(mi, mw);
+    const MaterialPairProperties& props = pairs(mi, mw);
     const ContactSide other = wall_side(materials(mw), size(i));
-    visit_contact_law(pp.law, [&](auto law) { law.add_stored_energy(h, own_side, other, pp, sum); });
+    visit_contact_law(props.law, [&](auto law) { law.add_stored_energy(h, own_side, other, props, sum); });
   }
 
   /// \brief Writes E_cs of particle \p i (0 for a dead or massless slot, \p live false).

@@ -62,7 +62,7 @@ struct HertzMindlin {
   /// \brief The force on side j of a contact of geometry \p g, \p v_rel the velocity of j's
   /// surface relative to i's at the contact point; updates the history \p h.
   KOKKOS_INLINE_FUNCTION static Vec3 force(const ContactGeometry& g, const Vec3& v_rel, const ContactSide& i,
-                                           const ContactSide& j, const MaterialPairProperties& pp, double dt,
+                                           const ContactSide& j, const MaterialPairProperties& props, double dt,
                                            ContactHistory& h) {
     const Constants c = constants(i, j);
     const Vec3 n = g.normal;
@@ -83,13 +83,13 @@ struct HertzMindlin {
     double fn = 0;
     if (f_el > 0) {
       const double s_rate = -dot(v_rel, n);  // > 0 while the bodies approach
-      fn = math::max(f_el + pp.damping * math::sqrt(c.m_star * c.k) * math::sqrt(math::sqrt(s_e)) * s_rate, 0.0);
+      fn = math::max(f_el + props.damping * math::sqrt(c.m_star * c.k) * math::sqrt(math::sqrt(s_e)) * s_rate, 0.0);
     }
     const double kt = 8.0 * c.g_star * math::sqrt(c.r_star * s_e);
     const Vec3 dst = dt * tangential_part(v_rel, n);
     int sliding = 0;
     const Vec3 ft = CoulombTangentialSpring::force(rotate_tangential_force(h.tangential_force, n), dst, kt, fn,
-                                                   pp.static_friction, pp.dynamic_friction, h.sliding, sliding);
+                                                   props.static_friction, props.dynamic_friction, h.sliding, sliding);
     h.normal_force = f_el;
     h.overlap = s;
     h.tangential_force = ft;

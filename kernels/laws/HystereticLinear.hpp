@@ -16,17 +16,17 @@ struct HystereticLinear {
   /// \brief The force on side j of a contact of geometry \p g, \p v_rel the velocity of j's
   /// surface relative to i's at the contact point; updates the history \p h.
   KOKKOS_INLINE_FUNCTION static Vec3 force(const ContactGeometry& g, const Vec3& v_rel, const ContactSide& i,
-                                           const ContactSide& j, const MaterialPairProperties& pp, double dt,
+                                           const ContactSide& j, const MaterialPairProperties& props, double dt,
                                            ContactHistory& h) {
-    const ContactStiffness k = contact_stiffness(i.young, i.size, j.young, j.size, pp.restitution);
+    const ContactStiffness k = contact_stiffness(i.young, i.size, j.young, j.size, props.restitution);
     const Vec3 n = g.normal;
     const double s = g.spring_overlap();
     const double fn = HystereticLinearSpring::normal_force(s, h.overlap, h.normal_force, k.kc, k.kd);
     const Vec3 dst = dt * tangential_part(v_rel, n);
     int sliding = 0;
     const Vec3 ft = CoulombTangentialSpring::force(rotate_tangential_force(h.tangential_force, n), dst,
-                                                   pp.tangential_stiffness_ratio * k.kc, fn, pp.static_friction,
-                                                   pp.dynamic_friction, h.sliding, sliding);
+                                                   props.tangential_stiffness_ratio * k.kc, fn, props.static_friction,
+                                                   props.dynamic_friction, h.sliding, sliding);
     h.normal_force = fn;
     h.overlap = s;
     h.tangential_force = ft;
@@ -47,9 +47,9 @@ struct HystereticLinear {
   /// \brief The Loading N-Steps rule (spec section 7) for a contact of sides \p i and \p j of
   /// reduced mass \p m_star.
   KOKKOS_INLINE_FUNCTION static double critical_timestep(const ContactSide& i, const ContactSide& j, double m_star,
-                                  const MaterialPairProperties& pp, int loading_steps) {
-    const ContactStiffness k = contact_stiffness(i.young, i.size, j.young, j.size, pp.restitution);
-    return contact_timestep(m_star, k.kc, pp.restitution, loading_steps);
+                                  const MaterialPairProperties& props, int loading_steps) {
+    const ContactStiffness k = contact_stiffness(i.young, i.size, j.young, j.size, props.restitution);
+    return contact_timestep(m_star, k.kc, props.restitution, loading_steps);
   }
 };
 

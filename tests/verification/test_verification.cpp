@@ -383,7 +383,7 @@ TEST_CASE("row verdicts follow the decided references", "[verification][verdict]
   CHECK(row_verdict(VerificationType::drop_weight_fragmentation, f) == Verdict::reported);
 }
 
-// Fragmentation runs one simulation per energy (apps/Verification.hpp). The runs must still make
+// Fragmentation runs one simulation per energy (cases/verification/driver/Verification.cpp). The runs must still make
 // one population: the originals drawn as in a single simulation (compared with the drop weight
 // probability case of the same seed, which draws them in one), ids that run on from one run to the
 // next (so no two originals share an id, and with it a fracture-energy draw or a cut), and the
