@@ -34,7 +34,7 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr const char* kRunUsage =
-    "usage: oredem run CASE.yaml [--out DIR] [--restart CHECKPOINT] [--checkpoint-every T] [--quiet]\n"
+    "usage: oredem run CASE.yaml [--out DIR] [--restart CHECKPOINT] [--checkpoint-every T] [--resume] [--quiet]\n"
     "  CASE.yaml             the case file (schema: io/CaseFile.hpp; examples: cases/examples/)\n"
     "  --out DIR             output folder (default out/<case name>): particles_*.h5 + particles.xmf,\n"
     "                        walls_*.h5 + walls.xmf, centres.xmf, series.csv, checkpoint.h5\n"
@@ -42,6 +42,8 @@ constexpr const char* kRunUsage =
     "                        to the frames and series.csv in DIR\n"
     "  --checkpoint-every T  also write DIR/checkpoint.h5 every T of simulated time, e.g. 0.1s\n"
     "                        (it is always written at the end and on SIGINT/SIGTERM)\n"
+    "  --resume              a fragmentation verification case: keep the runs already done in\n"
+    "                        DIR/runs/ and run the others (the result is that of one whole run)\n"
     "  --quiet               no progress lines on stderr\n"
     "Threads: OMP_NUM_THREADS.\n";
 
@@ -205,6 +207,11 @@ int run_case(const io::CaseDescription& c, const RunOptions& o) {
               c.file.c_str(), stopped ? "stopped by a signal" : "finished", sim.time(), static_cast<long long>(sim.steps()),
               static_cast<long long>(sim.steps() - start_steps), sim.particles().num_alive(), sim.rebuilds(), wall_s,
               o.out_dir.c_str());
+  if (sim.late_rebuilds() > 0)
+    std::printf("  warning: %lld times the neighbour lists were found outrun at a check, %lld steps in all, in which a "
+                "contact may have been missed (a body sped up faster than the check interval allowed for: "
+                "Simulation::lists_outrun)\n",
+                static_cast<long long>(sim.late_rebuilds()), static_cast<long long>(sim.late_rebuild_steps()));
   if (stopped) {
     std::printf("  continue with: oredem run %s --out %s --restart %s\n", c.file.c_str(), o.out_dir.c_str(),
                 checkpoint_path.c_str());
@@ -216,7 +223,7 @@ int run_case(const io::CaseDescription& c, const RunOptions& o) {
 }  // namespace
 
 int run_command(int argc, char** argv) {
-  Options opt("run", argc, argv, 2, {"out", "restart", "checkpoint-every"}, {"quiet", "help"}, 1);
+  Options opt("run", argc, argv, 2, {"out", "restart", "checkpoint-every"}, {"quiet", "resume", "help"}, 1);
   if (opt.flag("help")) {
     std::fputs(kRunUsage, stdout);
     return 0;
@@ -242,6 +249,7 @@ int run_command(int argc, char** argv) {
     verification::VerificationOptions vo;
     vo.out_dir = opt.get("out", "");
     vo.quiet = o.quiet;
+    vo.resume = opt.flag("resume");
     int kokkos_argc = 1;
     char* kokkos_argv[] = {argv[0], nullptr};
     Kokkos::ScopeGuard kokkos(kokkos_argc, kokkos_argv);
@@ -249,6 +257,8 @@ int run_command(int argc, char** argv) {
     return 0;
   }
 
+  if (opt.flag("resume"))
+    throw CliError("run: --resume is for a fragmentation verification case; continue a run with --restart CHECKPOINT");
   // The case is read (and every error in it reported) before Kokkos starts.
   const io::CaseDescription c = io::read_case_file(o.case_file);
   o.out_dir = opt.get("out", (fs::path("out") / c.name).string());

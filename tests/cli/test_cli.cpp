@@ -642,3 +642,52 @@ TEST_CASE("oredem run: random placement fills its region without overlaps, the s
         std::string::npos);
   CHECK(r.err.find("of count 2000 particles in the region") != std::string::npos);
 }
+
+TEST_CASE("oredem run --resume: a fragmentation case run in pieces gives the whole run's result", "[cli][resume]") {
+  // Two energies, 8 originals each, 4 per run: 4 runs. Run 2 and 4's records are taken away, as
+  // if the process had been stopped in them; --resume keeps runs 1 and 3 and runs the others.
+  const fs::path dir = work_dir("resume");
+  const std::string materials = std::string(OREDEM_SOURCE_DIR) + "/cases/materials.yaml";
+  const std::string text = "materials_file: " + materials + R"(
+verification:
+  type: drop_weight_fragmentation
+  material: copper_ore
+  size_range: [4.75 mm, 6.30 mm]
+  shape: { preset: 1, seed: 7 }
+  energies: [750, 1500 J/kg]
+  particles_per_energy: 8
+  stations_per_run: 4
+  seed: 13
+  min_size: 0.55 mm
+  plate_material: steel
+  weight_mass_ratio: 50
+  gap: 0.05
+)";
+  write_case(dir / "frag.yaml", text);
+  REQUIRE(run(dir, "run frag.yaml --out whole --quiet").code == 0);
+  for (int k = 0; k < 4; ++k) REQUIRE(fs::exists(dir / "whole" / "runs" / ("run_" + std::to_string(k) + ".bin")));
+  fs::create_directories(dir / "pieces");
+  fs::copy(dir / "whole" / "runs", dir / "pieces" / "runs");
+  fs::remove(dir / "pieces" / "runs" / "run_1.bin");
+  fs::remove(dir / "pieces" / "runs" / "run_3.bin");
+  const Result resumed = run(dir, "run frag.yaml --out pieces --resume");
+  INFO("stderr: " << resumed.err);
+  REQUIRE(resumed.code == 0);
+  CHECK(resumed.err.find("(run 1 of 4: 750 J/kg): kept from") != std::string::npos);
+  CHECK(resumed.err.find("(run 3 of 4: 1500 J/kg): kept from") != std::string::npos);
+  CHECK(resumed.err.find("(run 2 of 4: 750 J/kg): done") != std::string::npos);
+  for (const char* f : {"verification.csv", "particles.csv", "verification_curve.csv"}) {
+    INFO(f);
+    const std::string a = read_text(dir / "whole" / f), b = read_text(dir / "pieces" / f);
+    CHECK(!a.empty());
+    CHECK(a == b);
+  }
+  // Records of another set of runs are refused, with what to do.
+  write_case(dir / "frag2.yaml", replaced(text, "stations_per_run: 4", "stations_per_run: 8"));
+  const Result other = run(dir, "run frag2.yaml --out pieces --resume --quiet");
+  CHECK(other.code != 0);
+  CHECK(other.err.find("remove") != std::string::npos);
+  // --resume is not the restart of an ordinary run.
+  write_case(dir / "tiny.yaml", kTiny);
+  check_one_line_error(dir, "run tiny.yaml --resume", "--resume is for a fragmentation verification case");
+}

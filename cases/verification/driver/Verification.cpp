@@ -15,6 +15,7 @@
 #include <set>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include <Kokkos_Core.hpp>
@@ -112,10 +113,20 @@ struct Original {
   /// Broken, and it has progeny to sieve (not a parent the fragmenter could not cut).
   bool sieved() const { return broken && progeny_mass > 0; }
 };
+static_assert(std::is_trivially_copyable<Original>::value, "a run's record stores its originals byte for byte");
+
+/// What a fragmentation run leaves for --resume (DIR/runs/run_<k>.bin, beside its originals'
+/// records and the ids of those it cut).
+struct RunRecord {
+  std::uint64_t magic = 0x6f726564656d5231ull;  // "oredemR1"
+  std::int64_t run = 0, runs = 0, members = 0, first_member = 0, next_id = 0, steps = 0, breakage_events = 0, cut = 0;
+  double simulated_time = 0, timestep_first = 0, timestep_last = 0, breakage_host_seconds = 0, wall_seconds = 0;
+};
 
 class Driver {
  public:
-  Driver(const VerificationCase& c, const VerificationOptions& o) : c_(c), o_(o), rng_(c.seed) {}
+  Driver(const VerificationCase& c, const VerificationOptions& o, std::string dir)
+      : c_(c), o_(o), rng_(c.seed), dir_(std::move(dir)) {}
 
   VerificationResult run();
 
@@ -142,12 +153,22 @@ class Driver {
   const VerificationCase& c_;
   const VerificationOptions& o_;
   std::mt19937_64 rng_;
+  std::string dir_;  ///< the case's output folder
+  std::string run_record_path(std::size_t k) const {
+    return (fs::path(dir_) / "runs" / ("run_" + std::to_string(k) + ".bin")).string();
+  }
+  /// Writes run \p k's record (its originals as they ended, the originals it cut, its totals).
+  void save_run(std::size_t k, const RunRecord& totals) const;
+  /// Reads run \p k's record into the originals, cut_ and \p totals; false when there is none.
+  /// A record of another case or set of runs is an error.
+  bool load_run(std::size_t k, RunRecord& totals);
   std::vector<Original> originals_;
   /// The originals of the simulation being run (indices into originals_, ascending): all of them,
   /// except for fragmentation, which runs one simulation per energy (see run()).
   std::vector<int> members_;
   std::string run_label_;  ///< which of several runs this is, for the progress lines
   std::set<std::int64_t> cut_;  ///< originals cut at least once (fragmentation), over all runs
+  double kept_seconds_ = 0;      ///< wall time of the runs kept by --resume, as they recorded it
   std::vector<ConvexPolyhedron> body_;  ///< per shape id (empty for the weight)
   std::vector<Quat> orientation_;       ///< per original, as drawn (drop weight: resting)
   double weight_mass_ = 0;
@@ -718,6 +739,52 @@ void Driver::repeated_impacts(Simulation& sim, VerificationResult& r) {
 }
 
 
+void Driver::save_run(std::size_t k, const RunRecord& totals) const {
+  RunRecord rec = totals;
+  rec.run = static_cast<std::int64_t>(k);
+  rec.members = static_cast<std::int64_t>(members_.size());
+  rec.first_member = members_.empty() ? 0 : members_.front();
+  std::vector<std::int64_t> cut;
+  for (int i : members_)
+    if (cut_.count(originals_[i].id)) cut.push_back(originals_[i].id);
+  rec.cut = static_cast<std::int64_t>(cut.size());
+  const fs::path path = run_record_path(k);
+  fs::create_directories(path.parent_path());
+  // Written whole, then renamed: a run stopped while writing leaves no half record.
+  const fs::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    out.write(reinterpret_cast<const char*>(&rec), sizeof rec);
+    for (int i : members_) out.write(reinterpret_cast<const char*>(&originals_[i]), sizeof(Original));
+    out.write(reinterpret_cast<const char*>(cut.data()), static_cast<std::streamsize>(cut.size() * sizeof(std::int64_t)));
+    if (!out) throw std::runtime_error("verification: cannot write " + tmp.string());
+  }
+  fs::rename(tmp, path);
+}
+
+bool Driver::load_run(std::size_t k, RunRecord& totals) {
+  const std::string path = run_record_path(k);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return false;
+  RunRecord rec;
+  in.read(reinterpret_cast<char*>(&rec), sizeof rec);
+  const bool same = in && rec.magic == RunRecord{}.magic && rec.run == static_cast<std::int64_t>(k) &&
+                    rec.members == static_cast<std::int64_t>(members_.size()) &&
+                    rec.first_member == (members_.empty() ? 0 : members_.front());
+  if (!same)
+    throw std::runtime_error("verification: " + path + " is not run " + std::to_string(k + 1) + "'s record of this case " +
+                             "(another case, stations_per_run or build wrote it): remove " + dir_ + "/runs to start over");
+  std::vector<Original> kept(members_.size());
+  in.read(reinterpret_cast<char*>(kept.data()), static_cast<std::streamsize>(kept.size() * sizeof(Original)));
+  std::vector<std::int64_t> cut(static_cast<std::size_t>(rec.cut));
+  in.read(reinterpret_cast<char*>(cut.data()), static_cast<std::streamsize>(cut.size() * sizeof(std::int64_t)));
+  if (!in) throw std::runtime_error("verification: " + path + " is cut short: remove it to run that run again");
+  for (std::size_t m = 0; m < members_.size(); ++m) originals_[members_[m]] = kept[m];
+  cut_.insert(cut.begin(), cut.end());
+  totals = rec;
+  return true;
+}
+
 VerificationResult Driver::run() {
   VerificationResult r;
   start_ = Clock::now();
@@ -750,10 +817,34 @@ VerificationResult Driver::run() {
       run_label_ = label;
     }
     run_start_ = Clock::now();
+    if (fragmentation && o_.resume && fs::exists(run_record_path(k))) {
+      // The scene is built as the run built it (the first draws every original; each adds to the
+      // driver's time limits), then the run's outcome is read instead of simulated.
+      Simulation scene_only(c_.materials, settings());
+      scene_only.particles().start_ids_at(next_id);
+      build_scene(scene_only);
+      RunRecord kept;
+      if (load_run(k, kept)) {
+        if (!o_.quiet)
+          std::fprintf(stderr, "oredem: verification %s%s: kept from %s (%lld steps, %.1f s then)\n", c_.name.c_str(),
+                       run_label_.c_str(), run_record_path(k).c_str(), static_cast<long long>(kept.steps),
+                       kept.wall_seconds);
+        r.steps += kept.steps;
+        r.simulated_time += kept.simulated_time;
+        if (k == 0) r.timestep_first = kept.timestep_first;
+        r.timestep_last = k == 0 ? kept.timestep_last : std::min(r.timestep_last, kept.timestep_last);
+        r.breakage_host_seconds += kept.breakage_host_seconds;
+        r.breakage_events += kept.breakage_events;
+        kept_seconds_ += kept.wall_seconds;
+        next_id = kept.next_id;
+        continue;
+      }
+    }
     Simulation sim(c_.materials, settings());
     sim.particles().start_ids_at(next_id);
     build_scene(sim);
     sim.prepare();
+    const double timestep_first = sim.timestep();
     {
       auto e = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), sim.particles().fracture_energy);
       for (int i : members_) originals_[i].fracture_energy = e(originals_[i].slot);
@@ -787,6 +878,18 @@ VerificationResult Driver::run() {
                    static_cast<long long>(sim.steps()), sim.time(), static_cast<long long>(sim.breakage_events()),
                    sim.breakage_host_seconds(), percent_of(sim.breakage_host_seconds(), seconds), seconds);
     }
+    if (fragmentation) {
+      RunRecord totals;
+      totals.next_id = sim.particles().next_id();
+      totals.steps = sim.steps();
+      totals.breakage_events = sim.breakage_events();
+      totals.simulated_time = sim.time();
+      totals.timestep_first = timestep_first;
+      totals.timestep_last = sim.timestep();
+      totals.breakage_host_seconds = sim.breakage_host_seconds();
+      totals.wall_seconds = std::chrono::duration<double>(Clock::now() - run_start_).count();
+      save_run(k, totals);
+    }
     // Steps, simulated time, breakage events and host time add up over the runs.
     r.steps += sim.steps();
     r.simulated_time += sim.time();
@@ -802,7 +905,8 @@ VerificationResult Driver::run() {
     case VerificationType::drop_weight_fragmentation: fragmentation_rows(r); break;
     case VerificationType::repeated_impacts: break;  // its rows came with its run
   }
-  r.wall_seconds = std::chrono::duration<double>(Clock::now() - start_).count();
+  // Runs kept from an earlier invocation (--resume) count with the time they took then.
+  r.wall_seconds = std::chrono::duration<double>(Clock::now() - start_).count() + kept_seconds_;
   for (const Original& p : originals_) {
     ParticleOutcome o{p.id, p.energy, c_.energies[p.energy], p.size, p.mass, p.fracture_energy, p.peak, p.rigid_share,
                       p.broken, 0, 0, 0, 0, p.ledger};
@@ -818,10 +922,10 @@ VerificationResult Driver::run() {
 }  // namespace
 
 VerificationResult run_verification(const VerificationCase& c, const VerificationOptions& o) {
-  Driver driver(c, o);
-  VerificationResult r = driver.run();
   std::string dir = o.out_dir;
   if (dir.empty()) dir = c.output.empty() ? (fs::path("out") / c.name).string() : c.output;
+  Driver driver(c, o, dir);
+  VerificationResult r = driver.run();
   fs::create_directories(dir);
   write_verification_files(c, r, dir);
   print_verification_table(c, r);

@@ -120,6 +120,10 @@ struct VerificationOptions {
   std::string out_dir;  ///< "" : the case's output, or out/<name>
   bool quiet = false;   ///< no progress on stderr
   bool plot = true;     ///< draw verification.png (a failure is a warning)
+  /// Fragmentation: keep the runs (energies x stations_per_run) already done in DIR/runs/ (each
+  /// run writes its record there when it ends) and simulate only the others, so that a case of
+  /// hours is run in pieces; the result is the one an uninterrupted run gives, byte for byte.
+  bool resume = false;
 };
 
 /// \brief Runs the case (Kokkos must be initialised), writes DIR/verification.csv (+ .png) and
