@@ -475,13 +475,7 @@ CaseDescription read_case(const CaseReader& reader, const std::string& base_dir)
   CaseDescription c;
   c.file = reader.file();
   c.name = fs::path(reader.file()).stem().string();
-  if (const auto mf = root.optional_child("materials_file")) {
-    if (root.has("materials")) root.child("materials").fail("give materials or materials_file, not both");
-    if (root.has("pairs")) root.child("pairs").fail("pairs belong in the materials file named by materials_file");
-    c.materials = load_materials_file(existing_file(*mf, base_dir));
-  } else {
-    c.materials = read_material_library(root);
-  }
+  c.materials = read_case_materials(root, base_dir);
   c.settings = read_settings(root);
   const CaseNode shapes = root.map("shapes");
   for (const auto& [name, node] : shapes.entries()) c.shapes.push_back(read_shape(name, node, base_dir));
@@ -538,6 +532,15 @@ CaseDescription read_case_file(const std::string& path) {
 
 CaseDescription read_case_string(const std::string& text, const std::string& file_name, const std::string& base_dir) {
   return read_case(CaseReader::from_string(text, file_name), base_dir);
+}
+
+MaterialLibrary read_case_materials(const CaseNode& root, const std::string& base_dir) {
+  if (const auto mf = root.optional_child("materials_file")) {
+    if (root.has("materials")) root.child("materials").fail("give materials or materials_file, not both");
+    if (root.has("pairs")) root.child("pairs").fail("pairs belong in the materials file named by materials_file");
+    return load_materials_file(existing_file(*mf, base_dir));
+  }
+  return read_material_library(root);
 }
 
 }  // namespace oredem::io

@@ -191,6 +191,10 @@ Vec3 vector_quantity(const CaseNode& node, Quantity q);
 /// node when there is no such file.
 std::string existing_file(const CaseNode& node, const std::string& base_dir);
 
+/// \brief A case's materials: the file its `materials_file` names (relative to \p base_dir), or its
+/// embedded `materials:` and `pairs:` (not both).
+MaterialLibrary read_case_materials(const CaseNode& root, const std::string& base_dir);
+
 /// \brief The index in \p lib of the material named at \p node; fails at the node (with a
 /// suggestion and the list of materials) for an unknown name.
 int material_index(const MaterialLibrary& lib, const CaseNode& node);

@@ -4,8 +4,10 @@
 /// Braun, eqs. 3.29-3.33) and a linear spring tangential force with a Coulomb limit (3.34-3.36).
 /// Pure device functions on one contact's history; the loop that applies them lives elsewhere.
 
+#include "core/Material.hpp"
 #include "core/Math.hpp"
 #include "core/Vec3.hpp"
+#include "kernels/ConvexContact.hpp"
 #include "kernels/SimplexCache.hpp"
 
 namespace oredem {
@@ -106,5 +108,27 @@ KOKKOS_INLINE_FUNCTION Vec3 rotate_tangential_force(const Vec3& ft_prev, const V
 /// \brief Elastic energy stored in side i's own spring of a contact carrying normal force fn:
 /// F_n^2 / (2 K_c,i) (spec section 3: springs in series split the energy by stiffness).
 KOKKOS_INLINE_FUNCTION double spring_energy(double fn, double k_side) { return fn * fn / (2.0 * k_side); }
+
+/// \brief What every law does after its normal force \p fn: the tangential force (the previous
+/// one turned into the current tangent plane, less \p kt times the step's tangential displacement
+/// dt v_rel,t, within Coulomb's limit at \p fn), then the history for the next step, which keeps
+/// \p fn_state as the normal force (the law's own normal state: the hysteretic spring's F_n,
+/// Hertz's elastic part). Returns the force on side j, fn n + F_t.
+KOKKOS_INLINE_FUNCTION Vec3 tangential_force_and_history(const ContactGeometry& g, const Vec3& v_rel, double dt,
+                                                         double kt, double fn, double fn_state,
+                                                         const MaterialPairProperties& props, ContactHistory& h) {
+  const Vec3 n = g.normal;
+  const Vec3 dst = dt * tangential_part(v_rel, n);
+  int sliding = 0;
+  const Vec3 ft = CoulombTangentialSpring::force(rotate_tangential_force(h.tangential_force, n), dst, kt, fn,
+                                                 props.static_friction, props.dynamic_friction, h.sliding, sliding);
+  h.normal_force = fn_state;
+  h.overlap = g.spring_overlap();
+  h.tangential_force = ft;
+  h.normal = n;
+  h.sliding = sliding;
+  h.simplex = g.simplex;
+  return fn * n + ft;
+}
 
 }  // namespace oredem

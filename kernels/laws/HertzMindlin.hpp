@@ -86,17 +86,7 @@ struct HertzMindlin {
       fn = math::max(f_el + props.damping * math::sqrt(c.m_star * c.k) * math::sqrt(math::sqrt(s_e)) * s_rate, 0.0);
     }
     const double kt = 8.0 * c.g_star * math::sqrt(c.r_star * s_e);
-    const Vec3 dst = dt * tangential_part(v_rel, n);
-    int sliding = 0;
-    const Vec3 ft = CoulombTangentialSpring::force(rotate_tangential_force(h.tangential_force, n), dst, kt, fn,
-                                                   props.static_friction, props.dynamic_friction, h.sliding, sliding);
-    h.normal_force = f_el;
-    h.overlap = s;
-    h.tangential_force = ft;
-    h.normal = n;
-    h.sliding = sliding;
-    h.simplex = g.simplex;
-    return fn * n + ft;
+    return tangential_force_and_history(g, v_rel, dt, kt, fn, f_el, props, h);
   }
 
   /// \brief Side \p own's share of the elastic energy of the contact: the Hertz energy at its

@@ -19,21 +19,8 @@ struct HystereticLinear {
                                            const ContactSide& j, const MaterialPairProperties& props, double dt,
                                            ContactHistory& h) {
     const ContactStiffness k = contact_stiffness(i.young, i.size, j.young, j.size, props.restitution);
-    const Vec3 n = g.normal;
-    const double s = g.spring_overlap();
-    const double fn = HystereticLinearSpring::normal_force(s, h.overlap, h.normal_force, k.kc, k.kd);
-    const Vec3 dst = dt * tangential_part(v_rel, n);
-    int sliding = 0;
-    const Vec3 ft = CoulombTangentialSpring::force(rotate_tangential_force(h.tangential_force, n), dst,
-                                                   props.tangential_stiffness_ratio * k.kc, fn, props.static_friction,
-                                                   props.dynamic_friction, h.sliding, sliding);
-    h.normal_force = fn;
-    h.overlap = s;
-    h.tangential_force = ft;
-    h.normal = n;
-    h.sliding = sliding;
-    h.simplex = g.simplex;
-    return fn * n + ft;
+    const double fn = HystereticLinearSpring::normal_force(g.spring_overlap(), h.overlap, h.normal_force, k.kc, k.kd);
+    return tangential_force_and_history(g, v_rel, dt, props.tangential_stiffness_ratio * k.kc, fn, fn, props, h);
   }
 
   /// \brief Side \p own's share of the energy its contact stores: F_n^2 / (2 K_c,own), springs in

@@ -44,6 +44,28 @@ struct Measured {
   double contact_time = 0, peak_force = 0, rebound_speed = 0, peak_strain_energy = 0;
 };
 
+/// Steps \p sim through one contact: the steps with a force (\p force(sim) > 0, the contact's
+/// duration in \p m) and the peak force, then the first step without; \p each(sim) on every step
+/// of the contact.
+template <class Force, class Each>
+void step_through_contact(Simulation& sim, Measured& m, Force force, Each each) {
+  int contact_steps = 0;
+  bool touched = false;
+  for (int s = 0; s < 20000; ++s) {
+    sim.step();
+    const double f = force(sim);
+    if (f > 0) {
+      touched = true;
+      ++contact_steps;
+      m.peak_force = std::fmax(m.peak_force, f);
+      each(sim);
+    } else if (touched) {
+      break;
+    }
+  }
+  m.contact_time = contact_steps * sim.timestep();
+}
+
 /// A sphere moving at \p v along -z onto a steel plate, no gravity, \p dt = t_c / 2000: the
 /// contact's duration (steps with a wall force), its peak force, the speed after, and the peak
 /// specific strain energy of the sphere.
@@ -62,21 +84,11 @@ Measured sphere_on_plate(double restitution, double v, double t_c) {
   sim.add_particles({p});
   sim.prepare();
   Measured m;
-  int contact_steps = 0;
-  bool touched = false;
-  for (int s = 0; s < 20000; ++s) {
-    sim.step();
-    const double f = norm(sim.wall_reports()[0].force);
-    if (f > 0) {
-      touched = true;
-      ++contact_steps;
-      m.peak_force = std::fmax(m.peak_force, f);
-      m.peak_strain_energy = std::fmax(m.peak_strain_energy, test::host(sim.particles().strain_energy)(0));
-    } else if (touched) {
-      break;
-    }
-  }
-  m.contact_time = contact_steps * set.timestep;
+  step_through_contact(
+      sim, m, [](const Simulation& s) { return norm(s.wall_reports()[0].force); },
+      [&m](const Simulation& s) {
+        m.peak_strain_energy = std::fmax(m.peak_strain_energy, test::host(s.particles().strain_energy)(0));
+      });
   m.rebound_speed = test::host(sim.particles().velocity)(0).z;
   return m;
 }
@@ -98,23 +110,21 @@ Measured sphere_on_sphere(double restitution, double v, double t_c) {
   sim.add_particles({a, b});
   sim.prepare();
   Measured m;
-  int contact_steps = 0;
-  bool touched = false;
-  for (int s = 0; s < 20000; ++s) {
-    sim.step();
-    const double f = norm(test::host(sim.particles().force)(0));
-    if (f > 0) {
-      touched = true;
-      ++contact_steps;
-      m.peak_force = std::fmax(m.peak_force, f);
-    } else if (touched) {
-      break;
-    }
-  }
-  m.contact_time = contact_steps * set.timestep;
+  step_through_contact(
+      sim, m, [](const Simulation& s) { return norm(test::host(s.particles().force)(0)); }, [](const Simulation&) {});
   const auto vel = test::host(sim.particles().velocity);
   m.rebound_speed = vel(1).x - vel(0).x;
   return m;
+}
+
+/// One ore sphere resting on a steel plate, in \p sim (prepare() not called).
+void sphere_at_rest_on_plate(Simulation& sim) {
+  const int shape = sim.shapes().add_sphere(kRadius);
+  sim.add_fixed_wall(test::plate({0, 0, 0}, {0, 0, 1}, {1, 0, 0}, 0.05), 1);
+  ParticleSpec p;
+  p.shape = shape;
+  p.position = Vec3{0, 0, 2 * kRadius};
+  sim.add_particles({p});
 }
 
 double e_star_of(double ya, double nua, double yb, double nub) {
@@ -248,20 +258,13 @@ TEST_CASE("hertz_mindlin: a pair of a material without Poisson's ratio, and stor
   MaterialLibrary lib = hertz_materials(0.5);
   lib.materials[1].props.poisson_ratio = std::nan("");
   Simulation sim(lib, SimulationSettings{});
-  const int shape = sim.shapes().add_sphere(kRadius);
-  sim.add_fixed_wall(test::plate({0, 0, 0}, {0, 0, 1}, {1, 0, 0}, 0.05), 1);
-  ParticleSpec p;
-  p.shape = shape;
-  p.position = Vec3{0, 0, 2 * kRadius};
-  sim.add_particles({p});
+  sphere_at_rest_on_plate(sim);
   CHECK_THROWS_WITH(sim.prepare(), Catch::Contains("needs the Poisson's ratio of steel"));
 
   SimulationSettings handover;
   handover.fragment_inheritance = FragmentInheritance::stored_energy;
   Simulation sim2(hertz_materials(0.5), handover);
-  sim2.add_fixed_wall(test::plate({0, 0, 0}, {0, 0, 1}, {1, 0, 0}, 0.05), 1);
-  p.shape = sim2.shapes().add_sphere(kRadius);
-  sim2.add_particles({p});
+  sphere_at_rest_on_plate(sim2);
   CHECK_THROWS_WITH(sim2.prepare(), Catch::Contains("fragment_inheritance stored_energy"));
 }
 
@@ -270,12 +273,7 @@ TEST_CASE("hertz_mindlin: the timestep rule is 3 / N_load of the particles' Rayl
     SimulationSettings set;
     set.loading_steps = loading_steps;
     Simulation sim(hertz_materials(0.5), set);
-    const int shape = sim.shapes().add_sphere(kRadius);
-    sim.add_fixed_wall(test::plate({0, 0, 0}, {0, 0, 1}, {1, 0, 0}, 0.05), 1);
-    ParticleSpec p;
-    p.shape = shape;
-    p.position = Vec3{0, 0, 2 * kRadius};
-    sim.add_particles({p});
+    sphere_at_rest_on_plate(sim);
     sim.prepare();
     const double shear = kYoungOre / (2 * (1 + kNuOre));
     const double rayleigh = M_PI * kRadius * std::sqrt(kDensityOre / shear) / (0.1631 * kNuOre + 0.8766);

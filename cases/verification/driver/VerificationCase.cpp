@@ -44,13 +44,7 @@ VerificationCase read_case(const CaseReader& reader, const std::string& base_dir
   VerificationCase c;
   c.file = reader.file();
   c.name = fs::path(reader.file()).stem().string();
-  if (const auto mf = root.optional_child("materials_file")) {
-    if (root.has("materials")) root.child("materials").fail("give materials or materials_file, not both");
-    if (root.has("pairs")) root.child("pairs").fail("pairs belong in the materials file named by materials_file");
-    c.materials = io::load_materials_file(io::existing_file(*mf, base_dir));
-  } else {
-    c.materials = io::read_material_library(root);
-  }
+  c.materials = io::read_case_materials(root, base_dir);
 
   const CaseNode v = root.map("verification");
   v.check_keys({"type", "material", "size", "size_range", "shape", "energies", "energy", "particles_per_energy", "drops",
