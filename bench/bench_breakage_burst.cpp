@@ -218,7 +218,12 @@ void breakage_burst(benchmark::State& state, int n, int k) {
   Kokkos::parallel_reduce(
       "bench::touching_pairs", Kokkos::RangePolicy<ExecutionSpace>(0, static_cast<int>(t.extent(0))),
       KOKKOS_LAMBDA(const int q, int& c) { c += t(q) ? 1 : 0; }, touching);
-  state.counters["pairs_per_particle"] = alive ? 2.0 * sim.broad_phase().particle_pairs().num_pairs() / alive : 0.0;
+  const PairList pairs = sim.broad_phase().particle_pairs();
+  int used = 0;
+  Kokkos::parallel_reduce(
+      "bench::used_pairs", Kokkos::RangePolicy<ExecutionSpace>(0, pairs.num_pairs()),
+      KOKKOS_LAMBDA(const int q, int& c) { c += pairs.used(q) ? 1 : 0; }, used);
+  state.counters["pairs_per_particle"] = alive ? 2.0 * used / alive : 0.0;
   state.counters["contacts_per_particle"] = alive ? 2.0 * touching / alive : 0.0;
 }
 

@@ -100,16 +100,14 @@ long long touching_pairs(Simulation& sim) {
       KOKKOS_LAMBDA(const int i) { radius(i) = alive(i) ? shapes.bounding_radius(shape(i)) : -1.0; });
   BroadPhase broad(0.0);
   broad.build(p.position, radius, p.alive, Kokkos::View<Triangle*, MemorySpace>());
-  const NeighborList list = broad.particle_pairs();
-  Kokkos::View<int*, MemorySpace> row(Kokkos::view_alloc(Kokkos::WithoutInitializing, std::string("bench::pair_row")), list.num_pairs());
-  fill_pair_rows(list, row);
+  const PairList list = broad.particle_pairs();
   auto x = p.position;
   auto q = p.orientation;
   long long touching = 0;
   Kokkos::parallel_reduce(
       "bench::touching_pairs", Kokkos::RangePolicy<ExecutionSpace>(0, list.num_pairs()),
       KOKKOS_LAMBDA(const int pair, long long& sum) {
-        const int i = row(pair), j = list.neighbors(pair);
+        const int i = list.rows(pair), j = list.neighbors(pair);
         const ContactGeometry g = narrow_phase(shapes.view(shape(i)), x(i), q(i), shapes.view(shape(j)), x(j), q(j));
         if (g.touching) ++sum;
       },

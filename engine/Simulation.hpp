@@ -277,6 +277,10 @@ class Simulation {
   /// allows it, those slots patched in (BroadPhase::patch). The contact history is carried over
   /// either way.
   void build_lists(const std::vector<int>& changed = {});
+  /// \brief build_lists' patch: the slots \p changed patched into the lists in O(their entries)
+  /// (pairs that last keep their slots and per-pair data; the freed and new slots cleared, the new
+  /// ones keyed). False where the broad phase refuses (then build).
+  bool patch_lists(const std::vector<int>& changed);
   /// \brief Whether the lists must be rebuilt before this step's forces. The displacement test
   /// runs on the device every step, into a guard (the largest squared displacement since the
   /// build, and the first step it passed (skin/2)^2); the host reads the guard only every k steps,
@@ -340,13 +344,11 @@ class Simulation {
   Kokkos::View<double*, MemorySpace> radius_;  ///< bounding radius per slot (-1: dead)
   BroadPhase broad_{0.0};
   bool lists_built_ = false;
-  Kokkos::View<int*, MemorySpace> pp_row_, pw_row_;
   Kokkos::View<ContactKey*, MemorySpace> pp_keys_, pw_keys_;
   PairArrays pp_, pw_;
   // Grow-only storage of the arrays above and below (build_lists takes their first entries).
   PairStorage pp_storage_, pw_storage_;
   PingPongBuffer<ContactKey> pp_key_buffers_, pw_key_buffers_;
-  GrowingBuffer<int> pp_row_buffer_, pw_row_buffer_;
   GrowingBuffer<std::int64_t> horizon_buffer_, path_buffer_;
   GrowingBuffer<Vec3> pose_x_buffer_;
   GrowingBuffer<Quat> pose_q_buffer_;

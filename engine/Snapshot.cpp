@@ -23,6 +23,7 @@ void contacts_with_history(const Kokkos::View<ContactKey*, MemorySpace>& keys, c
   out_keys.clear();
   out_history.clear();
   for (std::size_t p = 0; p < k.extent(0); ++p) {
+    if (k(p).a < 0) continue;  // a free slot
     if (!(h(p).overlap > 0) && norm2(h(p).normal) == 0) continue;
     out_keys.push_back(k(p));
     out_history.push_back(h(p));

@@ -96,6 +96,17 @@ class PairStorage {
       Kokkos::deep_copy(pairs.history, ContactHistory{});
     }
   }
+  /// \brief \p pairs grown to \p n pairs, every array keeping its entries (a patch: pairs that
+  /// last keep their slots). The new entries are not initialised: the caller clears the slots
+  /// it hands out (clear_pairs).
+  void grow(PairArrays& pairs, int n) {
+    const int used = static_cast<int>(pairs.touching.extent(0));
+    pairs.force = force_.view_keeping(n, used, "oredem::pair_force");
+    pairs.point = point_.view_keeping(n, used, "oredem::pair_point");
+    pairs.touching = touching_.view_keeping(n, used, "oredem::pair_touching");
+    pairs.history = history_.current_keeping(pairs.history, n, used, "oredem::pair_history");
+    pairs.previous_history = Kokkos::View<ContactHistory*, MemorySpace>();
+  }
   /// \brief As PairArrays::swap_history, into this storage: `previous_history` becomes the
   /// current history, `history` the first entries of the other buffer.
   void swap_history(PairArrays& pairs) {
@@ -114,6 +125,19 @@ class PairStorage {
   GrowingBuffer<unsigned char> touching_;
   PingPongBuffer<ContactHistory> history_;
 };
+
+/// \brief The slots \p slots (\p num of them) of \p pairs without contact: zero force and
+/// point, not touching, no history (a pair freed or made by a patch).
+inline void clear_pairs(const PairArrays& pairs, const Kokkos::View<const int*, MemorySpace>& slots, int num) {
+  Kokkos::parallel_for(
+      "oredem::clear_pairs", Kokkos::RangePolicy<ExecutionSpace>(0, num), KOKKOS_LAMBDA(const int k) {
+        const int p = slots(k);
+        pairs.force(p) = Vec3{};
+        pairs.point(p) = Vec3{};
+        pairs.touching(p) = 0;
+        pairs.history(p) = ContactHistory{};
+      });
+}
 
 inline void PairArrays::mark_touching_from_history() const {
   const auto h = history;
@@ -156,14 +180,13 @@ KOKKOS_INLINE_FUNCTION Vec3 contact_force(const ContactGeometry& g, const Vec3& 
   return visit_contact_law(props.law, [&](auto law) { return law.force(g, v_rel, side_i(), side_j(), props, dt, h); });
 }
 
-/// \brief Particle-particle contacts over the half list.
+/// \brief Particle-particle contacts, one pair slot per call (free slots are idle).
 struct ParticlePairForces {
   ParticleState p;
   DeviceShapeAccessor shapes;
   Kokkos::View<const MaterialProperties*, MemorySpace> materials;
   Kokkos::View<const MaterialPairProperties**, MemorySpace> pairs;
-  NeighborList list;  ///< half list: row i, neighbours j > i
-  Kokkos::View<const int*, MemorySpace> pair_row;  ///< row i of each pair
+  PairList list;  ///< pair p joins list.rows(p) = i < list.neighbors(p) = j; i = -1: a free slot
   PairArrays out;
   double dt = 0;
   /// Bounding radius of each slot's shape, -1 for a slot dead at the last list build
@@ -222,7 +245,8 @@ struct ParticlePairForces {
   /// everything it reads with no data-dependent branch (the one on the bounds is the same for
   /// every pair).
   KOKKOS_INLINE_FUNCTION bool idle(const int pair) const {
-    const int i = pair_row(pair), j = list.neighbors(pair);
+    const int i = list.rows(pair), j = list.neighbors(pair);
+    if (i < 0) return true;  // a free slot (they are few, and lie together)
     return (bounding_spheres_apart(i, j) | kept_apart(pair, i, j)) & (bounding_radius(i) >= 0) &
            (bounding_radius(j) >= 0) & (out.touching(pair) == 0);
   }
@@ -234,7 +258,7 @@ struct ParticlePairForces {
   KOKKOS_INLINE_FUNCTION void prefetch(const int pair) const { math::prefetch(&out.history(pair), sizeof(ContactHistory)); }
 
   KOKKOS_INLINE_FUNCTION void operator()(const int pair) const {
-    const int i = pair_row(pair), j = list.neighbors(pair);
+    const int i = list.rows(pair), j = list.neighbors(pair);
     if (!p.alive(i) || !p.alive(j)) {
       no_contact(pair, out.history(pair), Vec3{}, SimplexCache{});
       return;
@@ -353,19 +377,23 @@ struct ParticleWallForces {
   DeviceShapeAccessor shapes;
   Kokkos::View<const MaterialProperties*, MemorySpace> materials;
   Kokkos::View<const MaterialPairProperties**, MemorySpace> pairs;
-  NeighborList list;  ///< row = particle, neighbours = triangles
-  Kokkos::View<const int*, MemorySpace> pair_row;  ///< particle of each pair
+  PairList list;                         ///< pair p: particle list.rows(p) (-1: a free slot), triangle list.neighbors(p)
+  PairIncidenceList particle_triangles;  ///< per particle, its triangles and their pairs
   WallContactInput<WallKinematics> walls;
   PairArrays out;
   double dt = 0;
 
   KOKKOS_INLINE_FUNCTION void operator()(const int pair) const {
-    const int i = pair_row(pair), t = list.neighbors(pair);
-    const int w = walls.triangle_wall(t);
+    const int i = list.rows(pair), t = list.neighbors(pair);
     // Every pair is written: a pair without contact gets zero force and point, touching 0.
     out.force(pair) = Vec3{};
     out.point(pair) = Vec3{};
     out.touching(pair) = 0;
+    if (i < 0) {  // a free slot
+      out.history(pair) = ContactHistory{};
+      return;
+    }
+    const int w = walls.triangle_wall(t);
     if (!p.alive(i) || !walls.kinematics.active(w)) {
       out.history(pair) = ContactHistory{};
       return;
@@ -387,8 +415,8 @@ struct ParticleWallForces {
     if (!p.is_fresh(i) && !(h.overlap > 0) && feature::type_of(g.feature_b) == feature::face) {
       // A new face contact: the continuation of one on a coplanar triangle of this wall?
       const double tol = 1e-9 * shape.bounding_radius;
-      for (int q = list.offsets(i); q < list.offsets(i + 1); ++q) {
-        const int tq = list.neighbors(q);
+      for (int n = 0; n < particle_triangles.num_neighbors(i); ++n) {
+        const int q = particle_triangles.pair_index(i, n), tq = particle_triangles.neighbor(i, n);
         if (q == pair || walls.triangle_wall(tq) != w) continue;
         const ContactHistory hq = out.previous_history(q);
         if (continues_face_contact(hq, walls.triangles(tq), tri, tol)) {
@@ -416,7 +444,7 @@ struct AccumulateContactForces {
   PairIncidenceList full;
   Kokkos::View<const Vec3*, MemorySpace> pp_force, pp_point;
   Kokkos::View<const unsigned char*, MemorySpace> pp_touching;
-  NeighborList walls;
+  PairIncidenceList walls;  ///< per particle, its triangles and their pairs
   Kokkos::View<const Vec3*, MemorySpace> pw_force, pw_point;
   Kokkos::View<const unsigned char*, MemorySpace> pw_touching;
   Kokkos::View<Vec3*, MemorySpace> force, torque;
@@ -429,7 +457,7 @@ struct AccumulateContactForces {
   /// arrive while the row before is summed. Branchless: an entry that does not touch asks for
   /// the row's first pair again.
   KOKKOS_INLINE_FUNCTION void prefetch_row(const int r) const {
-    const int begin = full.offsets(r), end = full.offsets(r + 1);
+    const int begin = full.begin(r), end = full.end(r);
     if (begin == end) return;
     const int first = full.pairs(begin);
     for (int e = begin; e < end; ++e) {
@@ -453,7 +481,7 @@ struct AccumulateContactForces {
       // about three candidates per contact, in no predictable order: the branch of a test per
       // entry was mispredicted about as often as it was taken), then summed in row order. A pair
       // without contact has zero force and adds exactly nothing, so leaving it out changes no bit.
-      const int begin = full.offsets(i), end = full.offsets(i + 1);
+      const int begin = full.begin(i), end = full.end(i);
       for (int c = begin; c < end; c += accumulate_chunk) {
         const int stop = c + accumulate_chunk < end ? c + accumulate_chunk : end;
         int touching[accumulate_chunk];

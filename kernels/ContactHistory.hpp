@@ -2,9 +2,11 @@
 /// \file
 /// \brief Contact history carried across neighbour-list rebuilds, keyed by identity: a
 /// particle-particle pair by the two particles' ids, a particle-triangle pair by the particle's
-/// id and the triangle's index (triangles are stable). Slots never move, so the new pair
-/// (i, j) looks for j in the old row i (rows are sorted: binary search) and takes its history
-/// when the stored key matches (a reused slot has a new id, so its history is not inherited).
+/// id and the triangle's index (triangles are stable). Particles never change slots, so after a
+/// build the new pair (i, j) looks for j in the old row i (rows are sorted: binary search) and
+/// takes its history when the stored key matches (a reused slot has a new id, so its history is
+/// not inherited). A patch needs no remap: pairs that last keep their slots
+/// (kernels/PairRows.hpp).
 
 #include <cstdint>
 
@@ -22,63 +24,48 @@ struct ContactKey {
   KOKKOS_INLINE_FUNCTION bool operator==(const ContactKey& o) const { return a == o.a && b == o.b; }
 };
 
-/// \brief Fills row(pair) = i for every pair of a CRS list.
-inline void fill_pair_rows(const NeighborList& list, const Kokkos::View<int*, MemorySpace>& row) {
-  const auto offsets = list.offsets;
+/// \brief Keys of the pairs of a list (-1, -1 for a free slot); \p second_is_particle: the
+/// neighbour is a particle (use its id) or a triangle (use its index).
+inline void fill_contact_keys(const PairList& pairs, const Kokkos::View<const std::int64_t*, MemorySpace>& id,
+                              bool second_is_particle, const Kokkos::View<ContactKey*, MemorySpace>& keys) {
   Kokkos::parallel_for(
-      "oredem::fill_pair_rows", Kokkos::RangePolicy<ExecutionSpace>(0, list.num_rows()), KOKKOS_LAMBDA(const int i) {
-        for (int p = offsets(i); p < offsets(i + 1); ++p) row(p) = i;
+      "oredem::fill_contact_keys", Kokkos::RangePolicy<ExecutionSpace>(0, pairs.num_pairs()), KOKKOS_LAMBDA(const int p) {
+        const int i = pairs.rows(p), j = pairs.neighbors(p);
+        keys(p) = i < 0 ? ContactKey{} : ContactKey{id(i), second_is_particle ? id(j) : static_cast<std::int64_t>(j)};
       });
 }
 
-/// \brief Keys of the pairs of a list; \p second_is_particle: j is a particle (use its id) or a
-/// triangle (use j).
-inline void fill_contact_keys(const NeighborList& list, const Kokkos::View<const int*, MemorySpace>& row,
-                              const Kokkos::View<const std::int64_t*, MemorySpace>& id, bool second_is_particle,
-                              const Kokkos::View<ContactKey*, MemorySpace>& keys) {
-  const auto neighbors = list.neighbors;
+/// \brief The keys of the slots \p slots (\p num of them) of \p pairs, as fill_contact_keys.
+inline void fill_contact_keys_of(const PairList& pairs, const Kokkos::View<const int*, MemorySpace>& slots, int num,
+                                 const Kokkos::View<const std::int64_t*, MemorySpace>& id, bool second_is_particle,
+                                 const Kokkos::View<ContactKey*, MemorySpace>& keys) {
   Kokkos::parallel_for(
-      "oredem::fill_contact_keys", Kokkos::RangePolicy<ExecutionSpace>(0, list.num_pairs()), KOKKOS_LAMBDA(const int p) {
-        const int j = neighbors(p);
-        keys(p) = ContactKey{id(row(p)), second_is_particle ? id(j) : static_cast<std::int64_t>(j)};
+      "oredem::fill_contact_keys_of", Kokkos::RangePolicy<ExecutionSpace>(0, num), KOKKOS_LAMBDA(const int k) {
+        const int p = slots(k);
+        const int i = pairs.rows(p), j = pairs.neighbors(p);
+        keys(p) = i < 0 ? ContactKey{} : ContactKey{id(i), second_is_particle ? id(j) : static_cast<std::int64_t>(j)};
       });
 }
 
-/// \brief New history for the pairs of \p new_list from the old list's history, and each new
-/// pair's touching byte: 1 where its history is not the no-contact form (history_apart).
-/// \p kept_rows (optional, BroadPhase::rows_kept_pairs after a patch): rows whose pairs are the old
-/// row's, in order, between slots the patch did not change (the same particles): their history
-/// is copied by position, without a key search.
-inline void remap_contact_history(const NeighborList& old_list, const Kokkos::View<const ContactKey*, MemorySpace>& old_keys,
+/// \brief New history for the pairs of \p new_pairs, after a build, from the lists before it:
+/// pair (i, j) looks for j in the old row i of \p old_rows (the full particle list, or the
+/// particles' triangle rows) and takes that pair's history where the stored key matches (a reused
+/// slot has a new id, so its history is not inherited). Each new pair's touching byte: 1 where
+/// its history is not the no-contact form (history_apart).
+inline void remap_contact_history(const PairIncidenceList& old_rows, const Kokkos::View<const ContactKey*, MemorySpace>& old_keys,
                                   const Kokkos::View<const ContactHistory*, MemorySpace>& old_history,
-                                  const NeighborList& new_list, const Kokkos::View<const int*, MemorySpace>& new_row,
-                                  const Kokkos::View<const ContactKey*, MemorySpace>& new_keys,
+                                  const PairList& new_pairs, const Kokkos::View<const ContactKey*, MemorySpace>& new_keys,
                                   const Kokkos::View<ContactHistory*, MemorySpace>& new_history,
-                                  const Kokkos::View<unsigned char*, MemorySpace>& new_touching,
-                                  const Kokkos::View<const int*, MemorySpace>& kept_rows = {}) {
-  const int old_rows = old_list.num_rows();
-  const auto old_offsets = old_list.offsets;
-  const auto old_neighbors = old_list.neighbors;
-  const auto new_neighbors = new_list.neighbors;
-  const auto new_offsets = new_list.offsets;
-  const int num_kept = static_cast<int>(kept_rows.extent(0));
+                                  const Kokkos::View<unsigned char*, MemorySpace>& new_touching) {
+  const int num_old_rows = old_rows.num_rows();
   Kokkos::parallel_for(
-      "oredem::remap_contact_history", Kokkos::RangePolicy<ExecutionSpace>(0, new_list.num_pairs()),
+      "oredem::remap_contact_history", Kokkos::RangePolicy<ExecutionSpace>(0, new_pairs.num_pairs()),
       KOKKOS_LAMBDA(const int p) {
-        const int i = new_row(p), j = new_neighbors(p);
+        const int i = new_pairs.rows(p), j = new_pairs.neighbors(p);
         ContactHistory h{};
-        if (i < num_kept && i < old_rows && kept_rows(i)) {
-          h = old_history(old_offsets(i) + (p - new_offsets(i)));
-        } else if (i < old_rows) {
-          int lo = old_offsets(i), hi = old_offsets(i + 1);
-          while (lo < hi) {
-            const int mid = (lo + hi) / 2;
-            if (old_neighbors(mid) < j)
-              lo = mid + 1;
-            else
-              hi = mid;
-          }
-          if (lo < old_offsets(i + 1) && old_neighbors(lo) == j && old_keys(lo) == new_keys(p)) h = old_history(lo);
+        if (i >= 0 && i < num_old_rows) {
+          const int e = old_rows.find(i, j);
+          if (e >= 0 && old_keys(old_rows.pairs(e)) == new_keys(p)) h = old_history(old_rows.pairs(e));
         }
         new_history(p) = h;
         new_touching(p) = history_apart(h) ? 0 : 1;

@@ -28,6 +28,21 @@ class GrowingBuffer {
     }
     return Kokkos::subview(storage_, Kokkos::pair<int, int>(0, n));
   }
+  /// \brief As view(), but a reallocation keeps the first \p used entries (a patch of the lists
+  /// grows arrays whose entries stay where they are).
+  Kokkos::View<T*, MemorySpace> view_keeping(int n, int used, const std::string& label) {
+    if (n > capacity()) {
+      const long long grown = static_cast<long long>(n) + n / 2 + 16;
+      Kokkos::View<T*, MemorySpace> bigger(Kokkos::view_alloc(Kokkos::WithoutInitializing, label), static_cast<std::size_t>(grown));
+      if (used > 0) {
+        const Kokkos::pair<int, int> kept(0, used);
+        Kokkos::deep_copy(Kokkos::subview(bigger, kept), Kokkos::subview(storage_, kept));
+      }
+      storage_ = bigger;
+      ++allocations_;
+    }
+    return Kokkos::subview(storage_, Kokkos::pair<int, int>(0, n));
+  }
   /// \brief Makes the capacity at least \p n entries (exactly \p n where it reallocates; contents
   /// not kept).
   void reserve(int n, const std::string& label) {
@@ -60,6 +75,13 @@ class PingPongBuffer {
     const int k = buffers_[0].holds(current) ? 1 : 0;
     buffers_[k].reserve(buffers_[1 - k].capacity(), label);
     return buffers_[k].view(n, label);
+  }
+  /// \brief The first \p n entries of the buffer that holds \p current, whose first \p used
+  /// entries are kept (GrowingBuffer::view_keeping).
+  Kokkos::View<T*, MemorySpace> current_keeping(const Kokkos::View<T*, MemorySpace>& current, int n, int used,
+                                                const std::string& label) {
+    const int k = buffers_[1].holds(current) ? 1 : 0;
+    return buffers_[k].view_keeping(n, used, label);
   }
   /// \brief Allocations made so far (both buffers).
   int allocations() const { return buffers_[0].allocations() + buffers_[1].allocations(); }

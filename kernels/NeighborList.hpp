@@ -40,7 +40,10 @@
 /// it was built over; entries of changed slots skipped), against the slots patched in since the
 /// last build by brute force (they are not in the grid), against the triangles through the
 /// stored triangle grid (reference triangles). The result is the list a build would make over
-/// the reference state, pair for pair, in the same sorted layout, so every invariant above holds.
+/// the reference state, pair for pair, every row in the same sorted order, so every invariant
+/// above holds; only the slots of the pairs differ (kernels/PairRows.hpp): a pair that lasts keeps
+/// its slot, and with it its force, history and key, and the work is O(entries of the changed
+/// slots), whatever the size of the lists.
 ///
 /// Margin: none beyond the skin. needs_rebuild() asks, before every use of the lists, that every
 /// particle (a patched-in one included, from the position it was patched in at) and every
@@ -51,28 +54,30 @@
 /// r_i + skin. The enlarged radius r_f + r_j + skin + 2 d_max of a search against *current*
 /// positions is not needed because the search is made against the references, whatever the
 /// particles' displacements d <= skin/2 at the time of the patch. A patch is refused (build
-/// instead) when a rebuild is due anyway, when a slot not declared changed has a new radius, when
-/// triangles were added, when more than max(1024, N/8) slots were patched in since the build,
+/// instead) when a rebuild is due anyway or a slot not declared changed has a new radius (where
+/// the caller asks for that check, a pass over every slot), when triangles were added, when more than max(1024, N/8) slots were patched in since the build,
 /// or when the grid queries of the new particles (a big one scans many fine cells) would cost
 /// more than about 32 cells per particle and triangle.
 ///
-/// Determinism: the rows are sorted, so every list depends only on the input, not on the thread
-/// count or on the order in which threads found the pairs.
+/// Determinism: the rows are sorted, and a patch gives new pairs the lowest free slots in a fixed
+/// order, so every list depends only on the input, not on the thread count or on the order in
+/// which threads found the pairs.
 ///
-/// Per-pair data and deterministic sums: a pair p is an entry of the half list (row i, j > i).
-/// Compute the pair's force into a per-pair array f(p) in a loop over the half list; then each
-/// particle sums its pairs in the fixed order of its full row:
+/// Per-pair data and deterministic sums: a pair p is a slot of particle_pairs() (rows(p) = i <
+/// neighbors(p) = j; rows(p) = -1 for a free slot). Compute the pair's force into a per-pair
+/// array f(p) in a loop over the slots, skipping free ones; then each particle sums its pairs in
+/// the fixed order of its full row:
 ///
 ///     const auto full = broad.particle_full();
 ///     for (int n = 0; n < full.num_neighbors(i); ++n) {
 ///       const int j = full.neighbor(i, n);  // ascending
-///       const int p = full.pair_index(i, n);      // index into the half list's pairs
+///       const int p = full.pair_index(i, n);      // the pair's slot
 ///       force_i += (i < j ? 1.0 : -1.0) * f(p); // f(p) is the force on the row's particle
 ///     }
 ///
-/// Particle-triangle pairs: the per-particle list (triangles ascending) is itself the pair
-/// array; the triangle-side view lists, per triangle, the particles (ascending) and the pair
-/// index, for deterministic per-wall sums.
+/// Particle-triangle pairs: slots of wall_pairs() (particle, triangle), listed per particle
+/// (particle_triangles(), triangles ascending) and per triangle (triangle_particles(), particles
+/// ascending), for deterministic per-particle and per-wall sums.
 
 #include <Kokkos_Core.hpp>
 
@@ -86,6 +91,7 @@
 #include "core/Vec3.hpp"
 #include "kernels/BroadPhaseCrs.hpp"
 #include "kernels/BroadPhaseGrid.hpp"
+#include "kernels/PairRows.hpp"
 
 namespace oredem {
 
@@ -107,23 +113,14 @@ struct NeighborList {
   KOKKOS_INLINE_FUNCTION int pair_index(int i, int n) const { return offsets(i) + n; }
 };
 
-/// \brief A neighbour list whose entries refer to pairs stored elsewhere: the full
-/// particle-particle list (pairs of the half list) or the triangle-side particle-triangle list.
-struct PairIncidenceList {
+/// \brief A list in compressed-row form whose entries refer to pairs stored elsewhere, as a build
+/// makes it (the full particle-particle list, the triangle side); RowStorage takes it over.
+struct CrsPairs {
   Kokkos::View<int*, MemorySpace> offsets;    ///< rows + 1
   Kokkos::View<int*, MemorySpace> neighbors;  ///< ascending within each row
   Kokkos::View<int*, MemorySpace> pairs;      ///< pair index of each entry
 
-  /// \brief Number of rows, on host or device.
   KOKKOS_INLINE_FUNCTION int num_rows() const { return offsets.extent(0) > 0 ? static_cast<int>(offsets.extent(0)) - 1 : 0; }
-  /// \brief Number of entries, on host or device.
-  KOKKOS_INLINE_FUNCTION int num_entries() const { return static_cast<int>(neighbors.extent(0)); }
-  /// \brief Number of neighbours of row i.
-  KOKKOS_INLINE_FUNCTION int num_neighbors(int i) const { return offsets(i + 1) - offsets(i); }
-  /// \brief The n-th neighbour of row i (ascending in n).
-  KOKKOS_INLINE_FUNCTION int neighbor(int i, int n) const { return neighbors(offsets(i) + n); }
-  /// \brief The index of the pair (row i, its n-th neighbour) in the owning list.
-  KOKKOS_INLINE_FUNCTION int pair_index(int i, int n) const { return pairs(offsets(i) + n); }
 };
 
 /// \brief Squared distance from p to the triangle (a, b, c) (Ericson, Real-Time Collision
@@ -358,14 +355,25 @@ class BroadPhase {
   void build(const PositionView& x, const RadiusView& radius, const AliveView& alive, const TriangleView& triangles);
 
   /// \brief Brings the lists up to date after the particles in \p changed_slots were removed,
-  /// inserted or replaced (a slot may be in use beyond the last build's), without a rebuild:
-  /// the lists become those a build over the reference state would make, the changed slots'
-  /// references being their current positions and radii (see "Patching" above). Returns false,
-  /// and changes nothing, when a patch cannot be made or is not worth it (nothing built yet;
-  /// triangles added; a rebuild due anyway; an undeclared change; too many slots patched in
-  /// since the last build; queries dearer than a build): call build() then.
+  /// inserted or replaced (a slot may be in use beyond the last build's), without a rebuild and
+  /// in O(changed entries): the lists become those a build over the reference state would make,
+  /// the changed slots' references being their current positions and radii (see "Patching"
+  /// above), pairs that last keep their slots, and last_patch() says which pairs went and came.
+  /// Returns false, and changes nothing, when a patch cannot be made or is not worth it (nothing
+  /// built yet; triangles added; too many slots patched in since the last build; queries dearer
+  /// than a build; with \p check_untouched, also a rebuild due anyway or an undeclared change,
+  /// which cost a pass over every slot: a caller whose next step checks the displacements
+  /// anyway, as Simulation's does, leaves it out): call build() then.
   bool patch(const PositionView& x, const RadiusView& radius, const AliveView& alive, const TriangleView& triangles,
-             const std::vector<int>& changed_slots);
+             const std::vector<int>& changed_slots, bool check_untouched = true);
+
+  /// \brief What the last patch did to the pair slots (device views; empty after a build).
+  struct PatchReport {
+    Kokkos::View<int*, MemorySpace> freed_pairs, new_pairs;            ///< particle-particle slots
+    Kokkos::View<int*, MemorySpace> freed_wall_pairs, new_wall_pairs;  ///< particle-triangle slots
+    int num_freed_pairs = 0, num_new_pairs = 0, num_freed_wall_pairs = 0, num_new_wall_pairs = 0;
+  };
+  const PatchReport& last_patch() const { return last_patch_; }
 
   /// \brief True when the lists built last may miss a pair now (or nothing was built yet).
   bool needs_rebuild(const PositionView& x, const RadiusView& radius, const AliveView& alive,
@@ -382,12 +390,16 @@ class BroadPhase {
   void displacement2(const PositionView& x, const RadiusView& radius, const AliveView& alive,
                      const TriangleView& triangles, const Kokkos::View<double, MemorySpace>& out) const;
 
-  /// \brief Particle-particle pairs i < j, row i ascending; entry index = pair index.
-  const NeighborList& particle_pairs() const { return half_; }
+  /// \brief Particle-particle pairs (rows(p) < neighbors(p)) by slot, free slots (row -1)
+  /// among them after a patch.
+  const PairList& particle_pairs() const { return half_; }
   /// \brief Every particle's pairs (both sides), ascending neighbour, with the pair index.
   const PairIncidenceList& particle_full() const { return full_; }
-  /// \brief Per particle, the triangles (ascending); entry index = particle-triangle pair index.
-  const NeighborList& particle_triangles() const { return particle_triangles_; }
+  /// \brief Particle-triangle pairs (particle, triangle) by slot, free slots among them after a
+  /// patch.
+  const PairList& wall_pairs() const { return wall_pairs_; }
+  /// \brief Per particle, its triangles (ascending) with the particle-triangle pair index.
+  const PairIncidenceList& particle_triangles() const { return particle_triangles_; }
   /// \brief Per triangle, the particles (ascending) with the particle-triangle pair index.
   const PairIncidenceList& triangle_particles() const { return triangle_particles_; }
 
@@ -413,24 +425,27 @@ class BroadPhase {
   int patches_since_build() const { return patches_since_build_; }
   /// \brief Live slots patched in since the last build (they are not in the stored grid).
   int inserted_since_build() const { return static_cast<int>(inserted_.size()); }
-  /// \brief After a patch, per row of the particle-pair lists: 1 where the row's entries are
-  /// exactly those before the patch (so its pairs are the old ones, in the old order); empty
-  /// after a build. rows_kept_triangles(): the same for the particle-triangle list.
-  const Kokkos::View<int*, MemorySpace>& rows_kept_pairs() const { return kept_pairs_; }
-  const Kokkos::View<int*, MemorySpace>& rows_kept_triangles() const { return kept_triangles_; }
-
  private:
   double skin_;
   int capacity_;
   int triangle_capacity_;
   BroadPhaseStats stats_;
-  NeighborList half_;
-  PairIncidenceList full_;
-  NeighborList particle_triangles_;
-  PairIncidenceList triangle_particles_;
-  Kokkos::View<int*, MemorySpace> kept_pairs_, kept_triangles_;  ///< see rows_kept_pairs()
+  // The lists' owners, and the lists as they are now (views into them, set after each change).
+  PairSlots pair_slots_, wall_pair_slots_;
+  RowStorage full_rows_, particle_triangle_rows_, triangle_rows_;
+  PairList half_, wall_pairs_;
+  PairIncidenceList full_, particle_triangles_, triangle_particles_;
+  PatchReport last_patch_;
+  void publish_lists() {
+    half_ = pair_slots_.list();
+    wall_pairs_ = wall_pair_slots_.list();
+    full_ = full_rows_.list();
+    particle_triangles_ = particle_triangle_rows_.list();
+    triangle_particles_ = triangle_rows_.list();
+  }
   // Reference state of the last build.
   bool built_ = false;
+  int n_ref_ = 0;                             ///< slots of the reference state (its views may be longer)
   Kokkos::View<Vec3*, MemorySpace> x_ref_;
   Kokkos::View<double*, MemorySpace> r_ref_;  ///< radius, or -1 for a dead slot
   Kokkos::View<Triangle*, MemorySpace> triangles_ref_;
@@ -440,6 +455,9 @@ class BroadPhase {
   Kokkos::View<int*, MemorySpace> grid_valid_;
   std::vector<int> inserted_;  ///< live slots patched in since the last build, ascending
   int patches_since_build_ = 0;
+  // A patch's scratch, per slot and per triangle, kept between patches at its rest value (0, -1,
+  // -1, -1), so that a patch touches only the entries of its changed slots.
+  Kokkos::View<int*, MemorySpace> changed_mark_, patch_row_, edit_index_, triangle_edit_index_;
 };
 
 namespace broadphase {
@@ -458,21 +476,9 @@ inline Kokkos::View<double*, MemorySpace> search_radii(const BroadPhase::RadiusV
   return s;
 }
 
-/// \brief What a patch knows of the lists it replaces: the old full and half lists, and per
-/// row whether its full entries are exactly the old row's (`same`, 0 or 1). A lower entry (i, j)
-/// of two such rows takes its pair index from the old list (the position of i in row j's upper
-/// part is unchanged) instead of a binary search in row j.
-struct PreviousLists {
-  PairIncidenceList full;
-  NeighborList half;
-  IntView same;
-};
-
 /// \brief From the full list \p merged (both sides of every pair, rows sorted ascending): the
-/// half list as the upper part of each row, then each full entry's half-list pair index
-/// (\p previous: optional, see PreviousLists).
-inline void half_list_of_full(int n, const CrsRows& merged, NeighborList& half, PairIncidenceList& full,
-                           const PreviousLists& previous = PreviousLists{}) {
+/// half list as the upper part of each row, then each full entry's half-list pair index.
+inline void half_list_of_full(int n, const CrsRows& merged, NeighborList& half, CrsPairs& full) {
   auto fo = merged.offsets;
   auto fn = merged.items;
   IntView lower(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::lower"), n);
@@ -492,11 +498,6 @@ inline void half_list_of_full(int n, const CrsRows& merged, NeighborList& half, 
   auto ho = half.offsets;
   auto hn = half.neighbors;
   auto fp = full.pairs;
-  const bool has_previous = previous.same.extent(0) > 0;
-  const auto same = previous.same;
-  const auto old_fo = previous.full.offsets;
-  const auto old_fp = previous.full.pairs;
-  const auto old_ho = previous.half.offsets;
   Kokkos::parallel_for(
       "oredem::broadphase::fill_half", Policy(0, n), KOKKOS_LAMBDA(const int i) {
         const int begin = fo(i);
@@ -506,13 +507,8 @@ inline void half_list_of_full(int n, const CrsRows& merged, NeighborList& half, 
           hn(p) = fn(k);
           fp(k) = p;
         }
-        const bool same_i = has_previous && same(i);
         for (int k = begin; k < begin + m; ++k) {
           const int j = fn(k);  // j < i: the pair sits in row j's upper part
-          if (same_i && same(j)) {
-            fp(k) = ho(j) + (old_fp(old_fo(i) + (k - begin)) - old_ho(j));
-            continue;
-          }
           const int pos = first_not_less(fn.data(), fo(j), fo(j + 1), i);
           fp(k) = ho(j) + (pos - fo(j) - lower(j));
         }
@@ -521,15 +517,26 @@ inline void half_list_of_full(int n, const CrsRows& merged, NeighborList& half, 
 
 /// \brief Full list (merge of the pairs found once with their transpose, rows sorted), then the
 /// half list as the upper part of each row, then each full entry's half-list pair index.
-inline void half_and_full_lists(int n, const CrsRows& found, NeighborList& half, PairIncidenceList& full) {
+inline void half_and_full_lists(int n, const CrsRows& found, NeighborList& half, CrsPairs& full) {
   const CrsRows merged = merge_with_transpose("oredem::broadphase::full_list", n, found, found);
   sort_rows("oredem::broadphase::sort_full", merged);
   half_list_of_full(n, merged, half, full);
 }
 
+/// \brief The row of every entry of \p list (the first particle of each pair).
+inline IntView pair_rows_of(const NeighborList& list) {
+  IntView row(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::pair_rows"), list.num_pairs());
+  const auto offsets = list.offsets;
+  Kokkos::parallel_for(
+      "oredem::broadphase::pair_rows", Policy(0, list.num_rows()), KOKKOS_LAMBDA(const int i) {
+        for (int p = offsets(i); p < offsets(i + 1); ++p) row(p) = i;
+      });
+  return row;
+}
+
 /// \brief The transpose of \p rows (num_cols rows), each entry carrying its entry index in
 /// \p rows; rows ascending.
-inline PairIncidenceList transpose_with_pairs(const std::string& label, const NeighborList& rows, int num_cols) {
+inline CrsPairs transpose_with_pairs(const std::string& label, const NeighborList& rows, int num_cols) {
   Kokkos::Profiling::pushRegion(label);
   const int n = rows.num_rows();
   auto ro = rows.offsets;
@@ -539,7 +546,7 @@ inline PairIncidenceList transpose_with_pairs(const std::string& label, const Ne
       label + "::count", Policy(0, n), KOKKOS_LAMBDA(const int i) {
         for (int k = ro(i); k < ro(i + 1); ++k) Kokkos::atomic_add(&counts(rn(k)), 1);
       });
-  PairIncidenceList t;
+  CrsPairs t;
   t.offsets = IntView(Kokkos::view_alloc(Kokkos::WithoutInitializing, label + "::offsets"), num_cols + 1);
   const int total = exclusive_scan(label + "::scan", counts, t.offsets);
   t.neighbors = IntView(Kokkos::view_alloc(Kokkos::WithoutInitializing, label + "::neighbors"), total);
@@ -597,7 +604,14 @@ inline void BroadPhase::build(const PositionView& x, const RadiusView& radius, c
   stats_.particle_levels = grid.num_levels;
   SearchReport pp;
   const CrsRows found = search_rows("oredem::broadphase::particle_pairs", n, ParticlePairSearch{grid, x, s}, capacity_, pp);
-  half_and_full_lists(n, found, half_, full_);
+  {
+    NeighborList half;
+    CrsPairs full;
+    half_and_full_lists(n, found, half, full);
+    const IntView rows = pair_rows_of(half);
+    pair_slots_.assign(rows, half.neighbors, half.num_pairs());
+    full_rows_.assign(full.offsets, full.neighbors, full.pairs, n);
+  }
   stats_.particle_candidates = pp.tests;
   stats_.refills += pp.refilled ? 1 : 0;
 
@@ -624,9 +638,19 @@ inline void BroadPhase::build(const PositionView& x, const RadiusView& radius, c
                  TriangleToParticleSearch{grid, tgrid.level, centre, rho, triangles, skin}, triangle_capacity_, pt);
   const CrsRows merged = merge_with_transpose("oredem::broadphase::particle_triangle_list", n, from_particles, from_triangles);
   sort_rows("oredem::broadphase::sort_particle_triangles", merged);
-  particle_triangles_.offsets = merged.offsets;
-  particle_triangles_.neighbors = merged.items;
-  triangle_particles_ = transpose_with_pairs("oredem::broadphase::triangle_side", particle_triangles_, nt);
+  {
+    // A particle's triangle row is its pairs, in order: the pair of entry e is e.
+    const NeighborList particle_triangles{merged.offsets, merged.items};
+    const int num = particle_triangles.num_pairs();
+    IntView identity(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::entry_pairs"), num);
+    Kokkos::parallel_for("oredem::broadphase::entry_pairs", Policy(0, num), KOKKOS_LAMBDA(const int e) { identity(e) = e; });
+    wall_pair_slots_.assign(pair_rows_of(particle_triangles), particle_triangles.neighbors, num);
+    particle_triangle_rows_.assign(merged.offsets, merged.items, identity, n);
+    const CrsPairs side = transpose_with_pairs("oredem::broadphase::triangle_side", particle_triangles, nt);
+    triangle_rows_.assign(side.offsets, side.neighbors, side.pairs, nt);
+  }
+  publish_lists();
+  last_patch_ = PatchReport{};
   stats_.triangle_candidates = pt.tests;
   stats_.refills += pt.refilled ? 1 : 0;
 
@@ -641,6 +665,7 @@ inline void BroadPhase::build(const PositionView& x, const RadiusView& radius, c
   }
   inserted_.clear();
   patches_since_build_ = 0;
+  n_ref_ = n;
   x_ref_ = Kokkos::View<Vec3*, MemorySpace>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::x_ref"), n);
   Kokkos::deep_copy(x_ref_, x);
   r_ref_ = Kokkos::View<double*, MemorySpace>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::r_ref"), n);
@@ -649,15 +674,21 @@ inline void BroadPhase::build(const PositionView& x, const RadiusView& radius, c
       "oredem::broadphase::reference_radii", Policy(0, n), KOKKOS_LAMBDA(const int i) { r_ref(i) = s(i) > 0 ? radius(i) : -1.0; });
   triangles_ref_ = Kokkos::View<Triangle*, MemorySpace>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::triangles_ref"), nt);
   Kokkos::deep_copy(triangles_ref_, triangles);
-  kept_pairs_ = Kokkos::View<int*, MemorySpace>();
-  kept_triangles_ = Kokkos::View<int*, MemorySpace>();
+  // The patch scratch at rest (per slot 0, -1, -1; per triangle -1).
+  changed_mark_ = IntView("oredem::broadphase::changed_mark", n);
+  patch_row_ = IntView(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::patch_row"), n);
+  edit_index_ = IntView(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::edit_index"), n);
+  triangle_edit_index_ = IntView(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::triangle_edit_index"), nt);
+  Kokkos::deep_copy(patch_row_, -1);
+  Kokkos::deep_copy(edit_index_, -1);
+  Kokkos::deep_copy(triangle_edit_index_, -1);
   built_ = true;
   Kokkos::Profiling::popRegion();
 }
 
 inline bool BroadPhase::shape_changed(const PositionView& x, const RadiusView& radius, const TriangleView& triangles) const {
   const int n = static_cast<int>(x.extent(0));
-  return !built_ || n != static_cast<int>(x_ref_.extent(0)) || static_cast<int>(radius.extent(0)) != n ||
+  return !built_ || n != n_ref_ || static_cast<int>(radius.extent(0)) != n ||
          static_cast<int>(triangles.extent(0)) != static_cast<int>(triangles_ref_.extent(0));
 }
 
@@ -693,7 +724,7 @@ inline bool BroadPhase::needs_rebuild(const PositionView& x, const RadiusView& r
                                      const TriangleView& triangles) const {
   const int n = static_cast<int>(x.extent(0));
   const int nt = static_cast<int>(triangles.extent(0));
-  if (!built_ || n != static_cast<int>(x_ref_.extent(0)) || static_cast<int>(radius.extent(0)) != n ||
+  if (!built_ || n != n_ref_ || static_cast<int>(radius.extent(0)) != n ||
       nt != static_cast<int>(triangles_ref_.extent(0)))
     return true;
   Kokkos::Profiling::pushRegion("oredem::broadphase::needs_rebuild");
@@ -723,11 +754,98 @@ inline bool BroadPhase::needs_rebuild(const PositionView& x, const RadiusView& r
 }
 
 
+namespace broadphase {
+
+/// \brief Sorts \p n entries (key, value) by key (distinct keys; short rows: insertion sort).
+KOKKOS_INLINE_FUNCTION void sort_by_key(int* key, int* value, int n) {
+  for (int a = 1; a < n; ++a) {
+    const int k = key[a], v = value[a];
+    int q = a - 1;
+    while (q >= 0 && key[q] > k) {
+      key[q + 1] = key[q];
+      value[q + 1] = value[q];
+      --q;
+    }
+    key[q + 1] = k;
+    value[q + 1] = v;
+  }
+}
+
+/// \brief The distinct values of the first \p num entries of \p candidates, ascending (on the
+/// host: a patch's candidates are few).
+inline std::vector<int> distinct_sorted(const IntView& candidates, int num) {
+  auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), Kokkos::subview(candidates, Kokkos::pair<int, int>(0, num)));
+  std::vector<int> v(h.data(), h.data() + num);
+  std::sort(v.begin(), v.end());
+  v.erase(std::unique(v.begin(), v.end()), v.end());
+  return v;
+}
+
+/// \brief The gains of rows edited by a patch, grouped per row and ascending (RowEdits): \p
+/// gains(k, emit) calls emit(edit index, neighbour, pair) for every entry that new row k adds to
+/// an edited row, in any order; it runs twice (count, then fill).
+template <class Gains>
+void group_gains(const std::string& label, int num_edited, int range, const Gains& gains, RowEdits& edits) {
+  IntView counts(label + "::count", num_edited);
+  edits.gain_offsets = IntView(Kokkos::view_alloc(Kokkos::WithoutInitializing, label + "::offsets"), num_edited + 1);
+  Kokkos::parallel_for(
+      label + "::count", Policy(0, range), KOKKOS_LAMBDA(const int k) {
+        gains(k, [&](int q, int, int) { Kokkos::atomic_add(&counts(q), 1); });
+      });
+  const int total = exclusive_scan(label + "::scan", counts, edits.gain_offsets);
+  edits.gain_neighbors = IntView(Kokkos::view_alloc(Kokkos::WithoutInitializing, label + "::neighbors"), total);
+  edits.gain_pairs = IntView(Kokkos::view_alloc(Kokkos::WithoutInitializing, label + "::pairs"), total);
+  const auto go = edits.gain_offsets, gn = edits.gain_neighbors, gp = edits.gain_pairs;
+  Kokkos::deep_copy(counts, 0);
+  Kokkos::parallel_for(
+      label + "::fill", Policy(0, range), KOKKOS_LAMBDA(const int k) {
+        gains(k, [&](int q, int neighbor, int pair) {
+          const int at = go(q) + Kokkos::atomic_fetch_add(&counts(q), 1);
+          gn(at) = neighbor;
+          gp(at) = pair;
+        });
+      });
+  Kokkos::parallel_for(
+      label + "::sort", Policy(0, num_edited),
+      KOKKOS_LAMBDA(const int q) { sort_by_key(gn.data() + go(q), gp.data() + go(q), go(q + 1) - go(q)); });
+}
+
+/// \brief What new particle row k of a patch adds to the unchanged rows: (f, pair) to row j for
+/// every neighbour j that is unchanged.
+struct PairGains {
+  IntView rows, offsets, items, patch_row, edit_index, entry_pair;
+  template <class Emit>
+  KOKKOS_INLINE_FUNCTION void operator()(const int k, const Emit& emit) const {
+    for (int e = offsets(k); e < offsets(k + 1); ++e)
+      if (patch_row(items(e)) < 0) emit(edit_index(items(e)), rows(k), entry_pair(e));
+  }
+};
+
+/// \brief What new particle row k of a patch adds to the triangle rows: (f, pair) to each of its
+/// triangles.
+struct WallGains {
+  IntView rows, offsets, items, edit_index, new_slots;
+  template <class Emit>
+  KOKKOS_INLINE_FUNCTION void operator()(const int k, const Emit& emit) const {
+    for (int e = offsets(k); e < offsets(k + 1); ++e) emit(edit_index(items(e)), rows(k), new_slots(e));
+  }
+};
+
+/// \brief \p v grown to \p n entries, the new ones set to \p value (a scratch array at rest).
+inline void grow_at_rest(IntView& v, int n, int value, const std::string& label) {
+  const int old = static_cast<int>(v.extent(0));
+  if (n <= old) return;
+  grow_keeping(v, old, n, label);
+  Kokkos::deep_copy(Kokkos::subview(v, Kokkos::pair<int, int>(old, static_cast<int>(v.extent(0)))), value);
+}
+
+}  // namespace broadphase
+
 inline bool BroadPhase::patch(const PositionView& x, const RadiusView& radius, const AliveView& alive,
-                              const TriangleView& triangles, const std::vector<int>& changed_slots) {
+                              const TriangleView& triangles, const std::vector<int>& changed_slots, bool check_untouched) {
   using namespace broadphase;
   const int n = static_cast<int>(x.extent(0));
-  const int n_ref = static_cast<int>(x_ref_.extent(0));
+  const int n_ref = n_ref_;
   const int nt = static_cast<int>(triangles.extent(0));
   if (!built_ || n < n_ref || static_cast<int>(radius.extent(0)) != n || nt != static_cast<int>(triangles_ref_.extent(0)))
     return false;
@@ -738,7 +856,7 @@ inline bool BroadPhase::patch(const PositionView& x, const RadiusView& radius, c
   const double skin = skin_;
   const bool has_alive = alive.extent(0) > 0;
 
-  // The changed slots (sorted, unique) as a mask, and which of them hold a particle now.
+  // The changed slots (sorted, unique), marked, and which of them hold a particle now.
   std::vector<int> slots;
   for (int c : changed_slots)
     if (c >= 0 && c < n) slots.push_back(c);
@@ -746,7 +864,10 @@ inline bool BroadPhase::patch(const PositionView& x, const RadiusView& radius, c
   slots.erase(std::unique(slots.begin(), slots.end()), slots.end());
   const int m = static_cast<int>(slots.size());
   const IntView d_slots = to_device("oredem::broadphase::patch_slots", slots);
-  IntView changed("oredem::broadphase::patch_changed", n);
+  grow_at_rest(changed_mark_, n, 0, "oredem::broadphase::changed_mark");
+  grow_at_rest(patch_row_, n, -1, "oredem::broadphase::patch_row");
+  grow_at_rest(edit_index_, n, -1, "oredem::broadphase::edit_index");
+  const auto changed = changed_mark_;
   IntView live_now(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::patch_live"), m);
   Kokkos::parallel_for(
       "oredem::broadphase::patch_mark", Policy(0, m), KOKKOS_LAMBDA(const int k) {
@@ -754,11 +875,15 @@ inline bool BroadPhase::patch(const PositionView& x, const RadiusView& radius, c
         changed(i) = 1;
         live_now(k) = radius(i) > 0 && (!has_alive || alive(i) != 0) ? 1 : 0;
       });
+  auto refuse = [&] {
+    Kokkos::parallel_for(
+        "oredem::broadphase::patch_unmark", Policy(0, m), KOKKOS_LAMBDA(const int k) { changed(d_slots(k)) = 0; });
+    return false;
+  };
 
-  // Every other slot must be as needs_rebuild() wants it (same radius, within skin/2 of its
-  // reference), and so must the walls: otherwise the next step rebuilds anyway (or a change
-  // was not declared), so build now.
-  {
+  // Every other slot as needs_rebuild() wants it (same radius, within skin/2 of its reference),
+  // and the walls too: otherwise the next step rebuilds anyway (or a change was not declared).
+  if (check_untouched) {
     constexpr double undeclared = 1e300;
     const auto x_ref = x_ref_;
     const auto r_ref = r_ref_;
@@ -779,7 +904,7 @@ inline bool BroadPhase::patch(const PositionView& x, const RadiusView& radius, c
         Kokkos::Max<double>(moved2));
     const double wall2 = max_vertex_displacement2(triangles, triangles_ref_);
     const double half_skin2 = math::square(0.5 * skin);
-    if (!(moved2 <= half_skin2) || !(wall2 <= half_skin2)) return false;
+    if (!(moved2 <= half_skin2) || !(wall2 <= half_skin2)) return refuse();
   }
 
   // The new particles (rows of this patch) and the slots patched in since the last build once
@@ -793,7 +918,7 @@ inline bool BroadPhase::patch(const PositionView& x, const RadiusView& radius, c
     if (!std::binary_search(slots.begin(), slots.end(), j)) inserted.push_back(j);
   inserted.insert(inserted.end(), fresh.begin(), fresh.end());
   std::sort(inserted.begin(), inserted.end());
-  if (static_cast<int>(inserted.size()) > std::max(1024, stats_.alive / 8)) return false;
+  if (static_cast<int>(inserted.size()) > std::max(1024, stats_.alive / 8)) return refuse();
   const int k_rows = static_cast<int>(fresh.size());
   const IntView rows = to_device("oredem::broadphase::patch_rows", fresh);
 
@@ -811,28 +936,24 @@ inline bool BroadPhase::patch(const PositionView& x, const RadiusView& radius, c
           for (int l = 0; l < tgrid.num_levels; ++l) c += tgrid.query_cells(x(f), sf, l);
         },
         cells);
-    if (!(cells <= 32.0 * (stats_.alive + nt) + 4096.0)) return false;
+    if (!(cells <= 32.0 * (stats_.alive + nt) + 4096.0)) return refuse();
   }
 
-  // From here on the patch is made. References: grow them to the slots in use, then the changed
-  // slots' become their current state; their grid entries are no longer references.
+  // From here on the patch is made. References: grown to the slots in use (a new slot's grid
+  // entry is not its reference), then the changed slots' become their current state.
   if (n > n_ref) {
-    Kokkos::View<Vec3*, MemorySpace> x_ref(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::x_ref"), n);
-    Kokkos::View<double*, MemorySpace> r_ref(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::r_ref"), n);
-    IntView grid_valid(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::grid_valid"), n);
-    const auto old_x = x_ref_;
-    const auto old_r = r_ref_;
-    const auto old_valid = grid_valid_;
+    grow_keeping(x_ref_, n_ref, n, "oredem::broadphase::x_ref");
+    grow_keeping(r_ref_, n_ref, n, "oredem::broadphase::r_ref");
+    grow_keeping(grid_valid_, n_ref, n, "oredem::broadphase::grid_valid");
+    const auto r_ref = r_ref_;
+    const auto grid_valid = grid_valid_;
     Kokkos::parallel_for(
-        "oredem::broadphase::patch_grow_reference", Policy(0, n), KOKKOS_LAMBDA(const int i) {
-          x_ref(i) = i < n_ref ? old_x(i) : x(i);
-          r_ref(i) = i < n_ref ? old_r(i) : -1.0;
-          grid_valid(i) = i < n_ref ? old_valid(i) : 0;
+        "oredem::broadphase::patch_grow_reference", Policy(n_ref, n), KOKKOS_LAMBDA(const int i) {
+          r_ref(i) = -1.0;
+          grid_valid(i) = 0;
         });
-    x_ref_ = x_ref;
-    r_ref_ = r_ref;
-    grid_valid_ = grid_valid;
   }
+  n_ref_ = n;
   {
     const auto x_ref = x_ref_;
     const auto r_ref = r_ref_;
@@ -857,140 +978,238 @@ inline bool BroadPhase::patch(const PositionView& x, const RadiusView& radius, c
   const CrsRows new_triangles = search_rows("oredem::broadphase::patch_triangles", k_rows,
                                            PatchTriangleSearch{triangle_grid_, x_ref_, r_ref_, rows, triangles_ref_, skin},
                                            triangle_capacity, pt);
-  IntView row_of_slot(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::patch_row_of_slot"), n);
-  Kokkos::deep_copy(row_of_slot, -1);
+  sort_rows("oredem::broadphase::patch_sort_pairs", new_pairs);
+  sort_rows("oredem::broadphase::patch_sort_triangles", new_triangles);
+  const auto patch_row = patch_row_;
   Kokkos::parallel_for(
-      "oredem::broadphase::patch_row_of_slot", Policy(0, k_rows), KOKKOS_LAMBDA(const int k) { row_of_slot(rows(k)) = k; });
+      "oredem::broadphase::patch_row_of_slot", Policy(0, k_rows), KOKKOS_LAMBDA(const int k) { patch_row(rows(k)) = k; });
 
-  // Full list: an untouched row keeps its entries that are untouched and gains the new
-  // particles that found it; a new particle's row is its search row; rows sorted.
+  const int old_rows = full_rows_.num_rows();
+  full_rows_.add_rows(n);
+  particle_triangle_rows_.add_rows(n);
+  PatchReport report;
+
+  // Particle-particle. A changed slot frees each of its pairs (from the lower slot where both
+  // changed), and its unchanged neighbours lose it; an entry (f, j) of a new particle f creates
+  // the pair where j is unchanged (j gains f) or j is new too and j > f.
   {
-    const auto fo = full_.offsets;
-    const auto fn = full_.neighbors;
-    const auto po = new_pairs.offsets;
-    const auto pi = new_pairs.items;
-    IntView counts(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::patch_full_count"), n);
+    const PairIncidenceList full = full_rows_.list();
+    const auto po = new_pairs.offsets, pi = new_pairs.items;
+    IntView freed_count(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::freed_count"), m);
+    IntView lost_count(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::lost_count"), m);
+    IntView created_count(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::created_count"), k_rows);
+    IntView gained_count(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::gained_count"), k_rows);
     Kokkos::parallel_for(
-        "oredem::broadphase::patch_full_count_own", Policy(0, n), KOKKOS_LAMBDA(const int i) {
-          int c = 0;
-          if (changed(i)) {
-            const int k = row_of_slot(i);
-            c = k >= 0 ? po(k + 1) - po(k) : 0;
-          } else if (i < n_ref) {
-            for (int e = fo(i); e < fo(i + 1); ++e) c += changed(fn(e)) ? 0 : 1;
-          }
-          counts(i) = c;
+        "oredem::broadphase::patch_pair_counts", Policy(0, m), KOKKOS_LAMBDA(const int k) {
+          const int s = d_slots(k);
+          int f = 0, l = 0;
+          if (s < old_rows)
+            for (int e = full.begin(s); e < full.end(s); ++e) {
+              const int j = full.neighbors(e);
+              if (!changed(j)) {
+                ++f;
+                ++l;
+              } else if (s < j) {
+                ++f;
+              }
+            }
+          freed_count(k) = f;
+          lost_count(k) = l;
         });
     Kokkos::parallel_for(
-        "oredem::broadphase::patch_full_count_new", Policy(0, k_rows), KOKKOS_LAMBDA(const int k) {
+        "oredem::broadphase::patch_new_pair_counts", Policy(0, k_rows), KOKKOS_LAMBDA(const int k) {
+          const int f = rows(k);
+          int c = 0, g = 0;
+          for (int e = po(k); e < po(k + 1); ++e) {
+            const int j = pi(e);
+            if (patch_row(j) < 0) {
+              ++c;
+              ++g;
+            } else if (j > f) {
+              ++c;
+            }
+          }
+          created_count(k) = c;
+          gained_count(k) = g;
+        });
+    IntView freed_at(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::freed_at"), m + 1);
+    IntView lost_at(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::lost_at"), m + 1);
+    IntView created_at(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::created_at"), k_rows + 1);
+    IntView gained_at(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::gained_at"), k_rows + 1);
+    const int num_freed = exclusive_scan("oredem::broadphase::freed_scan", freed_count, freed_at);
+    const int num_lost = exclusive_scan("oredem::broadphase::lost_scan", lost_count, lost_at);
+    const int num_created = exclusive_scan("oredem::broadphase::created_scan", created_count, created_at);
+    const int num_gained = exclusive_scan("oredem::broadphase::gained_scan", gained_count, gained_at);
+
+    // The freed pairs, and the unchanged rows that lose or gain entries (the edited rows).
+    IntView freed(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::freed_pairs"), num_freed);
+    IntView candidates(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::edited_candidates"),
+                       num_lost + num_gained);
+    Kokkos::parallel_for(
+        "oredem::broadphase::patch_freed", Policy(0, m), KOKKOS_LAMBDA(const int k) {
+          const int s = d_slots(k);
+          if (s >= old_rows) return;
+          int f = freed_at(k), l = lost_at(k);
+          for (int e = full.begin(s); e < full.end(s); ++e) {
+            const int j = full.neighbors(e);
+            if (!changed(j)) {
+              freed(f++) = full.pairs(e);
+              candidates(l++) = j;
+            } else if (s < j) {
+              freed(f++) = full.pairs(e);
+            }
+          }
+        });
+    Kokkos::parallel_for(
+        "oredem::broadphase::patch_gainers", Policy(0, k_rows), KOKKOS_LAMBDA(const int k) {
+          int g = num_lost + gained_at(k);
           for (int e = po(k); e < po(k + 1); ++e)
-            if (!changed(pi(e))) Kokkos::atomic_add(&counts(pi(e)), 1);
+            if (patch_row(pi(e)) < 0) candidates(g++) = pi(e);
         });
-    CrsRows merged;
-    merged.offsets = IntView(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::full_offsets"), n + 1);
-    const int total = exclusive_scan("oredem::broadphase::patch_full_scan", counts, merged.offsets);
-    merged.items = IntView(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::full_neighbors"), total);
-    const auto mo = merged.offsets;
-    const auto mi = merged.items;
-    IntView kept_end(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::patch_full_kept"), n);
+    const std::vector<int> edited = distinct_sorted(candidates, num_lost + num_gained);
+    const int num_edited = static_cast<int>(edited.size());
+    const IntView d_edited = to_device("oredem::broadphase::edited_rows", edited);
+    const auto edit_index = edit_index_;
     Kokkos::parallel_for(
-        "oredem::broadphase::patch_full_fill_own", Policy(0, n), KOKKOS_LAMBDA(const int i) {
-          int p = mo(i);
-          if (changed(i)) {
-            const int k = row_of_slot(i);
-            if (k >= 0)
-              for (int e = po(k); e < po(k + 1); ++e) mi(p++) = pi(e);
-          } else if (i < n_ref) {
-            for (int e = fo(i); e < fo(i + 1); ++e)
-              if (!changed(fn(e))) mi(p++) = fn(e);
+        "oredem::broadphase::edit_index", Policy(0, num_edited), KOKKOS_LAMBDA(const int q) { edit_index(d_edited(q)) = q; });
+
+    // Slots: the freed ones are released before the new pairs take the lowest free ones.
+    pair_slots_.release(freed, num_freed);
+    const IntView new_slots = pair_slots_.allocate(num_created);
+    // Each entry of the new rows, its pair: the one it creates, or for (f, j) with j new and
+    // j < f the one row j created for (j, f).
+    IntView entry_pair(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::entry_pairs"),
+                       static_cast<int>(pi.extent(0)));
+    Kokkos::parallel_for(
+        "oredem::broadphase::patch_created", Policy(0, k_rows), KOKKOS_LAMBDA(const int k) {
+          const int f = rows(k);
+          int c = created_at(k);
+          for (int e = po(k); e < po(k + 1); ++e) {
+            const int j = pi(e);
+            if (patch_row(j) < 0 || j > f) entry_pair(e) = new_slots(c++);
           }
-          counts(i) = p;  // the cursor of the entries the new particles add
-          kept_end(i) = p;
         });
     Kokkos::parallel_for(
-        "oredem::broadphase::patch_full_fill_new", Policy(0, k_rows), KOKKOS_LAMBDA(const int k) {
+        "oredem::broadphase::patch_shared", Policy(0, k_rows), KOKKOS_LAMBDA(const int k) {
           const int f = rows(k);
           for (int e = po(k); e < po(k + 1); ++e) {
             const int j = pi(e);
-            if (!changed(j)) mi(Kokkos::atomic_fetch_add(&counts(j), 1)) = f;
+            const int kj = patch_row(j);
+            if (kj < 0 || j > f) continue;
+            const int at = first_not_less(pi.data(), po(kj), po(kj + 1), f);
+            entry_pair(e) = entry_pair(at);
           }
         });
-    // Sorted rows. An untouched row's kept entries are in order already (what is left of a
-    // sorted row): only the few entries the new particles added are inserted, and most rows have
-    // none (sorting every row was a third of a patch of a dense fragment bed).
-    // Rows whose entries are exactly the old ones: kept all of them, gained none.
-    IntView same(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::patch_same_rows"), n);
-    const int old_rows = full_.num_rows();
+    RowEdits edits;
+    edits.edited = d_edited;
+    edits.num_edited = num_edited;
+    group_gains("oredem::broadphase::pair_gains", num_edited, k_rows,
+                PairGains{rows, po, pi, patch_row, edit_index, entry_pair}, edits);
+    edits.fresh = rows;
+    edits.fresh_offsets = po;
+    edits.fresh_neighbors = pi;
+    edits.fresh_pairs = entry_pair;
+    edits.num_fresh = k_rows;
+    full_rows_.empty(d_slots, m);
+    full_rows_.apply(edits, pair_slots_.list());
+    // The new pairs' ends, now that the rows no longer read the slots they reused as free.
+    const auto pair_row = pair_slots_.rows_storage(), pair_neighbor = pair_slots_.neighbors_storage();
     Kokkos::parallel_for(
-        "oredem::broadphase::patch_sort_full", Policy(0, n), KOKKOS_LAMBDA(const int i) {
-          const int begin = mo(i), end = mo(i + 1);
-          same(i) = !changed(i) && i < n_ref && i < old_rows && kept_end(i) == end &&
-                    end - begin == fo(i + 1) - fo(i);
-          if (changed(i)) {
-            sort_ascending(mi.data() + begin, end - begin);
-            return;
-          }
-          for (int k = kept_end(i); k < end; ++k) {
-            const int v = mi(k);
-            int q = k - 1;
-            while (q >= begin && mi(q) > v) {
-              mi(q + 1) = mi(q);
-              --q;
-            }
-            mi(q + 1) = v;
+        "oredem::broadphase::patch_pair_ends", Policy(0, k_rows), KOKKOS_LAMBDA(const int k) {
+          const int f = rows(k);
+          for (int e = po(k); e < po(k + 1); ++e) {
+            const int j = pi(e);
+            if (patch_row(j) >= 0 && j < f) continue;
+            pair_row(entry_pair(e)) = f < j ? f : j;
+            pair_neighbor(entry_pair(e)) = f < j ? j : f;
           }
         });
-    const PreviousLists previous{full_, half_, same};
-    half_list_of_full(n, merged, half_, full_, previous);
-    kept_pairs_ = same;
+    Kokkos::parallel_for(
+        "oredem::broadphase::edit_index_reset", Policy(0, num_edited), KOKKOS_LAMBDA(const int q) { edit_index(d_edited(q)) = -1; });
+    report.freed_pairs = freed;
+    report.num_freed_pairs = num_freed;
+    report.new_pairs = new_slots;
+    report.num_new_pairs = num_created;
   }
 
-  // Particle-triangle list: untouched rows as they were (the triangles are the same), new rows
-  // from the search; then the triangle side.
+  // Particle-triangle. A changed slot frees all its pairs and their triangles lose it; every
+  // entry of a new particle's row is a new pair, which its triangle gains.
   {
-    const auto to = particle_triangles_.offsets;
-    const auto tn = particle_triangles_.neighbors;
-    const auto qo = new_triangles.offsets;
-    const auto qi = new_triangles.items;
-    IntView counts(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::patch_triangle_count"), n);
-    IntView kept(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::patch_kept_triangle_rows"), n);
-    const int old_rows = particle_triangles_.num_rows();
+    grow_at_rest(triangle_edit_index_, nt, -1, "oredem::broadphase::triangle_edit_index");
+    const PairIncidenceList ptri = particle_triangle_rows_.list();
+    const auto qo = new_triangles.offsets, qi = new_triangles.items;
+    IntView freed_count(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::freed_wall_count"), m);
     Kokkos::parallel_for(
-        "oredem::broadphase::patch_triangle_count", Policy(0, n), KOKKOS_LAMBDA(const int i) {
-          kept(i) = !changed(i) && i < n_ref && i < old_rows;  // untouched rows are copied as they were
-          int c = 0;
-          if (changed(i)) {
-            const int k = row_of_slot(i);
-            c = k >= 0 ? qo(k + 1) - qo(k) : 0;
-          } else if (i < n_ref) {
-            c = to(i + 1) - to(i);
-          }
-          counts(i) = c;
+        "oredem::broadphase::patch_wall_counts", Policy(0, m), KOKKOS_LAMBDA(const int k) {
+          const int s = d_slots(k);
+          freed_count(k) = s < old_rows ? ptri.num_neighbors(s) : 0;
         });
-    CrsRows merged;
-    merged.offsets = IntView(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::particle_triangle_offsets"), n + 1);
-    const int total = exclusive_scan("oredem::broadphase::patch_triangle_scan", counts, merged.offsets);
-    merged.items = IntView(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::particle_triangle_items"), total);
-    const auto mo = merged.offsets;
-    const auto mi = merged.items;
+    IntView freed_at(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::freed_wall_at"), m + 1);
+    const int num_freed = exclusive_scan("oredem::broadphase::freed_wall_scan", freed_count, freed_at);
+    int num_new = 0;
+    if (k_rows > 0) Kokkos::deep_copy(num_new, Kokkos::subview(qo, k_rows));
+    IntView freed(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::freed_wall_pairs"), num_freed);
+    IntView candidates(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::edited_triangles"), num_freed + num_new);
     Kokkos::parallel_for(
-        "oredem::broadphase::patch_triangle_fill", Policy(0, n), KOKKOS_LAMBDA(const int i) {
-          int p = mo(i);
-          if (changed(i)) {
-            const int k = row_of_slot(i);
-            if (k >= 0) {
-              for (int e = qo(k); e < qo(k + 1); ++e) mi(p++) = qi(e);
-              sort_ascending(mi.data() + mo(i), p - mo(i));
-            }
-          } else if (i < n_ref) {
-            for (int e = to(i); e < to(i + 1); ++e) mi(p++) = tn(e);
+        "oredem::broadphase::patch_wall_freed", Policy(0, m), KOKKOS_LAMBDA(const int k) {
+          const int s = d_slots(k);
+          if (s >= old_rows) return;
+          int f = freed_at(k);
+          for (int e = ptri.begin(s); e < ptri.end(s); ++e, ++f) {
+            freed(f) = ptri.pairs(e);
+            candidates(f) = ptri.neighbors(e);
           }
         });
-    particle_triangles_.offsets = merged.offsets;
-    particle_triangles_.neighbors = merged.items;
-    kept_triangles_ = kept;
-    triangle_particles_ = transpose_with_pairs("oredem::broadphase::triangle_side", particle_triangles_, nt);
+    Kokkos::parallel_for(
+        "oredem::broadphase::patch_wall_gainers", Policy(0, num_new), KOKKOS_LAMBDA(const int e) { candidates(num_freed + e) = qi(e); });
+    const std::vector<int> edited = distinct_sorted(candidates, num_freed + num_new);
+    const int num_edited = static_cast<int>(edited.size());
+    const IntView d_edited = to_device("oredem::broadphase::edited_triangle_rows", edited);
+    const auto edit_index = triangle_edit_index_;
+    Kokkos::parallel_for(
+        "oredem::broadphase::triangle_edit_index", Policy(0, num_edited), KOKKOS_LAMBDA(const int q) { edit_index(d_edited(q)) = q; });
+
+    wall_pair_slots_.release(freed, num_freed);
+    const IntView new_slots = wall_pair_slots_.allocate(num_new);
+    RowEdits particle_side;
+    particle_side.fresh = rows;
+    particle_side.fresh_offsets = qo;
+    particle_side.fresh_neighbors = qi;
+    particle_side.fresh_pairs = new_slots;
+    particle_side.num_fresh = k_rows;
+    RowEdits triangle_side;
+    triangle_side.edited = d_edited;
+    triangle_side.num_edited = num_edited;
+    group_gains("oredem::broadphase::wall_gains", num_edited, k_rows,
+                WallGains{rows, qo, qi, edit_index, new_slots}, triangle_side);
+    particle_triangle_rows_.empty(d_slots, m);
+    const PairList walls = wall_pair_slots_.list();
+    particle_triangle_rows_.apply(particle_side, walls);
+    triangle_rows_.apply(triangle_side, walls);
+    const auto pair_row = wall_pair_slots_.rows_storage(), pair_neighbor = wall_pair_slots_.neighbors_storage();
+    Kokkos::parallel_for(
+        "oredem::broadphase::patch_wall_pair_ends", Policy(0, k_rows), KOKKOS_LAMBDA(const int k) {
+          for (int e = qo(k); e < qo(k + 1); ++e) {
+            pair_row(new_slots(e)) = rows(k);
+            pair_neighbor(new_slots(e)) = qi(e);
+          }
+        });
+    Kokkos::parallel_for(
+        "oredem::broadphase::triangle_edit_index_reset", Policy(0, num_edited),
+        KOKKOS_LAMBDA(const int q) { edit_index(d_edited(q)) = -1; });
+    report.freed_wall_pairs = freed;
+    report.num_freed_wall_pairs = num_freed;
+    report.new_wall_pairs = new_slots;
+    report.num_new_wall_pairs = num_new;
   }
+
+  // The scratch back at rest.
+  Kokkos::parallel_for(
+      "oredem::broadphase::patch_unmark", Policy(0, m), KOKKOS_LAMBDA(const int k) { changed(d_slots(k)) = 0; });
+  Kokkos::parallel_for(
+      "oredem::broadphase::patch_row_reset", Policy(0, k_rows), KOKKOS_LAMBDA(const int k) { patch_row(rows(k)) = -1; });
+  publish_lists();
+  last_patch_ = report;
   ++patches_since_build_;
   return true;
 }

@@ -134,9 +134,8 @@ void Simulation::hand_over_stored_energy() {
   auto pair_table = pair_table_;
   auto wall_material = wall_material_;
   auto triangle_wall = walls_.triangle_wall();
-  const PairIncidenceList full = broad_.particle_full();
-  const NeighborList pp_list = broad_.particle_pairs(), pw_list = broad_.particle_triangles();
-  auto pp_row = pp_row_, pw_row = pw_row_;
+  const PairIncidenceList full = broad_.particle_full(), walls = broad_.particle_triangles();
+  const PairList pp_list = broad_.particle_pairs(), pw_list = broad_.wall_pairs();
   const PairArrays pp = pp_, pw = pw_;
   // Whether a contact of fresh fragment i with particle j takes part: j not fresh (a sibling, or a
   // fragment of another parent of this step, starts at zero like today).
@@ -148,10 +147,10 @@ void Simulation::hand_over_stored_energy() {
         if (!fresh(i) || parent(i) < 0) return;
         double w = 0;
         const int mi = material(i);
-        for (int e = full.offsets(i); e < full.offsets(i + 1); ++e) {
+        for (int e = full.begin(i); e < full.end(i); ++e) {
           const int pair = full.pairs(e);
           if (!pp.touching(pair)) continue;
-          const int a = pp_row(pair), b = pp_list.neighbors(pair);
+          const int a = pp_list.rows(pair), b = pp_list.neighbors(pair);
           const int j = a == i ? b : a;
           if (fresh(j)) continue;
           const int mj = material(j);
@@ -160,9 +159,10 @@ void Simulation::hand_over_stored_energy() {
           const double f = k.kc * pp.history(pair).overlap;
           w += spring_energy(f, a == i ? k.k_i : k.k_j);
         }
-        for (int pair = pw_list.offsets(i); pair < pw_list.offsets(i + 1); ++pair) {
+        for (int e = walls.begin(i); e < walls.end(i); ++e) {
+          const int pair = walls.pairs(e);
           if (!pw.touching(pair)) continue;
-          const int mw = wall_material(triangle_wall(pw_list.neighbors(pair)));
+          const int mw = wall_material(triangle_wall(walls.neighbors(e)));
           const ContactStiffness k = contact_stiffness(materials(mi).young_modulus, size(i), materials(mw).young_modulus,
                                                        size(i), pair_table(mi, mw).restitution);
           w += spring_energy(k.kc * pw.history(pair).overlap, k.k_i);
@@ -191,7 +191,7 @@ void Simulation::hand_over_stored_energy() {
   Kokkos::parallel_for(
       "oredem::handover_pp", Policy(0, pp_list.num_pairs()), KOKKOS_LAMBDA(const int pair) {
         if (!pp.touching(pair)) return;
-        const int i = pp_row(pair), j = pp_list.neighbors(pair);
+        const int i = pp_list.rows(pair), j = pp_list.neighbors(pair);
         if (fresh(i) == fresh(j)) return;
         const int f = fresh(i) ? i : j;
         if (!(d_lambda(f) > 0)) return;
@@ -203,7 +203,7 @@ void Simulation::hand_over_stored_energy() {
   Kokkos::parallel_for(
       "oredem::handover_pw", Policy(0, pw_list.num_pairs()), KOKKOS_LAMBDA(const int pair) {
         if (!pw.touching(pair)) return;
-        const int i = pw_row(pair);
+        const int i = pw_list.rows(pair);
         if (!fresh(i) || !(d_lambda(i) > 0)) return;
         const int mi = material(i), mw = wall_material(triangle_wall(pw_list.neighbors(pair)));
         const ContactStiffness k = contact_stiffness(materials(mi).young_modulus, size(i), materials(mw).young_modulus,

@@ -30,14 +30,13 @@ std::int64_t Simulation::pairs_kept_apart() const {
   const ParticlePaths paths = particle_paths();
   auto horizon = pp_horizon_;
   auto touching = pp_.touching;
-  auto row = pp_row_;
-  const NeighborList list = broad_.particle_pairs();
+  const PairList list = broad_.particle_pairs();
   std::int64_t count = 0;
   Kokkos::parallel_reduce(
       "oredem::pairs_kept_apart", Policy(0, list.num_pairs()),
       KOKKOS_LAMBDA(const int pair, std::int64_t& c) {
-        const int i = row(pair), j = list.neighbors(pair);
-        if (touching(pair) || paths.radius(i) < 0 || paths.radius(j) < 0) return;
+        const int i = list.rows(pair), j = list.neighbors(pair);
+        if (i < 0 || touching(pair) || paths.radius(i) < 0 || paths.radius(j) < 0) return;
         const double reach = paths.radius(i) + paths.radius(j);
         if (norm2(paths.x(j) - paths.x(i)) >= reach * reach) return;  // idle: not a candidate of the narrow phase
         if (still_apart(horizon(pair), paths.next(i), paths.next(j))) ++c;  // the paths of the next force pass
@@ -56,7 +55,7 @@ void Simulation::compute_forces() {
   const int num_pairs = broad_.particle_pairs().num_pairs();
   using PairForces = ParticlePairForces;
   bound_motion();
-  const PairForces pair_forces{state,   shapes, materials_, pair_table_, broad_.particle_pairs(), pp_row_, pp_, dt_, radius_,
+  const PairForces pair_forces{state, shapes, materials_, pair_table_, broad_.particle_pairs(), pp_, dt_, radius_,
                                pp_horizon_, path_};
   // Dynamic chunks: the cost of a pair ranges from a distance test (bounding spheres apart) to
   // GJK/EPA on two many-vertex fragments, and the fragments of a breakage sit in a few rows, so
@@ -70,15 +69,15 @@ void Simulation::compute_forces() {
   WallContactInput<DeviceWallAccessor> walls{walls_.triangles(), walls_.triangle_wall(), sharp_edges_, wall_material_,
                                              walls_.accessor()};
   pw_storage_.swap_history(pw_);  // the wall kernel reads the previous step's history, writes this step's
-  ParticleWallForces<DeviceWallAccessor> wall_forces{state, shapes, materials_, pair_table_, broad_.particle_triangles(),
-                                                     pw_row_, walls, pw_, dt_};
-  Kokkos::parallel_for("oredem::particle_wall_forces", Policy(0, broad_.particle_triangles().num_pairs()), wall_forces);
+  ParticleWallForces<DeviceWallAccessor> wall_forces{state, shapes, materials_, pair_table_, broad_.wall_pairs(),
+                                                     broad_.particle_triangles(), walls, pw_, dt_};
+  Kokkos::parallel_for("oredem::particle_wall_forces", Policy(0, broad_.wall_pairs().num_pairs()), wall_forces);
 
   if (fresh_pending_ && !handover_budget_.empty()) hand_over_stored_energy();  // fragment_inheritance stored_energy
 
   AccumulateContactForces sum{particles_.position, particles_.alive, broad_.particle_full(), pp_.force, pp_.point,
                               pp_.touching, broad_.particle_triangles(), pw_.force, pw_.point, pw_.touching,
-                              particles_.force, particles_.torque};
+                              particles_.force, particles_.torque, StrainEnergy{}};
   if (strain_energy_wanted())
     sum.ecs = StrainEnergy{particles_.strain_energy, particles_.mass, particles_.size, particles_.material, materials_,
                            pp_.history, pw_.history, other_laws_, pair_table_, walls_.triangle_wall(), wall_material_};

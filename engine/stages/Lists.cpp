@@ -17,6 +17,12 @@ void Simulation::update_lists() {
 
 void Simulation::build_lists(const std::vector<int>& changed) {
   Kokkos::Profiling::pushRegion("oredem::build_lists");
+  if (!changed.empty() && lists_built_ && patch_lists(changed)) {
+    ++patches_;
+    reset_list_guard();
+    Kokkos::Profiling::popRegion();
+    return;
+  }
   const int n = particles_.num_slots();
   // Grow-only storage (kernels/GrowingBuffer.hpp): a list update whose arrays fit reallocates none.
   radius_ = radius_buffer_.view(n, "oredem::bounding_radius");
@@ -29,7 +35,9 @@ void Simulation::build_lists(const std::vector<int>& changed) {
         "oredem::bounding_radii", Policy(0, n),
         KOKKOS_LAMBDA(const int i) { radius(i) = alive(i) ? shapes.bounding_radius(shape(i)) : -1.0; });
   }
-  const NeighborList old_pp = broad_.particle_pairs(), old_pw = broad_.particle_triangles();
+  // What the remap reads of the lists before: their rows (a build makes new ones), keys and
+  // history.
+  const PairIncidenceList old_full = broad_.particle_full(), old_triangles = broad_.particle_triangles();
   const auto old_pp_keys = pp_keys_, old_pw_keys = pw_keys_;
   const PairArrays old_pp_arrays = pp_, old_pw_arrays = pw_;
 
@@ -38,47 +46,35 @@ void Simulation::build_lists(const std::vector<int>& changed) {
   const Kokkos::pair<int, int> slots(0, n);
   const auto x = Kokkos::subview(particles_.position, slots);
   const auto alive = Kokkos::subview(particles_.alive, slots);
-  if (!changed.empty() && broad_.patch(x, radius_, alive, walls_.triangles(), changed)) {
-    ++patches_;
-  } else {
-    // A full build takes the skin of the particles present now: fragments are smaller than
-    // the particles of the start, and a skin sized for those would give each fragment a
-    // neighbourhood of dozens of candidates (and every patch as many entries to copy). The
-    // first build after prepare() or restore() keeps the skin they set (restore: the
-    // checkpoint's, as the run that wrote it had it until its next build).
-    if (settings_.skin <= 0 && lists_built_) {
-      const double skin = rule_skin();
-      if (skin != skin_) {
-        skin_ = skin;
-        broad_.set_skin(skin_);
-      }
+  // A full build takes the skin of the particles present now: fragments are smaller than the
+  // particles of the start, and a skin sized for those would give each fragment a neighbourhood
+  // of dozens of candidates (and every patch as many entries to copy). The first build after
+  // prepare() or restore() keeps the skin they set (restore: the checkpoint's, as the run that
+  // wrote it had it until its next build).
+  if (settings_.skin <= 0 && lists_built_) {
+    const double skin = rule_skin();
+    if (skin != skin_) {
+      skin_ = skin;
+      broad_.set_skin(skin_);
     }
-    broad_.build(x, radius_, alive, walls_.triangles());
-    ++rebuilds_;
   }
+  broad_.build(x, radius_, alive, walls_.triangles());
+  ++rebuilds_;
 
-  // The per-pair part: pair rows, contact keys, per-pair arrays, and the contact history
-  // carried over from the lists before.
-  const NeighborList& pp = broad_.particle_pairs();
-  const NeighborList& pw = broad_.particle_triangles();
-
-  pp_row_ = pp_row_buffer_.view(pp.num_pairs(), "oredem::pp_row");
-  pw_row_ = pw_row_buffer_.view(pw.num_pairs(), "oredem::pw_row");
-  fill_pair_rows(pp, pp_row_);
-  fill_pair_rows(pw, pw_row_);
+  // The per-pair part: contact keys, per-pair arrays, and the contact history carried over
+  // from the lists before.
+  const PairList& pp = broad_.particle_pairs();
+  const PairList& pw = broad_.wall_pairs();
   // The keys and the history in the buffers the old ones are not in (the remap reads those).
   pp_keys_ = pp_key_buffers_.other(pp_keys_, pp.num_pairs(), "oredem::pp_keys");
   pw_keys_ = pw_key_buffers_.other(pw_keys_, pw.num_pairs(), "oredem::pw_keys");
-  fill_contact_keys(pp, pp_row_, particles_.id, true, pp_keys_);
-  fill_contact_keys(pw, pw_row_, particles_.id, false, pw_keys_);
+  fill_contact_keys(pp, particles_.id, true, pp_keys_);
+  fill_contact_keys(pw, particles_.id, false, pw_keys_);
   pp_storage_.resize(pp_, pp.num_pairs(), lists_built_);  // remapped below: every pair's history written
   pw_storage_.resize(pw_, pw.num_pairs(), lists_built_);
   if (lists_built_) {
-    // After a patch, the rows it kept take their history by position (no key search).
-    remap_contact_history(old_pp, old_pp_keys, old_pp_arrays.history, pp, pp_row_, pp_keys_, pp_.history, pp_.touching,
-                          broad_.rows_kept_pairs());
-    remap_contact_history(old_pw, old_pw_keys, old_pw_arrays.history, pw, pw_row_, pw_keys_, pw_.history, pw_.touching,
-                          broad_.rows_kept_triangles());
+    remap_contact_history(old_full, old_pp_keys, old_pp_arrays.history, pp, pp_keys_, pp_.history, pp_.touching);
+    remap_contact_history(old_triangles, old_pw_keys, old_pw_arrays.history, pw, pw_keys_, pw_.history, pw_.touching);
   }
   lists_built_ = true;
   reset_list_guard();
@@ -105,6 +101,81 @@ void Simulation::build_lists(const std::vector<int>& changed) {
     pose_q_ = Kokkos::View<Quat*, MemorySpace>();
   }
   Kokkos::Profiling::popRegion();
+}
+
+bool Simulation::patch_lists(const std::vector<int>& changed) {
+  const int n = particles_.num_slots();
+  const int n_before = static_cast<int>(radius_.extent(0));  // the slots at the last list update
+  // The changed slots' bounding radii, and those of the slots new since (all of them changed).
+  std::vector<int> touched;
+  for (int c : changed)
+    if (c >= 0 && c < n) touched.push_back(c);
+  for (int i = n_before; i < n; ++i) touched.push_back(i);
+  const auto d_touched = to_device("oredem::patch_touched_slots", touched);
+  const int num_touched = static_cast<int>(touched.size());
+  radius_ = radius_buffer_.view_keeping(n, n_before, "oredem::bounding_radius");
+  {
+    auto radius = radius_;
+    auto alive = particles_.alive;
+    auto shape = particles_.shape;
+    const DeviceShapeAccessor shapes = shapes_.device_accessor();
+    Kokkos::parallel_for(
+        "oredem::patch_bounding_radii", Policy(0, num_touched), KOKKOS_LAMBDA(const int k) {
+          const int i = d_touched(k);
+          radius(i) = alive(i) ? shapes.bounding_radius(shape(i)) : -1.0;
+        });
+  }
+  const Kokkos::pair<int, int> slots(0, n);
+  // The displacements of the slots not changed are not checked here: the step after a list
+  // update reads the lists' guard (reset_list_guard), which rebuilds where they are used up.
+  if (!broad_.patch(Kokkos::subview(particles_.position, slots), radius_, Kokkos::subview(particles_.alive, slots),
+                    walls_.triangles(), changed, false))
+    return false;
+
+  // Pairs that last keep their slots and everything in them; the slots freed and made are
+  // cleared and the new ones keyed (a reused slot: freed first, then made).
+  const BroadPhase::PatchReport& report = broad_.last_patch();
+  const PairList& pp = broad_.particle_pairs();
+  const PairList& pw = broad_.wall_pairs();
+  const int pp_before = static_cast<int>(pp_.touching.extent(0)), pw_before = static_cast<int>(pw_.touching.extent(0));
+  pp_storage_.grow(pp_, pp.num_pairs());
+  pw_storage_.grow(pw_, pw.num_pairs());
+  pp_keys_ = pp_key_buffers_.current_keeping(pp_keys_, pp.num_pairs(), pp_before, "oredem::pp_keys");
+  pw_keys_ = pw_key_buffers_.current_keeping(pw_keys_, pw.num_pairs(), pw_before, "oredem::pw_keys");
+  clear_pairs(pp_, report.freed_pairs, report.num_freed_pairs);
+  clear_pairs(pp_, report.new_pairs, report.num_new_pairs);
+  clear_pairs(pw_, report.freed_wall_pairs, report.num_freed_wall_pairs);
+  clear_pairs(pw_, report.new_wall_pairs, report.num_new_wall_pairs);
+  fill_contact_keys_of(pp, report.freed_pairs, report.num_freed_pairs, particles_.id, true, pp_keys_);
+  fill_contact_keys_of(pp, report.new_pairs, report.num_new_pairs, particles_.id, true, pp_keys_);
+  fill_contact_keys_of(pw, report.freed_wall_pairs, report.num_freed_wall_pairs, particles_.id, false, pw_keys_);
+  fill_contact_keys_of(pw, report.new_wall_pairs, report.num_new_wall_pairs, particles_.id, false, pw_keys_);
+
+  // Separation bounds: a lasting pair's horizon stays valid (the paths of its particles go on
+  // growing), a new pair has none, and a changed slot's path starts from its pose now.
+  if (pp_horizon_.extent(0) > 0) {
+    pp_horizon_ = horizon_buffer_.view_keeping(pp.num_pairs(), pp_before, "oredem::pp_separation_horizon");
+    path_ = path_buffer_.view_keeping(n, n_before, "oredem::path");
+    pose_x_ = pose_x_buffer_.view_keeping(n, n_before, "oredem::previous_position");
+    pose_q_ = pose_q_buffer_.view_keeping(n, n_before, "oredem::previous_orientation");
+    auto horizon = pp_horizon_;
+    const auto made = report.new_pairs;
+    Kokkos::parallel_for(
+        "oredem::patch_horizons", Policy(0, report.num_new_pairs), KOKKOS_LAMBDA(const int k) { horizon(made(k)) = 0; });
+    auto path = path_;
+    auto pose_x = pose_x_;
+    auto pose_q = pose_q_;
+    auto x = particles_.position;
+    auto q = particles_.orientation;
+    Kokkos::parallel_for(
+        "oredem::patch_paths", Policy(0, num_touched), KOKKOS_LAMBDA(const int k) {
+          const int i = d_touched(k);
+          path(i) = 0;
+          pose_x(i) = x(i);
+          pose_q(i) = q(i);
+        });
+  }
+  return true;
 }
 
 void Simulation::reset_list_guard() {
@@ -178,7 +249,7 @@ bool Simulation::lists_outrun() {
 
 int Simulation::list_array_allocations() const {
   return pp_storage_.allocations() + pw_storage_.allocations() + pp_key_buffers_.allocations() +
-         pw_key_buffers_.allocations() + pp_row_buffer_.allocations() + pw_row_buffer_.allocations() +
+         pw_key_buffers_.allocations() +
          horizon_buffer_.allocations() + path_buffer_.allocations() + pose_x_buffer_.allocations() +
          pose_q_buffer_.allocations() + radius_buffer_.allocations();
 }

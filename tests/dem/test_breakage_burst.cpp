@@ -85,14 +85,15 @@ std::unique_ptr<Simulation> bed(int side, int relax) {
   return sim;
 }
 
-/// Host copies of everything a list update produces.
+/// Host copies of everything a list update produces, whatever the slots of the pairs: the rows
+/// of the three incidence lists, and per used pair slot its key, history and touching byte.
 struct Lists {
-  std::vector<int> half_offsets, half_neighbors, full_offsets, full_neighbors, full_pairs;
-  std::vector<int> pt_offsets, pt_neighbors, tp_offsets, tp_neighbors, tp_pairs;
+  std::vector<std::vector<int>> full, pt, tp;  ///< neighbours per row
   std::vector<std::int64_t> pp_a, pp_b, pw_a;  ///< keys: ids of the pair's slots; the particle's id
   std::vector<int> pw_b;                       ///< the triangle
   std::vector<ContactHistory> pp_history, pw_history;
   std::vector<unsigned char> pp_touching, pw_touching;
+  long long inconsistent = 0;  ///< incidence entries whose pair slot is not theirs
 };
 
 template <class V>
@@ -104,31 +105,44 @@ std::vector<typename V::non_const_value_type> to_vector(const V& v) {
 Lists lists_of(const Simulation& sim) {
   const BroadPhase& b = sim.broad_phase();
   Lists l;
-  l.half_offsets = to_vector(b.particle_pairs().offsets);
-  l.half_neighbors = to_vector(b.particle_pairs().neighbors);
-  l.full_offsets = to_vector(b.particle_full().offsets);
-  l.full_neighbors = to_vector(b.particle_full().neighbors);
-  l.full_pairs = to_vector(b.particle_full().pairs);
-  l.pt_offsets = to_vector(b.particle_triangles().offsets);
-  l.pt_neighbors = to_vector(b.particle_triangles().neighbors);
-  l.tp_offsets = to_vector(b.triangle_particles().offsets);
-  l.tp_neighbors = to_vector(b.triangle_particles().neighbors);
-  l.tp_pairs = to_vector(b.triangle_particles().pairs);
+  const std::vector<int> pp_row = to_vector(b.particle_pairs().rows), pp_nb = to_vector(b.particle_pairs().neighbors);
+  const std::vector<int> pw_row = to_vector(b.wall_pairs().rows), pw_nb = to_vector(b.wall_pairs().neighbors);
+  // Rows of an incidence list, and whether each entry's pair joins the row and the neighbour.
+  auto rows = [&](const PairIncidenceList& list, const std::vector<int>& first, const std::vector<int>& second, bool by_particle,
+                  bool symmetric) {
+    const std::vector<int> begin = to_vector(list.begin), end = to_vector(list.end), nb = to_vector(list.neighbors),
+                           pr = to_vector(list.pairs);
+    std::vector<std::vector<int>> out(begin.size());
+    for (std::size_t i = 0; i < begin.size(); ++i)
+      for (int e = begin[i]; e < end[i]; ++e) {
+        out[i].push_back(nb[e]);
+        const int p = pr[e], r = static_cast<int>(i), j = nb[e];
+        const bool ok = symmetric ? first[p] == std::min(r, j) && second[p] == std::max(r, j)
+                                  : (by_particle ? first[p] == r && second[p] == j : first[p] == j && second[p] == r);
+        if (!ok) ++l.inconsistent;
+      }
+    return out;
+  };
+  l.full = rows(b.particle_full(), pp_row, pp_nb, true, true);
+  l.pt = rows(b.particle_triangles(), pw_row, pw_nb, true, false);
+  l.tp = rows(b.triangle_particles(), pw_row, pw_nb, false, false);
   const std::vector<std::int64_t> id = to_vector(sim.particles().id);
-  for (int i = 0; i + 1 < static_cast<int>(l.half_offsets.size()); ++i)
-    for (int p = l.half_offsets[i]; p < l.half_offsets[i + 1]; ++p) {
-      l.pp_a.push_back(id[i]);
-      l.pp_b.push_back(id[l.half_neighbors[p]]);
-    }
-  for (int i = 0; i + 1 < static_cast<int>(l.pt_offsets.size()); ++i)
-    for (int p = l.pt_offsets[i]; p < l.pt_offsets[i + 1]; ++p) {
-      l.pw_a.push_back(id[i]);
-      l.pw_b.push_back(l.pt_neighbors[p]);
-    }
-  l.pp_history = to_vector(sim.particle_pair_arrays().history);
-  l.pw_history = to_vector(sim.wall_pair_arrays().history);
-  l.pp_touching = to_vector(sim.particle_pair_arrays().touching);
-  l.pw_touching = to_vector(sim.wall_pair_arrays().touching);
+  const auto pp_history = to_vector(sim.particle_pair_arrays().history), pw_history = to_vector(sim.wall_pair_arrays().history);
+  const auto pp_touching = to_vector(sim.particle_pair_arrays().touching), pw_touching = to_vector(sim.wall_pair_arrays().touching);
+  for (std::size_t p = 0; p < pp_row.size(); ++p) {
+    if (pp_row[p] < 0) continue;
+    l.pp_a.push_back(id[pp_row[p]]);
+    l.pp_b.push_back(id[pp_nb[p]]);
+    l.pp_history.push_back(pp_history[p]);
+    l.pp_touching.push_back(pp_touching[p]);
+  }
+  for (std::size_t p = 0; p < pw_row.size(); ++p) {
+    if (pw_row[p] < 0) continue;
+    l.pw_a.push_back(id[pw_row[p]]);
+    l.pw_b.push_back(pw_nb[p]);
+    l.pw_history.push_back(pw_history[p]);
+    l.pw_touching.push_back(pw_touching[p]);
+  }
   return l;
 }
 
@@ -151,23 +165,31 @@ struct Counts {
 /// full build (\p fresh).
 Counts check_patch(const Lists& before, const std::vector<std::int64_t>& gone, std::int64_t first_new_id, const Lists& patched,
                    const Lists& fresh) {
-  CHECK(patched.half_offsets == fresh.half_offsets);
-  CHECK(patched.half_neighbors == fresh.half_neighbors);
-  CHECK(patched.full_offsets == fresh.full_offsets);
-  CHECK(patched.full_neighbors == fresh.full_neighbors);
-  CHECK(patched.full_pairs == fresh.full_pairs);
-  CHECK(patched.pt_offsets == fresh.pt_offsets);
-  CHECK(patched.pt_neighbors == fresh.pt_neighbors);
-  CHECK(patched.tp_offsets == fresh.tp_offsets);
-  CHECK(patched.tp_neighbors == fresh.tp_neighbors);
-  CHECK(patched.tp_pairs == fresh.tp_pairs);
-  CHECK(patched.pp_touching == fresh.pp_touching);
-  CHECK(patched.pw_touching == fresh.pw_touching);
-  REQUIRE(patched.pp_history.size() == fresh.pp_history.size());
-  REQUIRE(patched.pw_history.size() == fresh.pw_history.size());
+  CHECK(patched.inconsistent == 0);
+  CHECK(fresh.inconsistent == 0);
+  CHECK(patched.full == fresh.full);
+  CHECK(patched.pt == fresh.pt);
+  CHECK(patched.tp == fresh.tp);
+  // The same pairs, each with the same history and touching byte, bit for bit (by key: a patch
+  // keeps the slots of the pairs that last, a build numbers them afresh).
+  auto keyed = [](const std::vector<std::int64_t>& a, const auto& b, const std::vector<ContactHistory>& h,
+                  const std::vector<unsigned char>& t) {
+    std::map<std::pair<std::int64_t, std::int64_t>, std::pair<ContactHistory, unsigned char>> m;
+    for (std::size_t p = 0; p < a.size(); ++p) m[{a[p], static_cast<std::int64_t>(b[p])}] = {h[p], t[p]};
+    return m;
+  };
   long long fresh_mismatch = 0;
-  for (std::size_t p = 0; p < patched.pp_history.size(); ++p) fresh_mismatch += same_history(patched.pp_history[p], fresh.pp_history[p]) ? 0 : 1;
-  for (std::size_t p = 0; p < patched.pw_history.size(); ++p) fresh_mismatch += same_history(patched.pw_history[p], fresh.pw_history[p]) ? 0 : 1;
+  auto compare_keyed = [&](const auto& mp, const auto& mf) {
+    REQUIRE(mp.size() == mf.size());
+    for (const auto& [key, v] : mp) {
+      const auto it = mf.find(key);
+      if (it == mf.end() || !same_history(v.first, it->second.first) || v.second != it->second.second) ++fresh_mismatch;
+    }
+  };
+  compare_keyed(keyed(patched.pp_a, patched.pp_b, patched.pp_history, patched.pp_touching),
+                keyed(fresh.pp_a, fresh.pp_b, fresh.pp_history, fresh.pp_touching));
+  compare_keyed(keyed(patched.pw_a, patched.pw_b, patched.pw_history, patched.pw_touching),
+                keyed(fresh.pw_a, fresh.pw_b, fresh.pw_history, fresh.pw_touching));
   CHECK(fresh_mismatch == 0);
 
   // Lasting pairs keep their history; the others start from zero.

@@ -31,11 +31,14 @@ Kokkos::View<T*, MemorySpace> device_view(const std::vector<T>& v, const char* l
 
 using test::host;
 
-NeighborList make_list(const std::vector<int>& offsets, const std::vector<int>& neighbors) {
-  NeighborList l;
-  l.offsets = device_view(offsets, "test::offsets");
-  l.neighbors = device_view(neighbors, "test::neighbors");
-  return l;
+PairList make_pairs(const std::vector<int>& rows, const std::vector<int>& neighbors) {
+  return PairList{device_view(rows, "test::rows"), device_view(neighbors, "test::neighbors")};
+}
+
+PairIncidenceList make_rows(const std::vector<int>& begin, const std::vector<int>& end, const std::vector<int>& neighbors,
+                            const std::vector<int>& pairs) {
+  return PairIncidenceList{device_view(begin, "test::begin"), device_view(end, "test::end"),
+                           device_view(neighbors, "test::row_neighbors"), device_view(pairs, "test::row_pairs")};
 }
 
 /// A history that no other pair has: every field set from \p k.
@@ -67,37 +70,38 @@ bool same_history(const ContactHistory& a, const ContactHistory& b) {
 
 TEST_CASE("remap_contact_history: lasting pairs keep their history, new and re-used pairs start from none",
           "[history]") {
-  // Before: slots 0-3 hold ids 10-13, half-list rows 0: {1, 2}, 1: {3}, 2: {3}.
+  // Before: slots 0-3 hold ids 10-13, pairs (0,1), a free slot, (0,2), (1,3), (2,3) (as a
+  // patch leaves them), and the full rows with room and a moved row (row 1 at the end).
   // After: the particle of slot 2 was removed and a new one (id 20) put in its slot; the list was
-  // built again: rows 0: {1, 2, 3}, 1: {2, 3}, 2: {3}.
+  // built again: pairs (0,1), (0,2), (0,3), (1,2), (1,3), (2,3).
   const std::vector<std::int64_t> old_ids{10, 11, 12, 13}, new_ids{10, 11, 20, 13};
-  const NeighborList old_list = make_list({0, 2, 3, 4, 4}, {1, 2, 3, 3});
-  const NeighborList new_list = make_list({0, 3, 5, 6, 6}, {1, 2, 3, 2, 3, 3});
+  const PairList old_pairs = make_pairs({0, -1, 0, 1, 2}, {1, -1, 2, 3, 3});
+  const PairIncidenceList old_rows = make_rows({0, 9, 3, 6}, {2, 11, 5, 8}, {1, 2, -1, 0, 3, -1, 1, 2, -1, 0, 3},
+                                               {0, 2, -1, 2, 4, -1, 3, 4, -1, 0, 3});
+  const PairList new_pairs = make_pairs({0, 0, 0, 1, 1, 2}, {1, 2, 3, 2, 3, 3});
   const auto old_id = device_view(old_ids, "test::old_id");
   const auto new_id = device_view(new_ids, "test::new_id");
 
-  Kokkos::View<int*, MemorySpace> old_row("test::old_row", old_list.num_pairs()), new_row("test::new_row", new_list.num_pairs());
-  fill_pair_rows(old_list, old_row);
-  fill_pair_rows(new_list, new_row);
-  Kokkos::View<ContactKey*, MemorySpace> old_keys("test::old_keys", old_list.num_pairs());
-  Kokkos::View<ContactKey*, MemorySpace> new_keys("test::new_keys", new_list.num_pairs());
-  fill_contact_keys(old_list, old_row, old_id, true, old_keys);
-  fill_contact_keys(new_list, new_row, new_id, true, new_keys);
+  Kokkos::View<ContactKey*, MemorySpace> old_keys("test::old_keys", old_pairs.num_pairs());
+  Kokkos::View<ContactKey*, MemorySpace> new_keys("test::new_keys", new_pairs.num_pairs());
+  fill_contact_keys(old_pairs, old_id, true, old_keys);
+  fill_contact_keys(new_pairs, new_id, true, new_keys);
+  CHECK(host(old_keys)(1) == ContactKey{});  // a free slot has no key
 
   std::vector<ContactHistory> old_h;
-  for (int k = 0; k < old_list.num_pairs(); ++k) old_h.push_back(distinct_history(k));
+  for (int k = 0; k < old_pairs.num_pairs(); ++k) old_h.push_back(distinct_history(k));
   const auto old_history = device_view(old_h, "test::old_history");
-  Kokkos::View<ContactHistory*, MemorySpace> new_history("test::new_history", new_list.num_pairs());
-  Kokkos::View<unsigned char*, MemorySpace> new_touching("test::new_touching", new_list.num_pairs());
-  remap_contact_history(old_list, old_keys, old_history, new_list, new_row, new_keys, new_history, new_touching);
+  Kokkos::View<ContactHistory*, MemorySpace> new_history("test::new_history", new_pairs.num_pairs());
+  Kokkos::View<unsigned char*, MemorySpace> new_touching("test::new_touching", new_pairs.num_pairs());
+  remap_contact_history(old_rows, old_keys, old_history, new_pairs, new_keys, new_history, new_touching);
 
   auto h = host(new_history);
   auto t = host(new_touching);
   const ContactHistory none{};
   // New pair k: (0,1) was old pair 0; (0,2) and (2,3) are the old slots' pairs with another
-  // particle in slot 2 (a new id: the key differs); (0,3) and (1,2) are new; (1,3) was old pair 2.
-  const int from_old[6] = {0, -1, -1, -1, 2, -1};
-  for (int k = 0; k < new_list.num_pairs(); ++k) {
+  // particle in slot 2 (a new id: the key differs); (0,3) and (1,2) are new; (1,3) was old pair 3.
+  const int from_old[6] = {0, -1, -1, -1, 3, -1};
+  for (int k = 0; k < new_pairs.num_pairs(); ++k) {
     INFO("new pair " << k);
     if (from_old[k] >= 0) {
       CHECK(same_history(h(k), old_h[from_old[k]]));

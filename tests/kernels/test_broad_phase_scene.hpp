@@ -89,55 +89,101 @@ inline Rows brute_triangles(const Scene& s) {
   return rows;
 }
 
-/// The invariants of NeighborList.hpp: the full list is both sides of the half list with the
-/// pair index of each entry; the triangle side is the transpose with the entry index.
+/// Rows of a PairIncidenceList on the host: per row its neighbours, and the pairs beside them.
+struct HostIncidence {
+  Rows neighbors, pairs;
+};
+inline HostIncidence host_rows(const PairIncidenceList& l) {
+  const auto begin = to_host(l.begin), end = to_host(l.end), nb = to_host(l.neighbors), pr = to_host(l.pairs);
+  HostIncidence h;
+  h.neighbors.resize(begin.size());
+  h.pairs.resize(begin.size());
+  for (std::size_t i = 0; i < begin.size(); ++i) {
+    h.neighbors[i].assign(nb.begin() + begin[i], nb.begin() + end[i]);
+    h.pairs[i].assign(pr.begin() + begin[i], pr.begin() + end[i]);
+  }
+  return h;
+}
+
+/// The pairs of a PairList grouped by row (neighbours ascending), over \p num_rows rows.
+inline Rows rows_of_pairs(const PairList& l, int num_rows) {
+  const auto row = to_host(l.rows), nb = to_host(l.neighbors);
+  Rows rows(num_rows);
+  for (std::size_t p = 0; p < row.size(); ++p)
+    if (row[p] >= 0) rows.at(row[p]).push_back(nb[p]);
+  for (auto& r : rows) std::sort(r.begin(), r.end());
+  return rows;
+}
+
+/// The half list (rows j > i) and the particle-triangle rows of a broad phase, whatever the
+/// slots of their pairs.
+inline Rows half_rows(const BroadPhase& bp) { return rows_of_pairs(bp.particle_pairs(), bp.particle_full().num_rows()); }
+inline Rows triangle_rows(const BroadPhase& bp) {
+  return rows_of_pairs(bp.wall_pairs(), bp.particle_triangles().num_rows());
+}
+
+/// The invariants of NeighborList.hpp: every used pair slot joins i < j, once; the full list is
+/// both sides of the pairs, rows ascending, each entry with its pair's slot; the particles'
+/// triangle rows are the particle-triangle pairs, ascending, with their slots; the triangle
+/// side is their transpose.
 inline void check_invariants(const BroadPhase& bp) {
-  const auto half_off = to_host(bp.particle_pairs().offsets);
-  const auto half_nb = to_host(bp.particle_pairs().neighbors);
-  const Rows half = rows_of(half_off, half_nb);
-  const int n = static_cast<int>(half.size());
+  const int n = bp.particle_full().num_rows();
+  const auto pair_row = to_host(bp.particle_pairs().rows), pair_nb = to_host(bp.particle_pairs().neighbors);
+  Rows half(n);
+  for (std::size_t p = 0; p < pair_row.size(); ++p) {
+    if (pair_row[p] < 0) continue;
+    CHECK(pair_row[p] < pair_nb[p]);
+    half.at(pair_row[p]).push_back(pair_nb[p]);
+  }
   Rows expected_full(n);
-  for (int i = 0; i < n; ++i)
-    for (size_t k = 0; k < half[i].size(); ++k) {
-      const int j = half[i][k];
-      CHECK(j > i);
-      if (k > 0) CHECK(half[i][k - 1] < j);
+  for (int i = 0; i < n; ++i) {
+    std::sort(half[i].begin(), half[i].end());
+    CHECK(std::adjacent_find(half[i].begin(), half[i].end()) == half[i].end());  // each pair once
+    for (int j : half[i]) {
       expected_full[i].push_back(j);
       expected_full[j].push_back(i);
     }
+  }
   for (auto& row : expected_full) std::sort(row.begin(), row.end());
-  const auto full_off = to_host(bp.particle_full().offsets);
-  const auto full_nb = to_host(bp.particle_full().neighbors);
-  const auto full_pairs = to_host(bp.particle_full().pairs);
-  CHECK(rows_of(full_off, full_nb) == expected_full);
+  const HostIncidence full = host_rows(bp.particle_full());
+  CHECK(full.neighbors == expected_full);
+  for (int i = 0, shown = 0; i < n && shown < 5; ++i)
+    if (full.neighbors[i] != expected_full[i]) {
+      ++shown;
+      std::string a, b;
+      for (int j : full.neighbors[i]) a += std::to_string(j) + " ";
+      for (int j : expected_full[i]) b += std::to_string(j) + " ";
+      WARN("row " << i << " got [" << a << "] expected [" << b << "]");
+    }
   int bad = 0;
   for (int i = 0; i < n; ++i)
-    for (int k = full_off[i]; k < full_off[i + 1]; ++k) {
-      const int j = full_nb[k], p = full_pairs[k];
-      const int row = static_cast<int>(std::upper_bound(half_off.begin(), half_off.end(), p) - half_off.begin()) - 1;
-      if (p < 0 || p >= static_cast<int>(half_nb.size()) || row != std::min(i, j) || half_nb[p] != std::max(i, j)) ++bad;
+    for (std::size_t k = 0; k < full.neighbors[i].size(); ++k) {
+      const int j = full.neighbors[i][k], p = full.pairs[i][k];
+      if (p < 0 || p >= static_cast<int>(pair_row.size()) || pair_row[p] != std::min(i, j) || pair_nb[p] != std::max(i, j)) ++bad;
     }
   CHECK(bad == 0);
-  const auto pt_off = to_host(bp.particle_triangles().offsets);
-  const auto pt_nb = to_host(bp.particle_triangles().neighbors);
-  const Rows pt = rows_of(pt_off, pt_nb);
+
+  const auto wall_row = to_host(bp.wall_pairs().rows), wall_nb = to_host(bp.wall_pairs().neighbors);
+  const HostIncidence pt = host_rows(bp.particle_triangles());
   const int nt = bp.triangle_particles().num_rows();
-  Rows expected_tp(nt);
-  for (int i = 0; i < static_cast<int>(pt.size()); ++i)
-    for (size_t k = 0; k < pt[i].size(); ++k) {
-      if (k > 0) CHECK(pt[i][k - 1] < pt[i][k]);
-      expected_tp[pt[i][k]].push_back(i);
-    }
-  const auto tp_off = to_host(bp.triangle_particles().offsets);
-  const auto tp_nb = to_host(bp.triangle_particles().neighbors);
-  const auto tp_pairs = to_host(bp.triangle_particles().pairs);
-  CHECK(rows_of(tp_off, tp_nb) == expected_tp);
+  Rows expected_pt(pt.neighbors.size()), expected_tp(nt);
+  for (std::size_t p = 0; p < wall_row.size(); ++p)
+    if (wall_row[p] >= 0) expected_pt.at(wall_row[p]).push_back(wall_nb[p]);
+  for (auto& row : expected_pt) std::sort(row.begin(), row.end());
+  CHECK(pt.neighbors == expected_pt);
   int bad_wall = 0;
+  for (std::size_t i = 0; i < pt.neighbors.size(); ++i)
+    for (std::size_t k = 0; k < pt.neighbors[i].size(); ++k) {
+      const int t = pt.neighbors[i][k], p = pt.pairs[i][k];
+      if (p < 0 || p >= static_cast<int>(wall_row.size()) || wall_row[p] != static_cast<int>(i) || wall_nb[p] != t) ++bad_wall;
+      expected_tp.at(t).push_back(static_cast<int>(i));
+    }
+  const HostIncidence tp = host_rows(bp.triangle_particles());
+  CHECK(tp.neighbors == expected_tp);
   for (int t = 0; t < nt; ++t)
-    for (int k = tp_off[t]; k < tp_off[t + 1]; ++k) {
-      const int p = tp_pairs[k];
-      if (p < 0 || p >= static_cast<int>(pt_nb.size()) || pt_nb[p] != t || p < pt_off[tp_nb[k]] || p >= pt_off[tp_nb[k] + 1])
-        ++bad_wall;
+    for (std::size_t k = 0; k < tp.neighbors[t].size(); ++k) {
+      const int i = tp.neighbors[t][k], p = tp.pairs[t][k];
+      if (p < 0 || p >= static_cast<int>(wall_row.size()) || wall_row[p] != i || wall_nb[p] != t) ++bad_wall;
     }
   CHECK(bad_wall == 0);
 }

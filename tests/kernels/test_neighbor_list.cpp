@@ -65,10 +65,10 @@ void check_against_brute_force(const Scene& s, const BroadPhase& bp) {
   // Half list and particle-triangle list equal to brute force; the full list and the triangle
   // side as the invariants require (both sides of the half list with the pair index of each
   // entry; the transpose with the entry index), rows sorted.
-  const auto half = rows_of(to_host(bp.particle_pairs().offsets), to_host(bp.particle_pairs().neighbors));
+  const auto half = half_rows(bp);
   REQUIRE(static_cast<int>(half.size()) == n);
   CHECK(half == brute_pairs(s));
-  CHECK(rows_of(to_host(bp.particle_triangles().offsets), to_host(bp.particle_triangles().neighbors)) == brute_triangles(s));
+  CHECK(triangle_rows(bp) == brute_triangles(s));
   REQUIRE(bp.triangle_particles().num_rows() == nt);
   check_invariants(bp);
 }
@@ -139,11 +139,8 @@ TEST_CASE("broad phase: a big particle in a shell of fines (long rows, heapsort 
   BroadPhase bp(s.skin);
   bp.build(d.x, d.r, d.alive, d.tris);
   check_against_brute_force(s, bp);
-  CHECK(bp.particle_full().num_entries() > 0);
-  const auto off = to_host(bp.particle_full().offsets);
-  CHECK(off[1] - off[0] > 200);  // the big particle's row
-  const auto tp_off = to_host(bp.triangle_particles().offsets);
-  CHECK(tp_off[1] - tp_off[0] > 24);  // the coarse face's particles
+  CHECK(host_rows(bp.particle_full()).neighbors[0].size() > 200);      // the big particle's row
+  CHECK(host_rows(bp.triangle_particles()).neighbors[0].size() > 24);  // the coarse face's particles
 }
 
 TEST_CASE("broad phase without an alive view and without triangles", "[kernels][neighbor]") {
@@ -153,7 +150,7 @@ TEST_CASE("broad phase without an alive view and without triangles", "[kernels][
   BroadPhase bp(s.skin);
   bp.build(d.x, d.r, Kokkos::View<int*, MemorySpace>(), d.tris);
   check_against_brute_force(s, bp);
-  CHECK(bp.particle_triangles().num_pairs() == 0);
+  CHECK(bp.wall_pairs().num_pairs() == 0);
   CHECK(bp.triangle_particles().num_rows() == 0);
 
   SECTION("an empty set gives empty lists") {
@@ -161,9 +158,8 @@ TEST_CASE("broad phase without an alive view and without triangles", "[kernels][
     const DeviceScene de(e);
     BroadPhase empty(1e-3);
     empty.build(de.x, de.r, de.alive, de.tris);
-    CHECK(empty.particle_pairs().num_rows() == 0);
+    CHECK(empty.particle_full().num_rows() == 0);
     CHECK(empty.particle_pairs().num_pairs() == 0);
-    CHECK(empty.particle_full().num_entries() == 0);
   }
 }
 
@@ -281,27 +277,26 @@ TEST_CASE("broad phase scaling: candidates per particle stay bounded as N grows"
 }
 
 TEST_CASE("broad phase lists drive a deterministic per-particle sum on the device", "[kernels][neighbor]") {
-  // The documented pattern: one value per pair from the half list, then each particle sums its
-  // pairs in the fixed order of its full row; compared with the same sum on the host.
+  // The documented pattern: one value per pair slot, then each particle sums its pairs in the
+  // fixed order of its full row; compared with the same sum on the host.
   const Scene s = random_scene(2000, 25.0, 0.5, 41u, 100);
   const DeviceScene d(s);
   BroadPhase bp(s.skin);
   bp.build(d.x, d.r, d.alive, d.tris);
-  const NeighborList half = bp.particle_pairs();
+  const PairList half = bp.particle_pairs();
   const PairIncidenceList full = bp.particle_full();
-  const NeighborList wall = bp.particle_triangles();
+  const PairIncidenceList wall = bp.particle_triangles();
   const PairIncidenceList wall_side = bp.triangle_particles();
-  const int n = half.num_rows();
+  const int n = full.num_rows();
   const int nt = wall_side.num_rows();
   Kokkos::View<Vec3*, MemorySpace> pair_force("pair_force", half.num_pairs());
   Kokkos::parallel_for(
-      "test::pair_forces", Kokkos::RangePolicy<ExecutionSpace>(0, n), KOKKOS_LAMBDA(const int i) {
-        for (int m = 0; m < half.num_neighbors(i); ++m) {
-          const int j = half.neighbor(i, m);
-          // A value whose sum depends on the order (z) but with no room for contraction into
-          // FMAs, so host and device (also CUDA) agree bitwise.
-          pair_force(half.pair_index(i, m)) = Vec3{static_cast<double>(i), static_cast<double>(j), 1.0 / (1.0 + i + j)};
-        }
+      "test::pair_forces", Kokkos::RangePolicy<ExecutionSpace>(0, half.num_pairs()), KOKKOS_LAMBDA(const int p) {
+        if (!half.used(p)) return;
+        const int i = half.rows(p), j = half.neighbors(p);
+        // A value whose sum depends on the order (z) but with no room for contraction into
+        // FMAs, so host and device (also CUDA) agree bitwise.
+        pair_force(p) = Vec3{static_cast<double>(i), static_cast<double>(j), 1.0 / (1.0 + i + j)};
       });
   Kokkos::View<Vec3*, MemorySpace> force("force", n);
   Kokkos::View<double*, MemorySpace> wall_load("wall_load", nt);
@@ -318,8 +313,9 @@ TEST_CASE("broad phase lists drive a deterministic per-particle sum on the devic
       "test::sum_wall", Kokkos::RangePolicy<ExecutionSpace>(0, nt), KOKKOS_LAMBDA(const int t) {
         double load = 0;
         for (int m = 0; m < wall_side.num_neighbors(t); ++m) {
-          const int p = wall_side.pair_index(t, m);  // the pair's entry in the per-particle list
-          load += 1.0 + 1e-3 * (wall_side.neighbor(t, m) + p % 7);
+          const int i = wall_side.neighbor(t, m);
+          const int e = wall.find(i, t);  // t's entry in the particle's row: the same pair
+          load += e >= 0 && wall.pairs(e) == wall_side.pair_index(t, m) ? 1.0 + 1e-3 * (i + (e - wall.begin(i)) % 7) : 1e9;
         }
         wall_load(t) = load;
       });
@@ -345,14 +341,13 @@ TEST_CASE("broad phase lists drive a deterministic per-particle sum on the devic
     if (!(f.x == force_h(i).x && f.y == force_h(i).y && f.z == force_h(i).z)) ++mismatches;
   }
   CHECK(mismatches == 0);
-  // Wall side: pair p of triangle t's m-th particle i is i's entry for t in the per-particle list.
+  // Wall side: pair p of triangle t's m-th particle i is the pair of i's entry for t, its m-th.
   const auto tri_rows = brute_triangles(s);
-  const auto wall_off = to_host(wall.offsets);
   std::vector<double> load(nt, 0.0);
   for (int i = 0; i < n; ++i)
     for (size_t m = 0; m < tri_rows[i].size(); ++m) {
       const int t = tri_rows[i][m];
-      load[t] += 1.0 + 1e-3 * (i + (wall_off[i] + static_cast<int>(m)) % 7);
+      load[t] += 1.0 + 1e-3 * (i + static_cast<int>(m) % 7);
     }
   int wall_mismatches = 0;
   for (int t = 0; t < nt; ++t)

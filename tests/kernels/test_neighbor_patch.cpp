@@ -56,12 +56,6 @@ Scene random_scene(int n, double fraction, unsigned seed, int num_triangles) {
   return s;
 }
 
-Rows half_rows(const BroadPhase& bp) { return rows_of(to_host(bp.particle_pairs().offsets), to_host(bp.particle_pairs().neighbors)); }
-Rows triangle_rows(const BroadPhase& bp) {
-  return rows_of(to_host(bp.particle_triangles().offsets), to_host(bp.particle_triangles().neighbors));
-}
-
-
 /// Pairs of \p expected missing from \p got (rows of the same length or \p got shorter).
 long long missing(const Rows& expected, const Rows& got) {
   long long m = 0;
@@ -195,17 +189,15 @@ TEST_CASE("broad phase patch: fragments inserted into the lists equal a build ov
   CHECK(half_rows(bp) == expected);
   CHECK(triangle_rows(bp) == brute_triangles(expected_state));
   check_invariants(bp);
-  // ... the same arrays as a build over the reference state.
+  // ... the same rows as a build over the reference state (the slots of the pairs may differ:
+  // those that last keep theirs).
   {
     const DeviceScene d(expected_state);
     BroadPhase fresh(ref.skin);
     fresh.build(d.x, d.r, d.alive, d.tris);
-    CHECK(to_host(bp.particle_full().offsets) == to_host(fresh.particle_full().offsets));
-    CHECK(to_host(bp.particle_full().neighbors) == to_host(fresh.particle_full().neighbors));
-    CHECK(to_host(bp.particle_full().pairs) == to_host(fresh.particle_full().pairs));
-    CHECK(to_host(bp.particle_triangles().offsets) == to_host(fresh.particle_triangles().offsets));
-    CHECK(to_host(bp.particle_triangles().neighbors) == to_host(fresh.particle_triangles().neighbors));
-    CHECK(to_host(bp.triangle_particles().pairs) == to_host(fresh.triangle_particles().pairs));
+    CHECK(host_rows(bp.particle_full()).neighbors == host_rows(fresh.particle_full()).neighbors);
+    CHECK(host_rows(bp.particle_triangles()).neighbors == host_rows(fresh.particle_triangles()).neighbors);
+    CHECK(host_rows(bp.triangle_particles()).neighbors == host_rows(fresh.triangle_particles()).neighbors);
   }
 
   SECTION("a second patch breaks fragments of the first and untouched particles") {
