@@ -124,6 +124,9 @@ void breakage_burst(benchmark::State& state, int n, int k) {
     s.orientation = Quat::from_axis_angle(Vec3{u(rng), u(rng), u(rng) + 1e-3}, M_PI * u(rng));
     specs.push_back(s);
   }
+  // Room for the bursts' fragments (about 40 cells a parent): the store grows by doubling, and a
+  // doubling in a timed burst (a copy of every particle) would be charged to that breakage.
+  sim.particles().reserve(n + 48 * k * 6);
   const std::vector<int> slots = sim.add_particles(specs);
   sim.add_fixed_wall(test::open_box(hx, hx, (nz + 2) * pitch), 1);
   sim.prepare();

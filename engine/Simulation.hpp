@@ -369,6 +369,7 @@ class Simulation {
   /// Per slot: 1 for a particle inserted by replace_broken() whose contacts have not been seen
   /// yet (the next force pass starts them at zero force at the current overlap).
   Kokkos::View<int*, MemorySpace> fresh_;
+  std::vector<int> fresh_slots_;  ///< the slots fresh_ marks (mark_fresh), cleared with it
   bool fresh_pending_ = false;
   /// fragment_inheritance stored_energy, while fresh_pending_: per slot the index of its parent in
   /// handover_budget_ (-1: none), and per parent the energy (E_cs - E) m to hand over, J.

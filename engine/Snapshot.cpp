@@ -1,5 +1,6 @@
 // What a checkpoint holds of the engine beyond particles, shapes and walls (SimulationSnapshot),
-// and the restart from it: the touching contacts' history keyed by identity.
+// and the restart from it: the touching contacts' history keyed by identity, carried into the
+// rebuilt lists by the rebuild's own remap (kernels/ContactHistory.hpp).
 #include <algorithm>
 #include <stdexcept>
 #include <string>
@@ -28,39 +29,6 @@ void contacts_with_history(const Kokkos::View<ContactKey*, MemorySpace>& keys, c
     out_keys.push_back(k(p));
     out_history.push_back(h(p));
   }
-}
-
-// History of the pairs of a fresh list from keyed host data (binary search in sorted keys).
-void assign_history(const std::vector<ContactKey>& keys, const std::vector<ContactHistory>& history,
-                    const Kokkos::View<ContactKey*, MemorySpace>& pair_keys, const PairArrays& pairs) {
-  std::vector<int> order(keys.size());
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
-  auto less = [](const ContactKey& x, const ContactKey& y) { return x.a < y.a || (x.a == y.a && x.b < y.b); };
-  std::sort(order.begin(), order.end(), [&](int x, int y) { return less(keys[x], keys[y]); });
-  std::vector<ContactKey> sorted_keys(keys.size());
-  std::vector<ContactHistory> sorted_history(keys.size());
-  for (std::size_t i = 0; i < order.size(); ++i) {
-    sorted_keys[i] = keys[order[i]];
-    sorted_history[i] = history[order[i]];
-  }
-  auto d_keys = to_device("oredem::restore_keys", sorted_keys);
-  auto d_history = to_device("oredem::restore_history", sorted_history);
-  const int n = static_cast<int>(sorted_keys.size());
-  auto out = pairs.history;
-  Kokkos::parallel_for(
-      "oredem::restore_contact_history", Policy(0, static_cast<int>(pair_keys.extent(0))), KOKKOS_LAMBDA(const int p) {
-        const ContactKey k = pair_keys(p);
-        int lo = 0, hi = n;
-        while (lo < hi) {
-          const int mid = (lo + hi) / 2;
-          const ContactKey m = d_keys(mid);
-          if (m.a < k.a || (m.a == k.a && m.b < k.b))
-            lo = mid + 1;
-          else
-            hi = mid;
-        }
-        out(p) = (lo < n && d_keys(lo) == k) ? d_history(lo) : ContactHistory{};
-      });
 }
 
 }  // namespace detail
@@ -123,9 +91,14 @@ void Simulation::restore(const SimulationSnapshot& s) {
   mark_fresh(s.fresh_slots);
   handover_budget_ = s.handover_budget;
   if (!handover_budget_.empty()) set_handover(s.fresh_slots, s.handover_parent);
-  detail::assign_history(s.pp_keys, s.pp_history, pp_keys_, pp_);
-  detail::assign_history(s.pw_keys, s.pw_history, pw_keys_, pw_);
-  pp_.mark_touching_from_history();
+  // The checkpoint's contacts, by key, through the remap a rebuild uses.
+  const Kokkos::pair<int, int> slots(0, particles_.num_slots());
+  auto ids = Kokkos::create_mirror_view_and_copy(HostSpace(), Kokkos::subview(particles_.id, slots));
+  const std::vector<std::int64_t> slot_id(ids.data(), ids.data() + ids.extent(0));
+  const KeyedContacts pp = keyed_contacts(s.pp_keys, s.pp_history, slot_id, true);
+  const KeyedContacts pw = keyed_contacts(s.pw_keys, s.pw_history, slot_id, false);
+  remap_contact_history(pp.rows, pp.keys, pp.history, broad_.particle_pairs(), pp_keys_, pp_.history, pp_.touching);
+  remap_contact_history(pw.rows, pw.keys, pw.history, broad_.wall_pairs(), pw_keys_, pw_.history, pw_.touching);
 }
 
 }  // namespace oredem

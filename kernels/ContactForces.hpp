@@ -61,9 +61,6 @@ struct PairArrays {
     }
   }
 
-  /// \brief Sets `touching` from `history` (after the history was remapped or restored).
-  void mark_touching_from_history() const;
-
   /// \brief Makes `history` the previous step's (`previous_history`) and gives `history` a
   /// buffer of the same length for a kernel that writes every pair's history from it.
   void swap_history() {
@@ -137,14 +134,6 @@ inline void clear_pairs(const PairArrays& pairs, const Kokkos::View<const int*, 
         pairs.touching(p) = 0;
         pairs.history(p) = ContactHistory{};
       });
-}
-
-inline void PairArrays::mark_touching_from_history() const {
-  const auto h = history;
-  const auto t = touching;
-  Kokkos::parallel_for(
-      "oredem::mark_touching", Kokkos::RangePolicy<ExecutionSpace>(0, static_cast<int>(h.extent(0))),
-      KOKKOS_LAMBDA(const int p) { t(p) = history_apart(h(p)) ? 0 : 1; });
 }
 
 /// \brief Read-only particle state the contact loops need.

@@ -8,7 +8,11 @@
 /// not inherited). A patch needs no remap: pairs that last keep their slots
 /// (kernels/PairRows.hpp).
 
+#include <algorithm>
 #include <cstdint>
+#include <numeric>
+#include <unordered_map>
+#include <vector>
 
 #include <Kokkos_Core.hpp>
 
@@ -70,6 +74,72 @@ inline void remap_contact_history(const PairIncidenceList& old_rows, const Kokko
         new_history(p) = h;
         new_touching(p) = history_apart(h) ? 0 : 1;
       });
+}
+
+/// \brief Contacts held by key outside the lists (a checkpoint's), as the "lists before" of
+/// remap_contact_history: each contact in the row of the slot its first particle has now (the
+/// lower slot of a particle pair: a key whose particles changed order is turned round), sorted
+/// by the other slot or the triangle, with its key and history. The same remap then serves a
+/// rebuild, a restart and, later, particles that move to other slots (migration, re-sorting):
+/// \p slot_id gives the id of every slot now.
+struct KeyedContacts {
+  PairIncidenceList rows;
+  Kokkos::View<ContactKey*, MemorySpace> keys;
+  Kokkos::View<ContactHistory*, MemorySpace> history;
+};
+
+inline KeyedContacts keyed_contacts(const std::vector<ContactKey>& keys, const std::vector<ContactHistory>& history,
+                                    const std::vector<std::int64_t>& slot_id, bool second_is_particle) {
+  std::unordered_map<std::int64_t, int> slot_of;
+  slot_of.reserve(slot_id.size());
+  for (std::size_t s = 0; s < slot_id.size(); ++s) slot_of[slot_id[s]] = static_cast<int>(s);
+  struct Entry {
+    int row, neighbor;
+    ContactKey key;
+    ContactHistory history;
+  };
+  std::vector<Entry> entries;
+  entries.reserve(keys.size());
+  for (std::size_t c = 0; c < keys.size(); ++c) {
+    const auto a = slot_of.find(keys[c].a);
+    if (a == slot_of.end()) continue;
+    Entry e{a->second, static_cast<int>(keys[c].b), keys[c], history[c]};
+    if (second_is_particle) {
+      const auto b = slot_of.find(keys[c].b);
+      if (b == slot_of.end()) continue;
+      e.neighbor = b->second;
+      if (e.neighbor < e.row) {
+        std::swap(e.row, e.neighbor);
+        std::swap(e.key.a, e.key.b);
+      }
+    }
+    entries.push_back(e);
+  }
+  std::sort(entries.begin(), entries.end(),
+            [](const Entry& x, const Entry& y) { return x.row < y.row || (x.row == y.row && x.neighbor < y.neighbor); });
+  const int rows = static_cast<int>(slot_id.size()), m = static_cast<int>(entries.size());
+  std::vector<int> begin(rows, 0), end(rows, 0), neighbors(m), pairs(m);
+  std::vector<ContactKey> sorted_keys(m);
+  std::vector<ContactHistory> sorted_history(m);
+  for (int k = 0; k < m; ++k) {
+    neighbors[k] = entries[k].neighbor;
+    pairs[k] = k;
+    sorted_keys[k] = entries[k].key;
+    sorted_history[k] = entries[k].history;
+    ++end[entries[k].row];
+  }
+  for (int r = 0, at = 0; r < rows; ++r) {
+    begin[r] = at;
+    at += end[r];
+    end[r] = at;
+  }
+  KeyedContacts out;
+  out.rows = PairIncidenceList{to_device("oredem::keyed_contacts::begin", begin), to_device("oredem::keyed_contacts::end", end),
+                               to_device("oredem::keyed_contacts::neighbors", neighbors),
+                               to_device("oredem::keyed_contacts::pairs", pairs)};
+  out.keys = to_device("oredem::keyed_contacts::keys", sorted_keys);
+  out.history = to_device("oredem::keyed_contacts::history", sorted_history);
+  return out;
 }
 
 }  // namespace oredem

@@ -38,7 +38,8 @@
 /// pairs are searched with the build's own predicates on the reference state: against the
 /// untouched particles through the stored particle grid (every level, at the reference positions
 /// it was built over; entries of changed slots skipped), against the slots patched in since the
-/// last build by brute force (they are not in the grid), against the triangles through the
+/// last build through a grid of their own made for the patch (they are not in the stored grid),
+/// against the triangles through the
 /// stored triangle grid (reference triangles). The result is the list a build would make over
 /// the reference state, pair for pair, every row in the same sorted order, so every invariant
 /// above holds; only the slots of the pairs differ (kernels/PairRows.hpp): a pair that lasts keeps
@@ -55,7 +56,8 @@
 /// positions is not needed because the search is made against the references, whatever the
 /// particles' displacements d <= skin/2 at the time of the patch. A patch is refused (build
 /// instead) when a rebuild is due anyway or a slot not declared changed has a new radius (where
-/// the caller asks for that check, a pass over every slot), when triangles were added, when more than max(1024, N/8) slots were patched in since the build,
+/// the caller asks for that check, a pass over every slot), when triangles were added, when more
+/// than max(4096, N/2) slots were patched in since the build (each patch grids them anew),
 /// or when the grid queries of the new particles (a big one scans many fine cells) would cost
 /// more than about 32 cells per particle and triangle.
 ///
@@ -248,15 +250,16 @@ struct TriangleToParticleSearch {
 /// \brief Both sides' neighbours of a slot a patch inserts (BroadPhase::patch), with the
 /// predicate of ParticlePairSearch on the reference state: the particles of the stored grid
 /// whose entry is still their reference (every level, the query's own included, so no half
-/// stencil), then, by brute force, the slots patched in since the last build (this patch's
-/// among them; they are not in the grid).
+/// stencil), then the slots patched in since the last build (this patch's among them; they are
+/// not in the stored grid), through a grid of their own over their references.
 struct PatchPairSearch {
   GridHierarchy grid;
   IntView grid_valid;  ///< per slot: 1 while its grid entry is its reference
   Kokkos::View<const Vec3*, MemorySpace> x_ref;
   Kokkos::View<const double*, MemorySpace> r_ref;
-  IntView rows;      ///< the slot of each row
-  IntView inserted;  ///< live slots patched in since the last build, ascending
+  IntView rows;            ///< the slot of each row
+  GridHierarchy inserted_grid;  ///< over the slots patched in since the last build (object k: inserted(k))
+  IntView inserted;        ///< live slots patched in since the last build, ascending
   double skin = 0;
 
   template <class Emit>
@@ -269,14 +272,11 @@ struct PatchPairSearch {
     };
     int looked_at = 0;
     for (int l = 0; l < grid.num_levels; ++l) looked_at += grid.query(xf, sf, l, visit);
-    const int m = static_cast<int>(inserted.extent(0));
-    for (int e = 0; e < m; ++e) {
+    auto visit_inserted = [&](int e, const Vec3& xj, double sj, bool) {
       const int j = inserted(e);
-      if (j == f) continue;
-      ++looked_at;
-      const double sj = r_ref(j) + 0.5 * skin;
-      if (norm2(x_ref(j) - xf) <= math::square(sf + sj)) emit(j);
-    }
+      if (j != f && norm2(xj - xf) <= math::square(sf + sj)) emit(j);
+    };
+    for (int l = 0; l < inserted_grid.num_levels; ++l) looked_at += inserted_grid.query(xf, sf, l, visit_inserted);
     return looked_at;
   }
 };
@@ -657,7 +657,7 @@ inline void BroadPhase::build(const PositionView& x, const RadiusView& radius, c
   // Reference state for needs_rebuild, and what a patch needs.
   grid_ = grid;
   triangle_grid_ = tgrid;
-  grid_valid_ = IntView(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::grid_valid"), n);
+  grid_valid_ = IntView(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::grid_valid"), n + n / 4 + 64);
   {
     auto grid_valid = grid_valid_;
     Kokkos::parallel_for(
@@ -665,19 +665,21 @@ inline void BroadPhase::build(const PositionView& x, const RadiusView& radius, c
   }
   inserted_.clear();
   patches_since_build_ = 0;
+  // Per-slot arrays with room for the slots patches add (a patch then copies none of them).
   n_ref_ = n;
-  x_ref_ = Kokkos::View<Vec3*, MemorySpace>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::x_ref"), n);
-  Kokkos::deep_copy(x_ref_, x);
-  r_ref_ = Kokkos::View<double*, MemorySpace>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::r_ref"), n);
+  const int room = n + n / 4 + 64;
+  x_ref_ = Kokkos::View<Vec3*, MemorySpace>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::x_ref"), room);
+  Kokkos::deep_copy(Kokkos::subview(x_ref_, Kokkos::pair<int, int>(0, n)), x);
+  r_ref_ = Kokkos::View<double*, MemorySpace>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::r_ref"), room);
   auto r_ref = r_ref_;
   Kokkos::parallel_for(
       "oredem::broadphase::reference_radii", Policy(0, n), KOKKOS_LAMBDA(const int i) { r_ref(i) = s(i) > 0 ? radius(i) : -1.0; });
   triangles_ref_ = Kokkos::View<Triangle*, MemorySpace>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::triangles_ref"), nt);
   Kokkos::deep_copy(triangles_ref_, triangles);
   // The patch scratch at rest (per slot 0, -1, -1; per triangle -1).
-  changed_mark_ = IntView("oredem::broadphase::changed_mark", n);
-  patch_row_ = IntView(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::patch_row"), n);
-  edit_index_ = IntView(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::edit_index"), n);
+  changed_mark_ = IntView("oredem::broadphase::changed_mark", room);
+  patch_row_ = IntView(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::patch_row"), room);
+  edit_index_ = IntView(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::edit_index"), room);
   triangle_edit_index_ = IntView(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::triangle_edit_index"), nt);
   Kokkos::deep_copy(patch_row_, -1);
   Kokkos::deep_copy(edit_index_, -1);
@@ -918,7 +920,7 @@ inline bool BroadPhase::patch(const PositionView& x, const RadiusView& radius, c
     if (!std::binary_search(slots.begin(), slots.end(), j)) inserted.push_back(j);
   inserted.insert(inserted.end(), fresh.begin(), fresh.end());
   std::sort(inserted.begin(), inserted.end());
-  if (static_cast<int>(inserted.size()) > std::max(1024, stats_.alive / 8)) return refuse();
+  if (static_cast<int>(inserted.size()) > std::max(4096, stats_.alive / 2)) return refuse();
   const int k_rows = static_cast<int>(fresh.size());
   const IntView rows = to_device("oredem::broadphase::patch_rows", fresh);
 
@@ -973,8 +975,30 @@ inline bool BroadPhase::patch(const PositionView& x, const RadiusView& radius, c
   // Rows of both sides: twice the hint; a refill here does not grow the builds' hints.
   int capacity = 2 * capacity_, triangle_capacity = triangle_capacity_;
   SearchReport pp, pt;
-  const CrsRows new_pairs = search_rows("oredem::broadphase::patch_pairs", k_rows,
-                                       PatchPairSearch{grid_, grid_valid_, x_ref_, r_ref_, rows, d_inserted, skin}, capacity, pp);
+  // The slots patched in since the build, in a grid of their own (their references: centres and
+  // search radii as the stored grid has them).
+  GridHierarchy inserted_grid;
+  {
+    const int ni = static_cast<int>(inserted_.size());
+    Kokkos::View<Vec3*, MemorySpace> xi(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::inserted_x"), ni);
+    Kokkos::View<double*, MemorySpace> si(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::broadphase::inserted_s"), ni);
+    const auto x_ref = x_ref_;
+    const auto r_ref = r_ref_;
+    double s_min = 0;
+    Kokkos::parallel_reduce(
+        "oredem::broadphase::inserted_references", Policy(0, ni),
+        KOKKOS_LAMBDA(const int e, double& lo) {
+          const int j = d_inserted(e);
+          xi(e) = x_ref(j);
+          si(e) = r_ref(j) + 0.5 * skin;
+          lo = math::min(lo, si(e));
+        },
+        Kokkos::Min<double>(s_min));
+    if (ni > 0) inserted_grid = build_grid_hierarchy("oredem::broadphase::inserted_grid", xi, si, 2.0 * s_min);
+  }
+  const CrsRows new_pairs =
+      search_rows("oredem::broadphase::patch_pairs", k_rows,
+                  PatchPairSearch{grid_, grid_valid_, x_ref_, r_ref_, rows, inserted_grid, d_inserted, skin}, capacity, pp);
   const CrsRows new_triangles = search_rows("oredem::broadphase::patch_triangles", k_rows,
                                            PatchTriangleSearch{triangle_grid_, x_ref_, r_ref_, rows, triangles_ref_, skin},
                                            triangle_capacity, pt);

@@ -97,9 +97,8 @@ void Simulation::mark_fresh(const std::vector<int>& slots) {
       Kokkos::resize(fresh_, particles_.capacity());
   }
   if (slots.empty()) return;
-  Kokkos::View<int*, HostSpace> h("oredem::fresh_slots_host", slots.size());
-  for (std::size_t k = 0; k < slots.size(); ++k) h(k) = slots[k];
-  auto d = Kokkos::create_mirror_view_and_copy(MemorySpace(), h);
+  const auto d = to_device("oredem::fresh_slots", slots);
+  fresh_slots_.insert(fresh_slots_.end(), slots.begin(), slots.end());
   auto fresh = fresh_;
   Kokkos::parallel_for(
       "oredem::mark_fresh_fragments", Policy(0, static_cast<int>(slots.size())),

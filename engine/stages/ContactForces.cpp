@@ -84,7 +84,11 @@ void Simulation::compute_forces() {
   Kokkos::parallel_for("oredem::accumulate_contact_forces", Policy(0, n), sum);
   if (fresh_pending_) {
     // The fragments' contacts have started; from now on they follow the law as any other.
-    Kokkos::deep_copy(fresh_, 0);
+    auto fresh = fresh_;
+    const auto slots = to_device("oredem::fresh_slots", fresh_slots_);
+    Kokkos::parallel_for(
+        "oredem::fresh_fragments_done", Policy(0, static_cast<int>(slots.extent(0))), KOKKOS_LAMBDA(const int k) { fresh(slots(k)) = 0; });
+    fresh_slots_.clear();
     fresh_pending_ = false;
   }
 }
