@@ -27,7 +27,7 @@
 #include "core/ShapeGenerators.hpp"
 #include "engine/Simulation.hpp"
 #include "tests/breakage/OreParameters.hpp"
-#include "tests/dem/Fixtures.hpp"
+#include "tests/testing/Fixtures.hpp"
 
 namespace {
 

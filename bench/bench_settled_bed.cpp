@@ -1,5 +1,5 @@
 // Step cost of a settled bed: BM_SettledBed/<shape>/<N>, shape in {shape1, box8, sphere}, N in
-// {1000, 10000, 100000}. Each benchmark builds the lattice bed of tests/dem/Fixtures.hpp (ore
+// {1000, 10000, 100000}. Each benchmark builds the lattice bed of tests/testing/Fixtures.hpp (ore
 // Y = 1e7 Pa, steel walls Y = 1e9 Pa, restitution 0.3, friction 0.5, sieve size 5 mm), lets it
 // fall and settle untimed, then times whole steps (broad-phase checks and rebuilds, narrow
 // phase and contact law, force sums, integration) between two fences.
@@ -31,7 +31,7 @@
 #include "kernels/NarrowPhase.hpp"
 #include "kernels/NeighborList.hpp"
 #include "engine/Simulation.hpp"
-#include "tests/dem/Fixtures.hpp"
+#include "tests/testing/Fixtures.hpp"
 
 namespace {
 

@@ -31,7 +31,7 @@
 /// on shapes of 16 vertices or more) may differ, which changes where a climb starts but not the
 /// height of the vertex it ends at (up to the round-off of a tie between two vertices of B, seen
 /// from A's frame). SimulationSettings::separation_bounds = false turns the skip
-/// off (tests/dem/test_separation_bounds.cpp runs beds both ways and compares them bit for bit).
+/// off (tests/engine/test_separation_bounds.cpp runs beds both ways and compares them bit for bit).
 
 #include <cstdint>
 

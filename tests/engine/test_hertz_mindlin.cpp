@@ -9,7 +9,7 @@
 
 #include "kernels/ContactLaws.hpp"
 #include "engine/Simulation.hpp"
-#include "tests/dem/Fixtures.hpp"
+#include "tests/testing/Fixtures.hpp"
 
 using namespace oredem;
 

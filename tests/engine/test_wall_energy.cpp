@@ -8,7 +8,7 @@
 #include "core/TriangleMesh.hpp"
 #include "core/WallMotion.hpp"
 #include "engine/Simulation.hpp"
-#include "tests/dem/Fixtures.hpp"
+#include "tests/testing/Fixtures.hpp"
 
 using namespace oredem;
 

@@ -19,7 +19,7 @@
 #include "io/Checkpoint.hpp"
 #include "engine/Simulation.hpp"
 #include "tests/breakage/OreParameters.hpp"
-#include "tests/dem/Fixtures.hpp"
+#include "tests/testing/Fixtures.hpp"
 
 using namespace oredem;
 

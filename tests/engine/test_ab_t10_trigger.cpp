@@ -14,7 +14,7 @@
 #include "core/WallMotion.hpp"
 #include "engine/Simulation.hpp"
 #include "tests/breakage/OreParameters.hpp"
-#include "tests/dem/Fixtures.hpp"
+#include "tests/testing/Fixtures.hpp"
 
 using namespace oredem;
 

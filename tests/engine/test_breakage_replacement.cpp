@@ -21,7 +21,7 @@
 #include "kernels/RigidBody.hpp"
 #include "engine/Simulation.hpp"
 #include "tests/breakage/OreParameters.hpp"
-#include "tests/dem/Fixtures.hpp"
+#include "tests/testing/Fixtures.hpp"
 
 using namespace oredem;
 

@@ -7,7 +7,7 @@
 #include "core/ShapeGenerators.hpp"
 #include "kernels/RigidBody.hpp"
 #include "engine/Simulation.hpp"
-#include "tests/dem/Fixtures.hpp"
+#include "tests/testing/Fixtures.hpp"
 
 using namespace oredem;
 

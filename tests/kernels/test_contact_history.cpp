@@ -1,20 +1,17 @@
-// Contact history carried across neighbour-list rebuilds (kernels/ContactHistory.hpp): a
-// lasting contact keeps its springs when the lists are built again, a pair that is new, or whose
-// slot now holds another particle (a new id), starts from none.
+// Contact history carried across neighbour-list rebuilds and restarts (kernels/ContactHistory.hpp):
+// a lasting contact keeps its springs when the lists are built again, a pair that is new, or
+// whose slot now holds another particle (a new id), starts from none; contacts held by key (a
+// checkpoint's) find their pairs whatever slots their particles have now.
 #include <catch2/catch.hpp>
 
 #include <Kokkos_Core.hpp>
 
 #include <cstdint>
-#include <memory>
 #include <string>
 #include <vector>
 
-#include "core/TriangleMesh.hpp"
-#include "core/WallMotion.hpp"
 #include "kernels/ContactHistory.hpp"
-#include "engine/Simulation.hpp"
-#include "tests/dem/Fixtures.hpp"
+#include "tests/testing/Fixtures.hpp"
 
 using namespace oredem;
 
@@ -113,51 +110,45 @@ TEST_CASE("remap_contact_history: lasting pairs keep their history, new and re-u
   }
 }
 
-TEST_CASE("contacts keep their springs across list rebuilds: a pile's run is the same with and without them",
-          "[history][simulation]") {
-  // 27 blocks (test::blocks_on_plate) fall on a plate and come to rest on it and on each other:
-  // particle-particle and particle-wall contacts whose tangential springs carry load (friction
-  // 0.5). In run B a 28th
-  // block flies far away at 8 m/s, so its displacement triggers a full rebuild of both lists every
-  // few steps; in run A it stands still. Nothing touches it, so if every lasting contact's history
-  // (normal force, overlap, tangential spring, slip state, GJK tetrahedron) is carried across the
-  // rebuilds, the 27 blocks move bit for bit as in run A. A contact that lost its tangential
-  // spring at a rebuild would restart it at zero and its blocks would slip.
-  const auto run = [](double tracer_speed, int& rebuilds) {
-    SimulationSettings set;
-    auto sim = std::make_unique<Simulation>(test::two_materials(1e7, 1e9, 0.3, 0.5, 0.5), set);
-    test::blocks_on_plate(*sim, WallMotion::fixed());
-    ParticleSpec tracer;
-    tracer.shape = 0;  // the blocks' shape
-    tracer.position = Vec3{0.5, 0, 0.01};
-    tracer.velocity = Vec3{0, tracer_speed, 0};
-    sim->add_particles({tracer});
-    sim->prepare();
-    sim->step(static_cast<int>(0.1 / sim->timestep()));
-    rebuilds = sim->rebuilds();
-    return sim;
-  };
-  int rebuilds_a = 0, rebuilds_b = 0;
-  const auto a = run(0.0, rebuilds_a);
-  const auto b = run(8.0, rebuilds_b);
-  INFO("rebuilds: " << rebuilds_a << " (tracer at rest), " << rebuilds_b << " (tracer at 8 m/s)");
-  // 8 m/s over 0.1 s is 0.8 m: a rebuild each time the tracer has moved half the skin (0.5 mm).
-  REQUIRE(rebuilds_b > rebuilds_a + 500);
-  auto xa = host(a->particles().position), xb = host(b->particles().position);
-  auto va = host(a->particles().velocity), vb = host(b->particles().velocity);
-  auto wa = host(a->particles().angular_velocity), wb = host(b->particles().angular_velocity);
-  auto qa = host(a->particles().orientation), qb = host(b->particles().orientation);
-  int same = 0;
-  for (int i = 0; i < 27; ++i) {
-    same += xa(i).x == xb(i).x && xa(i).y == xb(i).y && xa(i).z == xb(i).z && va(i).x == vb(i).x && va(i).y == vb(i).y &&
-            va(i).z == vb(i).z && wa(i).x == wb(i).x && wa(i).y == wb(i).y && wa(i).z == wb(i).z && qa(i).w == qb(i).w &&
-            qa(i).x == qb(i).x && qa(i).y == qb(i).y && qa(i).z == qb(i).z;
+TEST_CASE("keyed contacts: a checkpoint's contacts find their pairs after the particles moved to other slots",
+          "[history]") {
+  // Saved: particle pairs by ids (10, 11), (11, 13), (12, 13) and wall pairs (11, triangle 4),
+  // (13, triangle 2), with distinct histories; one pair of a particle that is gone (id 99).
+  // Now: ids 13, 12, 11, 10 in slots 0-3 (reversed, as a re-sort for locality would leave them),
+  // so (10, 11) is now slots (3, 2): its row is slot 2 and its key is turned round.
+  const std::vector<ContactKey> pp_keys{{10, 11}, {11, 13}, {12, 13}, {99, 10}};
+  const std::vector<ContactKey> pw_keys{{11, 4}, {13, 2}};
+  std::vector<ContactHistory> pp_h, pw_h;
+  for (int k = 0; k < 4; ++k) pp_h.push_back(distinct_history(k));
+  for (int k = 0; k < 2; ++k) pw_h.push_back(distinct_history(10 + k));
+  const std::vector<std::int64_t> slot_id{13, 12, 11, 10};
+  const KeyedContacts pp = keyed_contacts(pp_keys, pp_h, slot_id, true);
+  const KeyedContacts pw = keyed_contacts(pw_keys, pw_h, slot_id, false);
+
+  // The lists now: every particle pair of the four slots (lower slot first), and wall pairs of
+  // slot 2 with triangles 3 and 4 and of slot 0 with triangle 2.
+  const PairList pairs = make_pairs({0, 0, 0, 1, 1, 2}, {1, 2, 3, 2, 3, 3});
+  const PairList walls = make_pairs({2, 2, 0}, {3, 4, 2});
+  const auto id = device_view(slot_id, "test::slot_id");
+  Kokkos::View<ContactKey*, MemorySpace> keys("test::keys", pairs.num_pairs()), wall_keys("test::wall_keys", walls.num_pairs());
+  fill_contact_keys(pairs, id, true, keys);
+  fill_contact_keys(walls, id, false, wall_keys);
+  Kokkos::View<ContactHistory*, MemorySpace> h("test::h", pairs.num_pairs()), wh("test::wh", walls.num_pairs());
+  Kokkos::View<unsigned char*, MemorySpace> t("test::t", pairs.num_pairs()), wt("test::wt", walls.num_pairs());
+  remap_contact_history(pp.rows, pp.keys, pp.history, pairs, keys, h, t);
+  remap_contact_history(pw.rows, pw.keys, pw.history, walls, wall_keys, wh, wt);
+
+  // Slots (0,1) = ids (13,12): saved (12,13), turned round; (0,2) = (13,11): saved (11,13);
+  // (2,3) = (11,10): saved (10,11); the others have none.
+  const auto hh = host(h), hw = host(wh);
+  const auto th = host(t);
+  const int from_saved[6] = {2, 1, -1, -1, -1, 0};
+  for (int p = 0; p < 6; ++p) {
+    INFO("pair " << p);
+    CHECK(same_history(hh(p), from_saved[p] >= 0 ? pp_h[from_saved[p]] : ContactHistory{}));
+    CHECK(th(p) == (from_saved[p] >= 0 ? 1 : 0));
   }
-  CHECK(same == 27);
-  // The blocks did land and rest on the plate and on each other (the contacts had loads to keep).
-  auto za = host(a->particles().position);
-  int resting = 0;
-  for (int i = 0; i < 27; ++i) resting += za(i).z < 0.02 ? 1 : 0;
-  CHECK(resting == 27);
-  CHECK(a->energies().absorbed > 0);
+  CHECK(same_history(hw(0), ContactHistory{}));  // (11, triangle 3): not saved
+  CHECK(same_history(hw(1), pw_h[0]));           // (11, triangle 4)
+  CHECK(same_history(hw(2), pw_h[1]));           // (13, triangle 2)
 }

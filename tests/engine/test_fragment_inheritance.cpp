@@ -15,7 +15,7 @@
 #include "core/SieveSize.hpp"
 #include "engine/Simulation.hpp"
 #include "tests/breakage/OreParameters.hpp"
-#include "tests/dem/Fixtures.hpp"
+#include "tests/testing/Fixtures.hpp"
 
 using namespace oredem;
 

@@ -17,7 +17,7 @@
 #include "core/RestingPose.hpp"
 #include "core/ShapeGenerators.hpp"
 #include "engine/Simulation.hpp"
-#include "tests/dem/Fixtures.hpp"
+#include "tests/testing/Fixtures.hpp"
 
 using namespace oredem;
 
