@@ -122,16 +122,14 @@ TEST_CASE("a block on an incline above atan(mu) slides with a = g(sin - mu cos)"
   CHECK(a == Approx(a_model).epsilon(0.02));
 }
 
-// Below atan(mu) the block stays put. The start from zero tangential force leaves the block
-// rocking (nothing in the law of spec section 7 damps it), and two things used to turn that
-// rocking into a creep of ~7e-5 m/s: the face contact's spring was compressed by the deepest
-// overlap, which a tilt of the block changes to first order, so each rock unloaded the contact
-// (F_n swung between 0 and 2.3 m g cos) and let it slip; and the block sits on the plate's
-// diagonal, so its contact point crossed into the other triangle and its springs restarted from
-// zero every few rocks. The spring is now compressed by the soft-max of the corner depths, which a
-// rock smaller than its temperature (1e-7 R) changes only to second order, and a face contact
-// that moves to a coplanar triangle keeps its history (kernels/ConvexContact.hpp,
-// kernels/ContactForces.hpp).
+// Below atan(mu) the block stays put, although the start from zero tangential force leaves it
+// rocking (nothing in the law of spec section 7 damps that). Two things keep the rocking from
+// becoming a creep (about 7e-5 m/s without them): the face contact's spring is compressed by the
+// soft-max of the corner depths, which a rock smaller than its temperature (1e-7 R) changes only
+// to second order, where the deepest overlap would change to first order and unload the contact
+// at each rock; and a face contact that moves to a coplanar triangle (the block sits on the
+// plate's diagonal) keeps its history instead of restarting its springs from zero
+// (kernels/ConvexContact.hpp, kernels/ContactForces.hpp).
 TEST_CASE("a block on an incline below atan(mu) sticks", "[simulation]") {
   // 10 deg: the contact point crosses the plate's diagonal as the block rocks.
   for (double deg : {20.0, 10.0}) {
