@@ -256,8 +256,8 @@ EnergyReport Simulation::energies() const {
 
 void Simulation::touching_contacts(bool walls, std::vector<ContactKey>& keys,
                                    std::vector<ContactHistory>& history) const {
-  const PairArrays& pairs = walls ? pw_ : pp_;
-  auto k = Kokkos::create_mirror_view_and_copy(HostSpace(), walls ? pw_keys_ : pp_keys_);
+  const PairArrays& pairs = walls ? pw_contacts_.arrays() : pp_contacts_.arrays();
+  auto k = Kokkos::create_mirror_view_and_copy(HostSpace(), walls ? pw_contacts_.keys() : pp_contacts_.keys());
   auto h = Kokkos::create_mirror_view_and_copy(HostSpace(), pairs.history);
   auto t = Kokkos::create_mirror_view_and_copy(HostSpace(), pairs.touching);
   keys.clear();

@@ -25,6 +25,7 @@
 #include "core/Types.hpp"
 #include "kernels/ContactForces.hpp"
 #include "kernels/ContactHistory.hpp"
+#include "kernels/ContactStore.hpp"
 #include "kernels/GrowingBuffer.hpp"
 #include "kernels/NeighborList.hpp"
 
@@ -209,8 +210,8 @@ class Simulation {
   const BroadPhase& broad_phase() const { return broad_; }
   /// \brief Per-pair arrays of the particle-particle pairs (the broad phase's half list) and of
   /// the particle-triangle pairs (its particle-triangle list), for tests.
-  const PairArrays& particle_pair_arrays() const { return pp_; }
-  const PairArrays& wall_pair_arrays() const { return pw_; }
+  const PairArrays& particle_pair_arrays() const { return pp_contacts_.arrays(); }
+  const PairArrays& wall_pair_arrays() const { return pw_contacts_.arrays(); }
 
   /// \brief The slots the particles that broke on the last step (E_cs >= E) had, ascending (host
   /// copy). With replace_broken they have been replaced by their fragments at the end of that step
@@ -344,19 +345,17 @@ class Simulation {
   Kokkos::View<double*, MemorySpace> radius_;  ///< bounding radius per slot (-1: dead)
   BroadPhase broad_{0.0};
   bool lists_built_ = false;
-  Kokkos::View<ContactKey*, MemorySpace> pp_keys_, pw_keys_;
-  PairArrays pp_, pw_;
-  // Grow-only storage of the arrays above and below (build_lists takes their first entries).
-  PairStorage pp_storage_, pw_storage_;
-  PingPongBuffer<ContactKey> pp_key_buffers_, pw_key_buffers_;
-  GrowingBuffer<std::int64_t> horizon_buffer_, path_buffer_;
+  // The per-pair data of the two lists (kernels/ContactStore.hpp).
+  ContactStore pp_contacts_{true, "oredem::pp"}, pw_contacts_{false, "oredem::pw"};
+  // Grow-only storage of the per-slot arrays below (build_lists takes their first entries).
+  GrowingBuffer<std::int64_t> path_buffer_;
   GrowingBuffer<Vec3> pose_x_buffer_;
   GrowingBuffer<Quat> pose_q_buffer_;
   GrowingBuffer<double> radius_buffer_;
-  /// Separation bounds (kernels/SeparationBound.hpp): per particle-particle pair its horizon (0:
-  /// none); per slot the path since the last list update and the pose at the last force pass (or
-  /// list update). Empty when separation_bounds is off or no shape is a polyhedron.
-  Kokkos::View<std::int64_t*, MemorySpace> pp_horizon_, path_;
+  /// Separation bounds (kernels/SeparationBound.hpp; the pairs' horizons are in pp_contacts_): per
+  /// slot the path since the last list build and the pose at the last force pass (or list
+  /// update). Empty when separation_bounds is off or no shape is a polyhedron.
+  Kokkos::View<std::int64_t*, MemorySpace> path_;
   Kokkos::View<Vec3*, MemorySpace> pose_x_;
   Kokkos::View<Quat*, MemorySpace> pose_q_;
 

@@ -1,37 +1,13 @@
 // What a checkpoint holds of the engine beyond particles, shapes and walls (SimulationSnapshot),
 // and the restart from it: the touching contacts' history keyed by identity, carried into the
 // rebuilt lists by the rebuild's own remap (kernels/ContactHistory.hpp).
-#include <algorithm>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
-#include "core/DeviceCopy.hpp"
-#include "engine/EngineDetail.hpp"
 #include "engine/Simulation.hpp"
 
 namespace oredem {
-
-using engine_detail::Policy;
-
-namespace detail {
-
-// Host copies of the contacts of one list that carry history: the touching ones, and the
-// separated ones whose narrow-phase axis (the warm start of the next step) is kept.
-void contacts_with_history(const Kokkos::View<ContactKey*, MemorySpace>& keys, const PairArrays& pairs,
-                       std::vector<ContactKey>& out_keys, std::vector<ContactHistory>& out_history) {
-  auto k = Kokkos::create_mirror_view_and_copy(HostSpace(), keys);
-  auto h = Kokkos::create_mirror_view_and_copy(HostSpace(), pairs.history);
-  out_keys.clear();
-  out_history.clear();
-  for (std::size_t p = 0; p < k.extent(0); ++p) {
-    if (k(p).a < 0) continue;  // a free slot
-    if (!(h(p).overlap > 0) && norm2(h(p).normal) == 0) continue;
-    out_keys.push_back(k(p));
-    out_history.push_back(h(p));
-  }
-}
-
-}  // namespace detail
 
 SimulationSnapshot Simulation::snapshot() const {
   SimulationSnapshot s;
@@ -41,8 +17,8 @@ SimulationSnapshot Simulation::snapshot() const {
   Kokkos::deep_copy(s.absorbed, absorbed_);
   s.steps = steps_;
   s.rebuilds = rebuilds_;
-  detail::contacts_with_history(pp_keys_, pp_, s.pp_keys, s.pp_history);
-  detail::contacts_with_history(pw_keys_, pw_, s.pw_keys, s.pw_history);
+  pp_contacts_.contacts_with_history(s.pp_keys, s.pp_history);
+  pw_contacts_.contacts_with_history(s.pw_keys, s.pw_history);
   for (int w = 0; w < walls_.num_walls(); ++w) s.wall_spins.push_back(walls_.spin_state(w));
   s.wall_reports = wall_reports();
   s.breakage_events = breakage_events_;
@@ -95,10 +71,8 @@ void Simulation::restore(const SimulationSnapshot& s) {
   const Kokkos::pair<int, int> slots(0, particles_.num_slots());
   auto ids = Kokkos::create_mirror_view_and_copy(HostSpace(), Kokkos::subview(particles_.id, slots));
   const std::vector<std::int64_t> slot_id(ids.data(), ids.data() + ids.extent(0));
-  const KeyedContacts pp = keyed_contacts(s.pp_keys, s.pp_history, slot_id, true);
-  const KeyedContacts pw = keyed_contacts(s.pw_keys, s.pw_history, slot_id, false);
-  remap_contact_history(pp.rows, pp.keys, pp.history, broad_.particle_pairs(), pp_keys_, pp_.history, pp_.touching);
-  remap_contact_history(pw.rows, pw.keys, pw.history, broad_.wall_pairs(), pw_keys_, pw_.history, pw_.touching);
+  pp_contacts_.restore(broad_.particle_pairs(), keyed_contacts(s.pp_keys, s.pp_history, slot_id, true));
+  pw_contacts_.restore(broad_.wall_pairs(), keyed_contacts(s.pw_keys, s.pw_history, slot_id, false));
 }
 
 }  // namespace oredem

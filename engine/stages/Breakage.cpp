@@ -135,7 +135,7 @@ void Simulation::hand_over_stored_energy() {
   auto triangle_wall = walls_.triangle_wall();
   const PairIncidenceList full = broad_.particle_full(), walls = broad_.particle_triangles();
   const PairList pp_list = broad_.particle_pairs(), pw_list = broad_.wall_pairs();
-  const PairArrays pp = pp_, pw = pw_;
+  const PairArrays pp = pp_contacts_.arrays(), pw = pw_contacts_.arrays();
   // Whether a contact of fresh fragment i with particle j takes part: j not fresh (a sibling, or a
   // fragment of another parent of this step, starts at zero like today).
   // The envelope energy of each fragment: sum over its contacts that take part of (K_c s)^2 / (2 K_c,i),

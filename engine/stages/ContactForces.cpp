@@ -14,7 +14,7 @@ ParticlePaths Simulation::particle_paths() const {
 }
 
 void Simulation::bound_motion() {
-  if (pp_horizon_.extent(0) == 0) return;
+  if (pp_contacts_.horizons().extent(0) == 0) return;
   const ParticlePaths paths = particle_paths();
   Kokkos::parallel_for(
       "oredem::particle_paths", Policy(0, static_cast<int>(paths.path.extent(0))), KOKKOS_LAMBDA(const int i) {
@@ -26,10 +26,10 @@ void Simulation::bound_motion() {
 }
 
 std::int64_t Simulation::pairs_kept_apart() const {
-  if (pp_horizon_.extent(0) == 0) return 0;
+  if (pp_contacts_.horizons().extent(0) == 0) return 0;
   const ParticlePaths paths = particle_paths();
-  auto horizon = pp_horizon_;
-  auto touching = pp_.touching;
+  auto horizon = pp_contacts_.horizons();
+  auto touching = pp_contacts_.arrays().touching;
   const PairList list = broad_.particle_pairs();
   std::int64_t count = 0;
   Kokkos::parallel_reduce(
@@ -55,8 +55,9 @@ void Simulation::compute_forces() {
   const int num_pairs = broad_.particle_pairs().num_pairs();
   using PairForces = ParticlePairForces;
   bound_motion();
-  const PairForces pair_forces{state, shapes, materials_, pair_table_, broad_.particle_pairs(), pp_, dt_, radius_,
-                               pp_horizon_, path_};
+  const PairArrays& pp = pp_contacts_.arrays();
+  const PairForces pair_forces{state, shapes, materials_, pair_table_, broad_.particle_pairs(), pp, dt_, radius_,
+                               pp_contacts_.horizons(), path_};
   // Dynamic chunks: the cost of a pair ranges from a distance test (bounding spheres apart) to
   // GJK/EPA on two many-vertex fragments, and the fragments of a breakage sit in a few rows, so
   // equal static shares leave one thread waiting for the other (a tenth of a fragmentation run).
@@ -68,19 +69,20 @@ void Simulation::compute_forces() {
 
   WallContactInput<DeviceWallAccessor> walls{walls_.triangles(), walls_.triangle_wall(), sharp_edges_, wall_material_,
                                              walls_.accessor()};
-  pw_storage_.swap_history(pw_);  // the wall kernel reads the previous step's history, writes this step's
+  pw_contacts_.swap_history();  // the wall kernel reads the previous step's history, writes this step's
+  const PairArrays& pw = pw_contacts_.arrays();
   ParticleWallForces<DeviceWallAccessor> wall_forces{state, shapes, materials_, pair_table_, broad_.wall_pairs(),
-                                                     broad_.particle_triangles(), walls, pw_, dt_};
+                                                     broad_.particle_triangles(), walls, pw, dt_};
   Kokkos::parallel_for("oredem::particle_wall_forces", Policy(0, broad_.wall_pairs().num_pairs()), wall_forces);
 
   if (fresh_pending_ && !handover_budget_.empty()) hand_over_stored_energy();  // fragment_inheritance stored_energy
 
-  AccumulateContactForces sum{particles_.position, particles_.alive, broad_.particle_full(), pp_.force, pp_.point,
-                              pp_.touching, broad_.particle_triangles(), pw_.force, pw_.point, pw_.touching,
+  AccumulateContactForces sum{particles_.position, particles_.alive, broad_.particle_full(), pp.force, pp.point,
+                              pp.touching, broad_.particle_triangles(), pw.force, pw.point, pw.touching,
                               particles_.force, particles_.torque, StrainEnergy{}};
   if (strain_energy_wanted())
     sum.ecs = StrainEnergy{particles_.strain_energy, particles_.mass, particles_.size, particles_.material, materials_,
-                           pp_.history, pw_.history, other_laws_, pair_table_, walls_.triangle_wall(), wall_material_};
+                           pp.history, pw.history, other_laws_, pair_table_, walls_.triangle_wall(), wall_material_};
   Kokkos::parallel_for("oredem::accumulate_contact_forces", Policy(0, n), sum);
   if (fresh_pending_) {
     // The fragments' contacts have started; from now on they follow the law as any other.

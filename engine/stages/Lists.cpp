@@ -35,11 +35,8 @@ void Simulation::build_lists(const std::vector<int>& changed) {
         "oredem::bounding_radii", Policy(0, n),
         KOKKOS_LAMBDA(const int i) { radius(i) = alive(i) ? shapes.bounding_radius(shape(i)) : -1.0; });
   }
-  // What the remap reads of the lists before: their rows (a build makes new ones), keys and
-  // history.
+  // What the remap reads of the lists before: their rows (a build makes new ones).
   const PairIncidenceList old_full = broad_.particle_full(), old_triangles = broad_.particle_triangles();
-  const auto old_pp_keys = pp_keys_, old_pw_keys = pw_keys_;
-  const PairArrays old_pp_arrays = pp_, old_pw_arrays = pw_;
 
   // The store's arrays may be longer than its slots (capacity grows by doubling): the broad
   // phase sees the slots only.
@@ -61,41 +58,29 @@ void Simulation::build_lists(const std::vector<int>& changed) {
   broad_.build(x, radius_, alive, walls_.triangles());
   ++rebuilds_;
 
-  // The per-pair part: contact keys, per-pair arrays, and the contact history carried over
-  // from the lists before.
-  const PairList& pp = broad_.particle_pairs();
-  const PairList& pw = broad_.wall_pairs();
-  // The keys and the history in the buffers the old ones are not in (the remap reads those).
-  pp_keys_ = pp_key_buffers_.other(pp_keys_, pp.num_pairs(), "oredem::pp_keys");
-  pw_keys_ = pw_key_buffers_.other(pw_keys_, pw.num_pairs(), "oredem::pw_keys");
-  fill_contact_keys(pp, particles_.id, true, pp_keys_);
-  fill_contact_keys(pw, particles_.id, false, pw_keys_);
-  pp_storage_.resize(pp_, pp.num_pairs(), lists_built_);  // remapped below: every pair's history written
-  pw_storage_.resize(pw_, pw.num_pairs(), lists_built_);
-  if (lists_built_) {
-    remap_contact_history(old_full, old_pp_keys, old_pp_arrays.history, pp, pp_keys_, pp_.history, pp_.touching);
-    remap_contact_history(old_triangles, old_pw_keys, old_pw_arrays.history, pw, pw_keys_, pw_.history, pw_.touching);
-  }
-  lists_built_ = true;
-  reset_list_guard();
-
-  // Separation bounds (kernels/SeparationBound.hpp): the poses now, every path and horizon 0.
+  // Separation bounds (kernels/SeparationBound.hpp) where some shape is a polyhedron.
   bool polyhedra = false;
   if (settings_.separation_bounds) {
     const auto shapes = shapes_.host_accessor();
     for (int s = 0; s < shapes_.num_shapes() && !polyhedra; ++s) polyhedra = shapes.kind(s) != ShapeKind::sphere;
   }
-  if (polyhedra && n > 0) {
-    pp_horizon_ = horizon_buffer_.view(pp.num_pairs(), "oredem::pp_separation_horizon");
+  const bool bounds = polyhedra && n > 0;
+  // The per-pair part: keys, per-pair arrays, and the contact history carried over from the
+  // lists before.
+  pp_contacts_.rebuild(broad_.particle_pairs(), old_full, particles_.id, lists_built_, bounds);
+  pw_contacts_.rebuild(broad_.wall_pairs(), old_triangles, particles_.id, lists_built_, false);
+  lists_built_ = true;
+  reset_list_guard();
+
+  // The separation bounds' paths: the poses now, every path 0 (and every horizon, above).
+  if (bounds) {
     path_ = path_buffer_.view(n, "oredem::path");
-    Kokkos::deep_copy(pp_horizon_, std::int64_t(0));
     Kokkos::deep_copy(path_, std::int64_t(0));
     pose_x_ = pose_x_buffer_.view(n, "oredem::previous_position");
     pose_q_ = pose_q_buffer_.view(n, "oredem::previous_orientation");
     Kokkos::deep_copy(pose_x_, Kokkos::subview(particles_.position, slots));
     Kokkos::deep_copy(pose_q_, Kokkos::subview(particles_.orientation, slots));
   } else {
-    pp_horizon_ = Kokkos::View<std::int64_t*, MemorySpace>();
     path_ = Kokkos::View<std::int64_t*, MemorySpace>();
     pose_x_ = Kokkos::View<Vec3*, MemorySpace>();
     pose_q_ = Kokkos::View<Quat*, MemorySpace>();
@@ -133,35 +118,18 @@ bool Simulation::patch_lists(const std::vector<int>& changed) {
     return false;
 
   // Pairs that last keep their slots and everything in them; the slots freed and made are
-  // cleared and the new ones keyed (a reused slot: freed first, then made).
+  // cleared and keyed (kernels/ContactStore.hpp).
   const BroadPhase::PatchReport& report = broad_.last_patch();
-  const PairList& pp = broad_.particle_pairs();
-  const PairList& pw = broad_.wall_pairs();
-  const int pp_before = static_cast<int>(pp_.touching.extent(0)), pw_before = static_cast<int>(pw_.touching.extent(0));
-  pp_storage_.grow(pp_, pp.num_pairs());
-  pw_storage_.grow(pw_, pw.num_pairs());
-  pp_keys_ = pp_key_buffers_.current_keeping(pp_keys_, pp.num_pairs(), pp_before, "oredem::pp_keys");
-  pw_keys_ = pw_key_buffers_.current_keeping(pw_keys_, pw.num_pairs(), pw_before, "oredem::pw_keys");
-  clear_pairs(pp_, report.freed_pairs, report.num_freed_pairs);
-  clear_pairs(pp_, report.new_pairs, report.num_new_pairs);
-  clear_pairs(pw_, report.freed_wall_pairs, report.num_freed_wall_pairs);
-  clear_pairs(pw_, report.new_wall_pairs, report.num_new_wall_pairs);
-  fill_contact_keys_of(pp, report.freed_pairs, report.num_freed_pairs, particles_.id, true, pp_keys_);
-  fill_contact_keys_of(pp, report.new_pairs, report.num_new_pairs, particles_.id, true, pp_keys_);
-  fill_contact_keys_of(pw, report.freed_wall_pairs, report.num_freed_wall_pairs, particles_.id, false, pw_keys_);
-  fill_contact_keys_of(pw, report.new_wall_pairs, report.num_new_wall_pairs, particles_.id, false, pw_keys_);
+  pp_contacts_.patch(broad_.particle_pairs(), report.freed_pairs, report.num_freed_pairs, report.new_pairs,
+                     report.num_new_pairs, particles_.id);
+  pw_contacts_.patch(broad_.wall_pairs(), report.freed_wall_pairs, report.num_freed_wall_pairs, report.new_wall_pairs,
+                     report.num_new_wall_pairs, particles_.id);
 
-  // Separation bounds: a lasting pair's horizon stays valid (the paths of its particles go on
-  // growing), a new pair has none, and a changed slot's path starts from its pose now.
-  if (pp_horizon_.extent(0) > 0) {
-    pp_horizon_ = horizon_buffer_.view_keeping(pp.num_pairs(), pp_before, "oredem::pp_separation_horizon");
+  // Separation bounds: a changed slot's path starts from its pose now.
+  if (path_.extent(0) > 0) {
     path_ = path_buffer_.view_keeping(n, n_before, "oredem::path");
     pose_x_ = pose_x_buffer_.view_keeping(n, n_before, "oredem::previous_position");
     pose_q_ = pose_q_buffer_.view_keeping(n, n_before, "oredem::previous_orientation");
-    auto horizon = pp_horizon_;
-    const auto made = report.new_pairs;
-    Kokkos::parallel_for(
-        "oredem::patch_horizons", Policy(0, report.num_new_pairs), KOKKOS_LAMBDA(const int k) { horizon(made(k)) = 0; });
     auto path = path_;
     auto pose_x = pose_x_;
     auto pose_q = pose_q_;
@@ -248,9 +216,7 @@ bool Simulation::lists_outrun() {
 }
 
 int Simulation::list_array_allocations() const {
-  return pp_storage_.allocations() + pw_storage_.allocations() + pp_key_buffers_.allocations() +
-         pw_key_buffers_.allocations() +
-         horizon_buffer_.allocations() + path_buffer_.allocations() + pose_x_buffer_.allocations() +
+  return pp_contacts_.allocations() + pw_contacts_.allocations() + path_buffer_.allocations() + pose_x_buffer_.allocations() +
          pose_q_buffer_.allocations() + radius_buffer_.allocations();
 }
 

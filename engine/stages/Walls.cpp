@@ -27,7 +27,7 @@ void Simulation::account_energy() {
 
   // Each wall sums its triangles' pairs in the fixed order of the triangle-side list.
   const PairIncidenceList tp = broad_.triangle_particles();
-  auto force = pw_.force, point = pw_.point;
+  auto force = pw_contacts_.arrays().force, point = pw_contacts_.arrays().point;
   auto begin = wall_triangle_begin_;
   auto reports = wall_reports_;
   auto spin = spin_torque_;
