@@ -46,8 +46,7 @@ struct PairArrays {
   /// \brief \p n pairs. Force and point are not initialised: a pair's are read only where it
   /// touches (the sums test `touching`; the wall kernel writes every pair's). History and
   /// touching are zero, unless \p history_written: the caller writes every pair's
-  /// (remap_contact_history). A patch after a breakage resizes every array, and zeroing them
-  /// was a tenth of its time.
+  /// (remap_contact_history), and zeroing first would only cost a pass.
   void resize(int n, bool history_written = false) {
     const auto raw = [](const char* label) { return Kokkos::view_alloc(Kokkos::WithoutInitializing, std::string(label)); };
     force = Kokkos::View<Vec3*, MemorySpace>(raw("oredem::pair_force"), n);

@@ -791,10 +791,8 @@ VerificationResult Driver::run() {
   // The runs: one simulation of every original, except for fragmentation, which runs one per
   // energy, and per at most stations_per_run stations of it. Its stations never interact, and in
   // one simulation every station would step at the timestep the smallest fragment of any energy
-  // needs, until the slowest station of any energy is done, and every list update after a
-  // breakage costs in proportion to all the stations' lists (the full-size case's 3000 J/kg, 288
-  // stations in one simulation, spent 16% of its first 505 s on breakage; the whole 96-per-energy
-  // case 7.9%). Each run has its own timestep and ends when its own weights stop. The originals
+  // needs, until the slowest station of any energy is done (bench/RESULTS.md, "One simulation
+  // per energy"). Each run has its own timestep and ends when its own weights stop. The originals
   // are drawn once, in the same order either way, and ids run on from one run to the next, so
   // fracture energies and cuts (keyed by id) stay distinct draws.
   const int n_energies = static_cast<int>(c_.energies.size());
