@@ -39,35 +39,9 @@ struct PairArrays {
   /// had no contact.
   Kokkos::View<unsigned char*, MemorySpace> touching;
   Kokkos::View<ContactHistory*, MemorySpace> history;
-  /// The history of the previous step while a kernel writes `history` (see swap_history);
+  /// The history of the previous step while a kernel writes `history` (PairStorage::swap_history);
   /// empty until the first swap.
   Kokkos::View<ContactHistory*, MemorySpace> previous_history;
-
-  /// \brief \p n pairs. Force and point are not initialised: a pair's are read only where it
-  /// touches (the sums test `touching`; the wall kernel writes every pair's). History and
-  /// touching are zero, unless \p history_written: the caller writes every pair's
-  /// (remap_contact_history), and zeroing first would only cost a pass.
-  void resize(int n, bool history_written = false) {
-    const auto raw = [](const char* label) { return Kokkos::view_alloc(Kokkos::WithoutInitializing, std::string(label)); };
-    force = Kokkos::View<Vec3*, MemorySpace>(raw("oredem::pair_force"), n);
-    point = Kokkos::View<Vec3*, MemorySpace>(raw("oredem::pair_point"), n);
-    if (history_written) {
-      touching = Kokkos::View<unsigned char*, MemorySpace>(raw("oredem::pair_touching"), n);
-      history = Kokkos::View<ContactHistory*, MemorySpace>(raw("oredem::pair_history"), n);
-    } else {
-      touching = Kokkos::View<unsigned char*, MemorySpace>("oredem::pair_touching", n);
-      history = Kokkos::View<ContactHistory*, MemorySpace>("oredem::pair_history", n);
-    }
-  }
-
-  /// \brief Makes `history` the previous step's (`previous_history`) and gives `history` a
-  /// buffer of the same length for a kernel that writes every pair's history from it.
-  void swap_history() {
-    if (previous_history.extent(0) != history.extent(0))
-      previous_history = Kokkos::View<ContactHistory*, MemorySpace>(
-          Kokkos::view_alloc(Kokkos::WithoutInitializing, std::string("oredem::pair_history")), history.extent(0));
-    std::swap(previous_history, history);
-  }
 };
 
 /// \brief Grow-only storage behind one PairArrays (kernels/GrowingBuffer.hpp): a list build or
@@ -77,9 +51,10 @@ struct PairArrays {
 /// history while it writes the new, and the wall kernel reads the previous step's.
 class PairStorage {
  public:
-  /// \brief As PairArrays::resize, into this storage: \p pairs gets \p n pairs; force and point
-  /// not initialised; touching and history zero unless \p history_written (the caller writes
-  /// every pair's). The new history is in the buffer that does not hold the current one (which
+  /// \brief \p pairs gets \p n pairs. Force and point are not initialised: a pair's are read
+  /// only where it touches (the sums test `touching`; the wall kernel writes every pair's).
+  /// Touching and history are zero unless \p history_written: the caller writes every pair's
+  /// (remap_contact_history), and zeroing first would only cost a pass. The new history is in the buffer that does not hold the current one (which
   /// stays readable for a remap).
   void resize(PairArrays& pairs, int n, bool history_written = false) {
     pairs.force = force_.view(n, "oredem::pair_force");
@@ -103,8 +78,8 @@ class PairStorage {
     pairs.history = history_.current_keeping(pairs.history, n, used, "oredem::pair_history");
     pairs.previous_history = Kokkos::View<ContactHistory*, MemorySpace>();
   }
-  /// \brief As PairArrays::swap_history, into this storage: `previous_history` becomes the
-  /// current history, `history` the first entries of the other buffer.
+  /// \brief `previous_history` becomes the current history, `history` the first entries of the
+  /// other buffer, for a kernel that writes every pair's history from the previous step's.
   void swap_history(PairArrays& pairs) {
     const int n = static_cast<int>(pairs.history.extent(0));
     const Kokkos::View<ContactHistory*, MemorySpace> current = pairs.history;
@@ -358,7 +333,7 @@ KOKKOS_INLINE_FUNCTION bool continues_face_contact(const ContactHistory& h, cons
 /// pair that had the face contact on the previous step (read from `out.previous_history`, so the
 /// result does not depend on the order of the threads): it is the same contact, and restarting
 /// its springs at zero would let a resting particle slip each time it rocks across the line.
-/// Call `out.swap_history()` before each launch.
+/// Swap the history (PairStorage::swap_history) before each launch.
 template <class WallKinematics>
 struct ParticleWallForces {
   ParticleState p;
