@@ -13,6 +13,20 @@
 
 namespace oredem {
 
+/// \brief \p v grown to at least \p n entries, its first \p used kept (to 1.5 n where it must
+/// reallocate).
+template <class T>
+void grow_keeping(Kokkos::View<T*, MemorySpace>& v, int used, int n, const std::string& label) {
+  if (n <= static_cast<int>(v.extent(0))) return;
+  const long long grown = static_cast<long long>(n) + n / 2 + 16;
+  Kokkos::View<T*, MemorySpace> w(Kokkos::view_alloc(Kokkos::WithoutInitializing, label), static_cast<std::size_t>(grown));
+  if (used > 0) {
+    const Kokkos::pair<int, int> kept(0, used);
+    Kokkos::deep_copy(Kokkos::subview(w, kept), Kokkos::subview(v, kept));
+  }
+  v = w;
+}
+
 /// \brief One grow-only buffer: view(n) is its first n entries.
 template <class T>
 class GrowingBuffer {
@@ -32,13 +46,7 @@ class GrowingBuffer {
   /// grows arrays whose entries stay where they are).
   Kokkos::View<T*, MemorySpace> view_keeping(int n, int used, const std::string& label) {
     if (n > capacity()) {
-      const long long grown = static_cast<long long>(n) + n / 2 + 16;
-      Kokkos::View<T*, MemorySpace> bigger(Kokkos::view_alloc(Kokkos::WithoutInitializing, label), static_cast<std::size_t>(grown));
-      if (used > 0) {
-        const Kokkos::pair<int, int> kept(0, used);
-        Kokkos::deep_copy(Kokkos::subview(bigger, kept), Kokkos::subview(storage_, kept));
-      }
-      storage_ = bigger;
+      grow_keeping(storage_, used, n, label);
       ++allocations_;
     }
     return Kokkos::subview(storage_, Kokkos::pair<int, int>(0, n));

@@ -783,6 +783,31 @@ inline std::vector<int> distinct_sorted(const IntView& candidates, int num) {
   return v;
 }
 
+/// \brief The rows a patch edits, ascending, and the per-row scratch that indexes them.
+struct EditedRows {
+  IntView rows;
+  int num = 0;
+  IntView edit_index;
+};
+
+/// \brief The distinct \p candidates (the first \p num_candidates), ascending, each one's index
+/// among them set in \p edit_index (a per-row scratch at rest at -1; unmark_edited_rows puts it
+/// back).
+inline EditedRows mark_edited_rows(const std::string& label, const IntView& candidates, int num_candidates,
+                                   const IntView& edit_index) {
+  const std::vector<int> v = distinct_sorted(candidates, num_candidates);
+  EditedRows out{to_device(label, v), static_cast<int>(v.size()), edit_index};
+  const auto r = out.rows;
+  Kokkos::parallel_for(label + "::index", Policy(0, out.num), KOKKOS_LAMBDA(const int q) { edit_index(r(q)) = q; });
+  return out;
+}
+
+inline void unmark_edited_rows(const EditedRows& edited) {
+  const auto r = edited.rows;
+  const auto e = edited.edit_index;
+  Kokkos::parallel_for("oredem::broadphase::unmark_edited", Policy(0, edited.num), KOKKOS_LAMBDA(const int q) { e(r(q)) = -1; });
+}
+
 /// \brief The gains of rows edited by a patch, grouped per row and ascending (RowEdits): \p
 /// gains(k, emit) calls emit(edit index, neighbour, pair) for every entry that new row k adds to
 /// an edited row, in any order; it runs twice (count, then fill).
@@ -1090,12 +1115,10 @@ inline bool BroadPhase::patch(const PositionView& x, const RadiusView& radius, c
           for (int e = po(k); e < po(k + 1); ++e)
             if (patch_row(pi(e)) < 0) candidates(g++) = pi(e);
         });
-    const std::vector<int> edited = distinct_sorted(candidates, num_lost + num_gained);
-    const int num_edited = static_cast<int>(edited.size());
-    const IntView d_edited = to_device("oredem::broadphase::edited_rows", edited);
+    const EditedRows edited = mark_edited_rows("oredem::broadphase::edited_rows", candidates, num_lost + num_gained, edit_index_);
+    const int num_edited = edited.num;
+    const IntView d_edited = edited.rows;
     const auto edit_index = edit_index_;
-    Kokkos::parallel_for(
-        "oredem::broadphase::edit_index", Policy(0, num_edited), KOKKOS_LAMBDA(const int q) { edit_index(d_edited(q)) = q; });
 
     // Slots: the freed ones are released before the new pairs take the lowest free ones.
     pair_slots_.release(freed, num_freed);
@@ -1148,8 +1171,7 @@ inline bool BroadPhase::patch(const PositionView& x, const RadiusView& radius, c
             pair_neighbor(entry_pair(e)) = f < j ? j : f;
           }
         });
-    Kokkos::parallel_for(
-        "oredem::broadphase::edit_index_reset", Policy(0, num_edited), KOKKOS_LAMBDA(const int q) { edit_index(d_edited(q)) = -1; });
+    unmark_edited_rows(edited);
     report.freed_pairs = freed;
     report.num_freed_pairs = num_freed;
     report.new_pairs = new_slots;
@@ -1186,12 +1208,11 @@ inline bool BroadPhase::patch(const PositionView& x, const RadiusView& radius, c
         });
     Kokkos::parallel_for(
         "oredem::broadphase::patch_wall_gainers", Policy(0, num_new), KOKKOS_LAMBDA(const int e) { candidates(num_freed + e) = qi(e); });
-    const std::vector<int> edited = distinct_sorted(candidates, num_freed + num_new);
-    const int num_edited = static_cast<int>(edited.size());
-    const IntView d_edited = to_device("oredem::broadphase::edited_triangle_rows", edited);
+    const EditedRows edited =
+        mark_edited_rows("oredem::broadphase::edited_triangle_rows", candidates, num_freed + num_new, triangle_edit_index_);
+    const int num_edited = edited.num;
+    const IntView d_edited = edited.rows;
     const auto edit_index = triangle_edit_index_;
-    Kokkos::parallel_for(
-        "oredem::broadphase::triangle_edit_index", Policy(0, num_edited), KOKKOS_LAMBDA(const int q) { edit_index(d_edited(q)) = q; });
 
     wall_pair_slots_.release(freed, num_freed);
     const IntView new_slots = wall_pair_slots_.allocate(num_new);
@@ -1218,9 +1239,7 @@ inline bool BroadPhase::patch(const PositionView& x, const RadiusView& radius, c
             pair_neighbor(new_slots(e)) = qi(e);
           }
         });
-    Kokkos::parallel_for(
-        "oredem::broadphase::triangle_edit_index_reset", Policy(0, num_edited),
-        KOKKOS_LAMBDA(const int q) { edit_index(d_edited(q)) = -1; });
+    unmark_edited_rows(edited);
     report.freed_wall_pairs = freed;
     report.num_freed_wall_pairs = num_freed;
     report.new_wall_pairs = new_slots;

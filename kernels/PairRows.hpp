@@ -26,6 +26,7 @@
 #include "core/DeviceCopy.hpp"
 #include "core/Types.hpp"
 #include "kernels/BroadPhaseCrs.hpp"
+#include "kernels/GrowingBuffer.hpp"
 
 namespace oredem {
 
@@ -64,20 +65,6 @@ struct PairIncidenceList {
     return e < end(i) && neighbors(e) == j ? e : -1;
   }
 };
-
-/// \brief \p v grown to at least \p n entries, its first \p used kept (to 1.5 n where it must
-/// reallocate).
-template <class T>
-void grow_keeping(Kokkos::View<T*, MemorySpace>& v, int used, int n, const std::string& label) {
-  if (n <= static_cast<int>(v.extent(0))) return;
-  const long long grown = static_cast<long long>(n) + n / 2 + 16;
-  Kokkos::View<T*, MemorySpace> w(Kokkos::view_alloc(Kokkos::WithoutInitializing, label), static_cast<std::size_t>(grown));
-  if (used > 0) {
-    const Kokkos::pair<int, int> kept(0, used);
-    Kokkos::deep_copy(Kokkos::subview(w, kept), Kokkos::subview(v, kept));
-  }
-  v = w;
-}
 
 /// \brief Owner of a PairList's slots (see the file comment).
 class PairSlots {
