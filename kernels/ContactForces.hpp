@@ -33,7 +33,7 @@ struct PairArrays {
   /// After a force pass, 1 exactly where the pair touched (its force and point set), else 0.
   /// One byte per pair: the per-particle sums read the force only of the pairs that touch (a
   /// settled bed has about three candidates per contact, and the force loads, scattered over the
-  /// pairs of the lower rows, were most of the sums' time). In the particle-particle list it is
+  /// pairs of the lower rows, cost most of the sums' time otherwise). In the particle-particle list it is
   /// also kept equal to "the history is not the no-contact form" (history_apart) between passes,
   /// so that the force pass reads no history of a pair whose bounding spheres are apart and that
   /// had no contact.
@@ -216,7 +216,7 @@ struct ParticlePairForces {
 
   /// \brief Asks for the history of \p pair, which operator() reads first, ahead of its call (a
   /// CPU hint, no effect on results). In a settled polyhedron bed the pairs that are not idle lie
-  /// scattered over a history array of several MB, and the wait for those loads was a tenth of the
+  /// scattered over a history array of several MB, and the wait for those loads is otherwise a tenth of the
   /// step.
   KOKKOS_INLINE_FUNCTION void prefetch(const int pair) const { math::prefetch(&out.history(pair), sizeof(ContactHistory)); }
 
@@ -416,7 +416,7 @@ struct AccumulateContactForces {
 
   /// \brief Asks for the forces and points of the pairs of row \p r that touch (a CPU hint, no
   /// effect on results). They lie scattered over pair arrays of several MB (a lower entry's pair
-  /// is in another row), and their loads were half of the sums' time; asked for a row ahead, they
+  /// is in another row), and their loads would be half of the sums' time; asked for a row ahead, they
   /// arrive while the row before is summed. Branchless: an entry that does not touch asks for
   /// the row's first pair again.
   KOKKOS_INLINE_FUNCTION void prefetch_row(const int r) const {

@@ -19,7 +19,7 @@ KOKKOS_INLINE_FUNCTION Quat quat_from_rotation_vector(const Vec3& theta) {
   if (a2 < 1e-4) {
     // |theta| < 1e-2 (a DEM step turns a body by far less): the Taylor series of cos(a/2) and
     // sin(a/2)/a to a^4, whose first omitted terms are below a^6/46080 < 2.2e-17, i.e. exact to
-    // round-off, with no sqrt, sin or cos (they were a sixth of a sphere bed's step).
+    // round-off, with no sqrt, sin or cos (which cost a sixth of a sphere bed's step: bench/RESULTS.md).
     // (Multiplications by the reciprocals: divisions by 48, 384, 3840 were on the integrator's
     // dependency chain.)
     constexpr double r8 = 1.0 / 8, r384 = 1.0 / 384, r48 = 1.0 / 48, r3840 = 1.0 / 3840;
@@ -94,7 +94,7 @@ KOKKOS_INLINE_FUNCTION void advance_rotation(Quat& q, Vec3& w, const Vec3& torqu
   // The midpoint orientation q0 + q1 is not normalised: its rotation is applied as
   // p v p* / |p|^2 (rotate_scaled), the scale taken out at the end, so that the square root and
   // divisions of a normalisation are off the pass's dependency chain (the pass is latency-bound:
-  // it was a quarter of a box bed's step).
+  // it is a good part of a box bed's step: bench/RESULTS.md).
   // q1 is the first pass from q0 itself (the midpoint of q0 and q0 is q0), so the bound holds for
   // it too: when the next pass provably changes q1 by under 1e-16, no pass is needed.
   for (int it = quat_change(q1, q0) * contraction < 1e-16 ? 4 : 0; it < 4; ++it) {
