@@ -96,6 +96,8 @@ bool Simulation::patch_lists(const std::vector<int>& changed) {
   for (int c : changed)
     if (c >= 0 && c < n) touched.push_back(c);
   for (int i = n_before; i < n; ++i) touched.push_back(i);
+  std::sort(touched.begin(), touched.end());  // each slot once: one thread writes it
+  touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
   const auto d_touched = to_device("oredem::patch_touched_slots", touched);
   const int num_touched = static_cast<int>(touched.size());
   radius_ = radius_buffer_.view_keeping(n, n_before, "oredem::bounding_radius");

@@ -33,6 +33,7 @@
 #include "tests/testing/Fixtures.hpp"
 
 using namespace oredem;
+using test::to_vector;
 
 namespace {
 
@@ -95,12 +96,6 @@ struct Lists {
   std::vector<unsigned char> pp_touching, pw_touching;
   long long inconsistent = 0;  ///< incidence entries whose pair slot is not theirs
 };
-
-template <class V>
-std::vector<typename V::non_const_value_type> to_vector(const V& v) {
-  auto h = Kokkos::create_mirror_view_and_copy(HostSpace(), v);
-  return std::vector<typename V::non_const_value_type>(h.data(), h.data() + h.extent(0));
-}
 
 Lists lists_of(const Simulation& sim) {
   const BroadPhase& b = sim.broad_phase();

@@ -15,6 +15,7 @@
 
 #include "core/DeviceCopy.hpp"
 #include "kernels/NeighborList.hpp"
+#include "tests/testing/HostCopy.hpp"
 
 namespace oredem::test {
 
@@ -33,11 +34,6 @@ inline Triangle make_triangle(const Vec3& a, const Vec3& b, const Vec3& c) {
   t.c = c;
   t.normal = normalized(cross(b - a, c - a));
   return t;
-}
-
-inline std::vector<int> to_host(const Kokkos::View<int*, MemorySpace>& d) {
-  auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), d);
-  return std::vector<int>(h.data(), h.data() + h.extent(0));
 }
 
 struct DeviceScene {
@@ -94,7 +90,7 @@ struct HostIncidence {
   Rows neighbors, pairs;
 };
 inline HostIncidence host_rows(const PairIncidenceList& l) {
-  const auto begin = to_host(l.begin), end = to_host(l.end), nb = to_host(l.neighbors), pr = to_host(l.pairs);
+  const auto begin = to_vector(l.begin), end = to_vector(l.end), nb = to_vector(l.neighbors), pr = to_vector(l.pairs);
   HostIncidence h;
   h.neighbors.resize(begin.size());
   h.pairs.resize(begin.size());
@@ -107,7 +103,7 @@ inline HostIncidence host_rows(const PairIncidenceList& l) {
 
 /// The pairs of a PairList grouped by row (neighbours ascending), over \p num_rows rows.
 inline Rows rows_of_pairs(const PairList& l, int num_rows) {
-  const auto row = to_host(l.rows), nb = to_host(l.neighbors);
+  const auto row = to_vector(l.rows), nb = to_vector(l.neighbors);
   Rows rows(num_rows);
   for (std::size_t p = 0; p < row.size(); ++p)
     if (row[p] >= 0) rows.at(row[p]).push_back(nb[p]);
@@ -128,7 +124,7 @@ inline Rows triangle_rows(const BroadPhase& bp) {
 /// side is their transpose.
 inline void check_invariants(const BroadPhase& bp) {
   const int n = bp.particle_full().num_rows();
-  const auto pair_row = to_host(bp.particle_pairs().rows), pair_nb = to_host(bp.particle_pairs().neighbors);
+  const auto pair_row = to_vector(bp.particle_pairs().rows), pair_nb = to_vector(bp.particle_pairs().neighbors);
   Rows half(n);
   for (std::size_t p = 0; p < pair_row.size(); ++p) {
     if (pair_row[p] < 0) continue;
@@ -163,7 +159,7 @@ inline void check_invariants(const BroadPhase& bp) {
     }
   CHECK(bad == 0);
 
-  const auto wall_row = to_host(bp.wall_pairs().rows), wall_nb = to_host(bp.wall_pairs().neighbors);
+  const auto wall_row = to_vector(bp.wall_pairs().rows), wall_nb = to_vector(bp.wall_pairs().neighbors);
   const HostIncidence pt = host_rows(bp.particle_triangles());
   const int nt = bp.triangle_particles().num_rows();
   Rows expected_pt(pt.neighbors.size()), expected_tp(nt);

@@ -173,10 +173,10 @@ TEST_CASE("broad phase refill path: capacity 1 overflows, the lists are still ex
   CHECK(bp.capacity() > 1);
   check_against_brute_force(s, bp);
   // The grown capacity fits the next build of the same state: no refill, same lists.
-  const auto first = to_host(bp.particle_pairs().neighbors);
+  const auto first = to_vector(bp.particle_pairs().neighbors);
   bp.build(d.x, d.r, d.alive, d.tris);
   CHECK(bp.stats().refills == 0);
-  CHECK(to_host(bp.particle_pairs().neighbors) == first);
+  CHECK(to_vector(bp.particle_pairs().neighbors) == first);
   check_against_brute_force(s, bp);
   // Forcing it again with set_capacity.
   bp.set_capacity(1);

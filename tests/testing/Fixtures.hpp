@@ -6,6 +6,7 @@
 #include "core/Material.hpp"
 #include "core/ShapeView.hpp"
 #include "tests/breakage/OreParameters.hpp"
+#include "tests/testing/HostCopy.hpp"
 
 namespace oredem::test {
 
@@ -121,12 +122,6 @@ inline int add_bed_shape(Simulation& sim, const std::string& kind, double size, 
   ConvexPolyhedron p = kind == "box8" ? make_box(1.0, 0.8, 0.6) : generate_particle_shape(spec_particle_shape(1), seed);
   scale_to_sieve_size(p, size);
   return sim.shapes().add(p);
-}
-
-/// A host copy of a device View.
-template <class V>
-auto host(const V& v) {
-  return Kokkos::create_mirror_view_and_copy(HostSpace(), v);
 }
 
 /// Linear and angular momentum (about the world origin) of the live particles.
