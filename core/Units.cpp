@@ -410,9 +410,9 @@ double parse_quantity(std::string_view text, Quantity expected, std::string_view
   return v;
 }
 
-std::string format_quantity(double si_value, Quantity q, int significant_digits) {
+std::string format_quantity(double value_si, Quantity q, int significant_digits) {
   char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*g", significant_digits, si_value);
+  std::snprintf(buf, sizeof buf, "%.*g", significant_digits, value_si);
   std::string out(buf);
   const char* unit = si_unit(q);
   if (unit[0] != '\0') out += std::string(" ") + unit;

@@ -90,6 +90,13 @@ enum class Quantity {
   frequency,                ///< 1/s (Hz)
 };
 
+/// \brief A bound checked on a number or quantity read from a case file.
+enum class Bound {
+  any,
+  positive,      ///< > 0
+  non_negative,  ///< >= 0
+};
+
 /// \brief Error in a quantity or unit string; the message says what is wrong and quotes the text.
 class UnitError : public std::invalid_argument {
  public:
@@ -131,6 +138,6 @@ double parse_quantity(std::string_view text, Quantity expected, std::string_view
 
 /// \brief An SI value with its SI unit for messages: "0.0055 m", "64.5067 rad/s", "67.7 %".
 /// \p significant_digits as in printf's %g.
-std::string format_quantity(double si_value, Quantity q, int significant_digits = 6);
+std::string format_quantity(double value_si, Quantity q, int significant_digits = 6);
 
 }  // namespace oredem

@@ -23,16 +23,11 @@ int WallStore::add(Wall wall) {
   if (!problem.empty()) throw std::invalid_argument(who + "invalid mesh: " + problem);
   if (!(wall.off_time > wall.on_time)) throw std::invalid_argument(who + "off_time must be after on_time");
   if (wall.material < 0) throw std::invalid_argument(who + "negative material index");
-  const MotionKind kind = wall.motion.kind;
-  const bool tabulated = kind == MotionKind::tabulated_translation ||
-                         (kind == MotionKind::composed && (wall.motion.inner == MotionKind::tabulated_translation ||
-                                                           wall.motion.outer == MotionKind::tabulated_translation));
-  if (tabulated && wall.motion.table.num_knots == 0)
-    throw std::invalid_argument(who + "empty translation table");
   if (uploaded_) {
     // Keep the free-spin states the device has advanced (explicit copy back).
     auto host = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), motions_);
-    for (int w = 0; w < num_walls(); ++w) walls_[w].motion.spin = host(w).spin;
+    for (int w = 0; w < num_walls(); ++w)
+      if (walls_[w].motion.has_free_spin()) walls_[w].motion.set_spin_state(host(w).spin_state());
   }
   triangle_begin_.push_back(triangle_begin_.back() + wall.mesh.num_triangles());
   vertex_begin_.push_back(vertex_begin_.back() + wall.mesh.num_vertices());
@@ -154,11 +149,11 @@ void WallStore::advance_free_spin(Kokkos::View<const double*, MemorySpace> torqu
 
 FreeSpin WallStore::spin_state(int w) const {
   if (w < 0 || w >= num_walls()) throw std::out_of_range("WallStore::spin_state: no wall " + std::to_string(w));
-  if (!uploaded_) return walls_[w].motion.spin;
+  if (!uploaded_) return walls_[w].motion.spin_state();
   WallMotion m;
   Kokkos::deep_copy(Kokkos::View<WallMotion, Kokkos::HostSpace, Kokkos::MemoryTraits<Kokkos::Unmanaged>>(&m),
                     Kokkos::subview(motions_, w));
-  return m.spin;
+  return m.spin_state();
 }
 
 void WallStore::set_spin_state(int w, const FreeSpin& spin) {
@@ -166,13 +161,13 @@ void WallStore::set_spin_state(int w, const FreeSpin& spin) {
   if (!walls_[w].motion.has_free_spin())
     throw std::invalid_argument("WallStore::set_spin_state: wall '" + walls_[w].name + "' has no free spin");
   if (!uploaded_) {
-    walls_[w].motion.spin = spin;
+    walls_[w].motion.set_spin_state(spin);
     return;
   }
   WallMotion m;
   const Kokkos::View<WallMotion, Kokkos::HostSpace, Kokkos::MemoryTraits<Kokkos::Unmanaged>> host(&m);
   Kokkos::deep_copy(host, Kokkos::subview(motions_, w));
-  m.spin = spin;
+  m.set_spin_state(spin);
   Kokkos::deep_copy(Kokkos::subview(motions_, w), host);
 }
 

@@ -1,5 +1,6 @@
 #include "io/CaseFile.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
@@ -248,110 +249,95 @@ TriangleMesh read_wall_mesh(const CaseNode& n, const std::string& base_dir) {
   return mesh;
 }
 
-/// A translation given as positions in time, `positions: [[t, x, y, z], ...]`: the wall's mesh
-/// displaced by (x, y, z) from where it is written at motion time t (t - start_time), linear in
-/// between (core's TabulatedTranslation: the velocity is each segment's slope), held at the first
-/// row before it and at the last row after it. t is a time with its unit in every row; x, y, z are
-/// a length vector like any other (bare numbers take the unit written last among the three).
-WallMotion read_translation_table(const CaseNode& table, double start) {
-  if (!table.is_sequence())
-    table.fail("expected a sequence of rows [t, x, y, z], e.g. [[0 s, 0, 0, 0], [0.1 s, 0, 0, -5 mm]]");
-  const std::vector<CaseNode> rows = table.elements();
-  // One row would be a fixed offset, not a motion; the knots live in a fixed-size device array.
-  if (rows.size() < 2) table.fail("needs at least 2 rows [t, x, y, z], got " + std::to_string(rows.size()));
-  constexpr std::size_t max_rows = TabulatedTranslation::max_knots;
-  if (rows.size() > max_rows)
-    table.fail("at most " + std::to_string(max_rows) + " rows (the knot limit of a tabulated translation), got " +
-               std::to_string(rows.size()));
-  std::vector<double> times;
-  std::vector<Vec3> displacements;
-  std::string previous;  // the previous row's time as written
-  for (const CaseNode& row : rows) {
-    if (!row.is_sequence()) row.fail("a row must be a sequence [t, x, y, z], e.g. [0.1 s, 0, 0, -5 mm]");
-    const std::vector<CaseNode> e = row.elements();
-    if (e.size() != 4)
-      row.fail("a row must hold 4 values [t, x, y, z] (a time, then the displacement), got " + std::to_string(e.size()));
-    const double t = e[0].as_quantity(Quantity::time, Bound::non_negative);
-    if (!times.empty() && !(t > times.back()))
-      e[0].fail("times must increase strictly from row to row: '" + e[0].as_string() + "' is not after the previous row's '" +
-                previous + "'");
-    times.push_back(t);
-    previous = e[0].as_string();
-    displacements.push_back(vec3(quantities({e[1], e[2], e[3]}, Quantity::length, Bound::any, "[0.1 s, 0, 0, -5 mm]")));
+/// The keys of one `motion:` map, for the motion's own read() (core/motions/): each error names
+/// the file, the line and the key.
+class CaseMotionReader final : public MotionReader {
+ public:
+  explicit CaseMotionReader(const CaseNode& n) : n_(n) {}
+  bool has(const std::string& key) const override { return n_.has(key); }
+  double quantity(const std::string& key, Quantity q, Bound bound) const override { return n_.quantity(key, q, bound); }
+  double quantity_or(const std::string& key, Quantity q, double fallback, Bound bound) const override {
+    return n_.quantity_or(key, q, fallback, bound);
   }
-  return WallMotion::translation_table(times, displacements, start);
-}
+  Vec3 vector(const std::string& key, Quantity q) const override { return vector_quantity(n_.child(key), q); }
+  Vec3 vector_or(const std::string& key, Quantity q, const Vec3& fallback) const override {
+    return io::vector_or(n_, key, q, fallback);
+  }
+  Vec3 direction_or(const std::string& key, const Vec3& fallback) const override {
+    return io::direction_or(n_, key, fallback);
+  }
+  /// Rows [t, x, y, z]: t is a time with its unit in every row; x, y, z a vector like any other
+  /// (bare numbers take the unit written last among the three).
+  std::vector<TimedVector> time_table(const std::string& key, Quantity q, int min_rows, int max_rows) const override {
+    const CaseNode table = n_.child(key);
+    const std::string example = "[0.1 s, 0, 0, -5 " + std::string(si_unit(q)) + "]";
+    if (!table.is_sequence()) table.fail("expected a sequence of rows [t, x, y, z], e.g. [[0 s, 0, 0, 0], " + example + "]");
+    const std::vector<CaseNode> rows = table.elements();
+    if (static_cast<int>(rows.size()) < min_rows)
+      table.fail("needs at least " + std::to_string(min_rows) + " rows [t, x, y, z], got " + std::to_string(rows.size()));
+    if (static_cast<int>(rows.size()) > max_rows)
+      table.fail("at most " + std::to_string(max_rows) + " rows (the knot limit of a tabulated translation), got " +
+                 std::to_string(rows.size()));
+    std::vector<TimedVector> out;
+    std::string previous;  // the previous row's time as written
+    for (const CaseNode& row : rows) {
+      if (!row.is_sequence()) row.fail("a row must be a sequence [t, x, y, z], e.g. " + example);
+      const std::vector<CaseNode> e = row.elements();
+      if (e.size() != 4)
+        row.fail("a row must hold 4 values [t, x, y, z] (a time, then the displacement), got " + std::to_string(e.size()));
+      const double t = e[0].as_quantity(Quantity::time, Bound::non_negative);
+      if (!out.empty() && !(t > out.back().time))
+        e[0].fail("times must increase strictly from row to row: '" + e[0].as_string() + "' is not after the previous row's '" +
+                  previous + "'");
+      previous = e[0].as_string();
+      out.push_back({t, vec3(quantities({e[1], e[2], e[3]}, q, Bound::any, example))});
+    }
+    return out;
+  }
+  [[noreturn]] void fail(const std::string& key, const std::string& message) const override {
+    if (const auto c = n_.optional_child(key)) c->fail(message);
+    if (key.empty()) n_.fail(message);
+    throw CaseError(n_.file(), n_.line(), n_.key() + "." + key, message);
+  }
 
+ private:
+  const CaseNode& n_;
+};
+
+/// A wall's motion: one of WallMotionList's types (core/WallMotion.hpp), each reading its own
+/// keys, or `composed`: two prescribed ones, the first carrying the mesh, the second carrying the
+/// result (WallMotion::compose), with the start time given once, for the composition.
 WallMotion read_motion(const CaseNode& n) {
   n.expect_map();
-  const std::string type = n.enumeration(
-      "type", {"fixed", "translation", "rotation", "gyration", "free_spin", "gyration_free_spin", "composed"});
-  const Vec3 z{0, 0, 1};
+  std::vector<std::string> types = WallMotion::type_names();
+  types.push_back("composed");
+  const std::string type = n.enumeration("type", types);
   try {
     if (type == "composed") {
-      // Two prescribed motions, the first carrying the mesh, the second carrying the result
-      // (WallMotion::compose); the start time is the composed motion's.
       n.check_keys({"type", "motions", "start_time"});
       const CaseNode list = n.child("motions");
       list.expect_sequence(2);
       const double start = n.quantity_or("start_time", Quantity::time, 0.0, Bound::non_negative);
+      std::vector<std::string> prescribed;
+      for (const std::string& t : WallMotion::type_names())
+        if (t != "fixed" && WallMotion::prescribed_type(t)) prescribed.push_back(t);
       WallMotion parts[2];
       const std::vector<CaseNode> e = list.elements();
       for (int k = 0; k < 2; ++k) {
         e[k].expect_map();
-        const std::string kind = e[k].enumeration("type", {"translation", "rotation", "gyration"});
+        e[k].enumeration("type", prescribed);
         if (e[k].has("start_time")) e[k].child("start_time").fail("give start_time once, for the composed motion");
         parts[k] = read_motion(e[k]);
         parts[k].start_time = start;
-        if (k == 1 && parts[1].kind == parts[0].kind)
-          e[1].child("type").fail("the two composed motions must be of different kinds (this " + kind +
-                                  " would take the place of the first)");
       }
       return WallMotion::compose(parts[0], parts[1]);
     }
-    if (type == "fixed") {
-      n.check_keys({"type"});
-      return WallMotion::fixed();
-    }
-    if (type == "free_spin") {
-      n.check_keys({"type", "moment_of_inertia", "axis", "point", "speed"});
-      return WallMotion::free_spinning(FreeSpin::make(
-          vector_or(n, "point", Quantity::length, Vec3{}), direction_or(n, "axis", z),
-          n.quantity("moment_of_inertia", Quantity::moment_of_inertia, Bound::positive), 0.0,
-          n.quantity_or("speed", Quantity::angular_velocity, 0.0)));
-    }
-    const double start = n.quantity_or("start_time", Quantity::time, 0.0, Bound::non_negative);
-    if (type == "translation") {
-      n.check_keys({"type", "velocity", "positions", "start_time"});
-      const auto velocity = n.optional_child("velocity");
-      const auto positions = n.optional_child("positions");
-      if (velocity && positions) positions->fail("give velocity or positions, not both");
-      if (positions) return read_translation_table(*positions, start);
-      if (!velocity)
-        throw CaseError(n.file(), n.line(), n.key() + ".velocity",
-                        "missing required key (or positions: rows [t, x, y, z] of the wall's displacement in time)");
-      return WallMotion::translation(vector_quantity(*velocity, Quantity::velocity), start);
-    }
-    if (type == "rotation") {
-      n.check_keys({"type", "speed", "axis", "point", "angle", "start_time"});
-      return WallMotion::axis_rotation(
-          AxisRotation::make(vector_or(n, "point", Quantity::length, Vec3{}), direction_or(n, "axis", z),
-                             n.quantity("speed", Quantity::angular_velocity), n.quantity_or("angle", Quantity::angle, 0.0)),
-          start);
-    }
-    std::vector<std::string> keys{"type", "speed", "inclination", "axis", "pivot", "offset", "phase", "start_time"};
-    if (type == "gyration_free_spin") keys.insert(keys.end(), {"moment_of_inertia", "spin_speed"});
+    std::vector<std::string> keys = WallMotion::keys(type);
+    keys.insert(keys.begin(), "type");
     n.check_keys(keys);
-    const Gyration g = Gyration::make(vector_or(n, "pivot", Quantity::length, Vec3{}), direction_or(n, "axis", z),
-                                      n.quantity("inclination", Quantity::angle),
-                                      n.quantity("speed", Quantity::angular_velocity),
-                                      n.quantity_or("offset", Quantity::length, 0.0),
-                                      n.quantity_or("phase", Quantity::angle, 0.0));
-    if (type == "gyration") return WallMotion::gyrating(g, start);
-    return WallMotion::gyrating_and_spinning(
-        GyrationWithFreeSpin::make(g, n.quantity("moment_of_inertia", Quantity::moment_of_inertia, Bound::positive), 0.0,
-                                   n.quantity_or("spin_speed", Quantity::angular_velocity, 0.0)),
-        start);
+    const bool timed = std::find(keys.begin(), keys.end(), "start_time") != keys.end();
+    const double start = timed ? n.quantity_or("start_time", Quantity::time, 0.0, Bound::non_negative) : 0.0;
+    return WallMotion::read(type, CaseMotionReader(n), start);
   } catch (const CaseError&) {
     throw;
   } catch (const std::exception& e) {

@@ -45,7 +45,8 @@
 ///           # file:     file (STL/OBJ, relative to the case file), scale (default 1), flip (false)
 ///           centre: [0, 0, 20 mm]
 ///           size: [40 mm, 40 mm, 40 mm]
-///         motion:                   # optional, default fixed; every kind takes start_time (0 s)
+///         motion:                   # optional, default fixed; all but fixed and free_spin take
+///                                   # start_time (0 s)
 ///           type: fixed             # fixed
 ///           # translation:  velocity [vx, vy, vz m/s], or instead positions: 2..32 rows
 ///           #               [t, x, y, z], e.g. [[0 s, 0, 0, 0], [0.1 s, 0, 0, -5 mm]]: the
@@ -56,9 +57,10 @@
 ///           #               phase (0 deg)
 ///           # free_spin:    moment_of_inertia "1.304 kg m2", axis, point, speed (initial, 0 rpm)
 ///           # gyration_free_spin: the gyration keys plus moment_of_inertia and spin_speed
-///           # composed:     motions, two of translation / rotation / gyration of different
-///           #               kinds, without start_time: the first moves the mesh, the second
-///           #               moves the result (a rotor turning on a moving frame)
+///           # composed:     motions, two of translation / rotation / gyration (one kind
+///           #               twice too), without start_time: the first moves the mesh, the
+///           #               second moves the result (a rotor turning on a moving frame)
+///           # (each type's keys are in its file in core/motions/)
 ///         on_time: 0 s              # optional: the wall takes part for on_time <= t < off_time
 ///         off_time: 0.4 s           # optional
 ///     particles:                    # required, a list of generators

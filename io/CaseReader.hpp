@@ -42,13 +42,6 @@ class CaseError : public std::runtime_error {
   std::string message_;
 };
 
-/// \brief A bound checked on a number or quantity read from a case file.
-enum class Bound {
-  any,
-  positive,      ///< > 0
-  non_negative,  ///< >= 0
-};
-
 /// \brief Words and the enumerators they stand for, for CaseNode::as_enum.
 template <class E>
 using Choices = std::vector<std::pair<std::string, E>>;

@@ -2,8 +2,10 @@
 // translation tables, start times.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
 #include <type_traits>
 #include <vector>
 
@@ -230,22 +232,22 @@ TEST_CASE("translation tables interpolate linearly and hold outside their range"
 TEST_CASE("WallMotion dispatches each kind and holds still before its start time", "[wall][motion]") {
   const Vec3 b{0.12, -0.04, 0.07};
   const AxisRotation r = AxisRotation::make({0, 0, 0}, {0, 0, 1}, 50.0, 0.2);
-  const WallMotion rot = WallMotion::axis_rotation(r, 2.0);
+  const WallMotion rot = WallMotion::make(r, 2.0);
   CHECK(norm(rot.pose(0.5).apply(b) - r.pose(0).apply(b)) < 1e-16);  // tau = 0 pose before the start
   CHECK(norm(rot.velocity_at(b, 0.5)) == 0);
   CHECK(norm(rot.pose(2.3).apply(b) - r.pose(0.3).apply(b)) < 1e-14);  // 2.3 - 2.0 is not 0.3 exactly
   CHECK(norm(rot.velocity_at(b, 2.3) - r.velocity_at(b, 0.3)) < 1e-13);
 
-  const WallMotion tr = WallMotion::translation({0, 0, -1}, 1.0);
+  const WallMotion tr = WallMotion::make(Translation::at_velocity({0, 0, -1}), 1.0);
   CHECK(norm(tr.pose(0.5).translation) == 0);
   CHECK(norm(tr.pose(1.25).translation - Vec3{0, 0, -0.25}) < 1e-16);
 
   const Gyration g = cone_gyration();
-  const WallMotion gyr = WallMotion::gyrating(g, 2.0);
+  const WallMotion gyr = WallMotion::make(g, 2.0);
   CHECK(norm(gyr.pose(2.01).apply(b) - g.pose(0.01).apply(b)) < 1e-15);
   CHECK(norm(gyr.velocity_at(b, 1.0)) == 0);
 
-  WallMotion cone = WallMotion::gyrating_and_spinning(GyrationWithFreeSpin::make(g, 1.304), 2.0);
+  WallMotion cone = WallMotion::make(GyrationWithFreeSpin::make(g, 1.304), 2.0);
   CHECK(cone.has_free_spin());
   for (int i = 0; i < 10; ++i) cone.advance_free_spin(1.0, 1e-3);
   // Before the start the spin is already free; the gyration holds its phase-0 tilt.
@@ -255,16 +257,16 @@ TEST_CASE("WallMotion dispatches each kind and holds still before its start time
   CHECK(norm(direction - g.own_axis(0)) < 1e-15);
   CHECK(norm(point - g.pivot) < 1e-16);
   const Vec3 v = cone.velocity_at(cone.pose(1.0).apply(axis_point + Vec3{0.1, 0, 0}), 1.0);
-  CHECK(norm(v) == Approx(cone.spin.angular_speed * 0.1).epsilon(1e-3));
+  CHECK(norm(v) == Approx(cone.spin_state().angular_speed * 0.1).epsilon(1e-3));
   cone.spin_axis(2.5, point, direction);
   CHECK(norm(direction - g.own_axis(0.5)) < 1e-15);
 
   WallMotion fixed = WallMotion::fixed();
   fixed.advance_free_spin(1.0, 1.0);  // no-op
-  CHECK(fixed.spin.angle == 0);
+  CHECK(fixed.spin_state().angle == 0);
   fixed.spin_axis(0, point, direction);
   CHECK(norm(direction) == 0);
-  const WallMotion spin = WallMotion::free_spinning(FreeSpin::make({1, 0, 0}, {0, 1, 0}, 2.0, 0.5, 3.0));
+  const WallMotion spin = WallMotion::make(FreeSpin::make({1, 0, 0}, {0, 1, 0}, 2.0, 0.5, 3.0));
   spin.spin_axis(7, point, direction);
   CHECK(norm(direction - Vec3{0, 1, 0}) == 0);
   CHECK(norm(spin.velocity_at({1, 0, 1}, 7) - Vec3{3, 0, 0}) < 1e-15);
@@ -285,12 +287,12 @@ TEST_CASE("composed motions: the pose is the outer motion's after the inner one'
           "[wall][motion]") {
   // A rotor that turns about its own axis (+z through (0.1, 0, 0)) at 300 rpm on a frame moving at
   // (0.2, -0.1, 0.05) m/s; and a mantle that gyrates while a table shifts it.
-  const WallMotion spin = WallMotion::axis_rotation(AxisRotation::make({0.1, 0, 0}, {0, 0, 1}, 300 * rpm), 0.01);
-  const WallMotion drift = WallMotion::translation({0.2, -0.1, 0.05}, 0.01);
+  const WallMotion spin = WallMotion::make(AxisRotation::make({0.1, 0, 0}, {0, 0, 1}, 300 * rpm), 0.01);
+  const WallMotion drift = WallMotion::make(Translation::at_velocity({0.2, -0.1, 0.05}), 0.01);
   const WallMotion rotor = WallMotion::compose(spin, drift);
-  const WallMotion table = WallMotion::translation_table({0.0, 0.02, 0.05}, {{0, 0, 0}, {0.003, 0, 0.001}, {0, 0.002, 0}});
-  const WallMotion mantle = WallMotion::compose(WallMotion::gyrating(cone_gyration(0.002)), table);
-  REQUIRE(rotor.kind == MotionKind::composed);
+  const WallMotion table = WallMotion::make(Translation::through({0.0, 0.02, 0.05}, {{0, 0, 0}, {0.003, 0, 0.001}, {0, 0.002, 0}}));
+  const WallMotion mantle = WallMotion::compose(WallMotion::make(cone_gyration(0.002)), table);
+  REQUIRE(rotor.composed());
   const Vec3 b{0.13, 0.04, -0.02};
   for (double t : {0.0, 0.005, 0.011, 0.03, 0.047}) {
     CAPTURE(t);
@@ -299,7 +301,7 @@ TEST_CASE("composed motions: the pose is the outer motion's after the inner one'
     const Vec3 turned = spin.pose(t).apply(b);
     const Vec3 expected = turned + tau * Vec3{0.2, -0.1, 0.05};
     CHECK(norm(rotor.pose(t).apply(b) - expected) < 1e-15);
-    CHECK(norm(mantle.pose(t).apply(b) - table.pose(t).apply(WallMotion::gyrating(cone_gyration(0.002)).pose(t).apply(b))) <
+    CHECK(norm(mantle.pose(t).apply(b) - table.pose(t).apply(WallMotion::make(cone_gyration(0.002)).pose(t).apply(b))) <
           1e-15);
   }
   // The velocity field is the pose's time derivative (O(h^2) central differences; the table's
@@ -314,13 +316,41 @@ TEST_CASE("composed motions: the pose is the outer motion's after the inner one'
   CHECK(fd_velocity_error(other, 1e-6, {0.015, 0.03}) < 1e-7);
 }
 
+TEST_CASE("composed motions of one kind: two rotations about one axis add their angles", "[wall][motion]") {
+  const WallMotion r = WallMotion::make(AxisRotation::make({0.1, 0, 0}, {0, 0, 1}, 10.0, 0.3), 0.5);
+  const WallMotion twice = WallMotion::compose(r, r);
+  const WallMotion sum = WallMotion::make(AxisRotation::make({0.1, 0, 0}, {0, 0, 1}, 20.0, 0.6), 0.5);
+  const Vec3 b{0.13, 0.04, -0.02};
+  for (double t : {0.0, 0.6, 0.91}) {
+    CAPTURE(t);
+    CHECK(norm(twice.pose(t).apply(b) - sum.pose(t).apply(b)) < 1e-15);
+    CHECK(norm(twice.velocity_at(b, t) - sum.velocity_at(b, t)) < 1e-14);
+  }
+}
+
 TEST_CASE("composed motions: what cannot compose is refused", "[wall][motion]") {
-  const WallMotion r = WallMotion::axis_rotation(AxisRotation::make({0, 0, 0}, {0, 0, 1}, 10.0));
-  const WallMotion v = WallMotion::translation({1, 0, 0});
-  CHECK_THROWS_WITH(WallMotion::compose(r, r), Catch::Contains("different kinds"));
-  CHECK_THROWS_WITH(WallMotion::compose(r, WallMotion::translation({1, 0, 0}, 0.5)), Catch::Contains("same time"));
-  CHECK_THROWS_WITH(WallMotion::compose(WallMotion::free_spinning(FreeSpin::make({0, 0, 0}, {0, 0, 1}, 1.0, 0.0, 0.0)), v),
+  const WallMotion r = WallMotion::make(AxisRotation::make({0, 0, 0}, {0, 0, 1}, 10.0));
+  const WallMotion v = WallMotion::make(Translation::at_velocity({1, 0, 0}));
+  CHECK_THROWS_WITH(WallMotion::compose(r, WallMotion::make(Translation::at_velocity({1, 0, 0}), 0.5)), Catch::Contains("same time"));
+  CHECK_THROWS_WITH(WallMotion::compose(WallMotion::make(FreeSpin::make({0, 0, 0}, {0, 0, 1}, 1.0, 0.0, 0.0)), v),
                     Catch::Contains("only prescribed motions"));
-  CHECK_THROWS_WITH(WallMotion::compose(WallMotion::fixed(), v), Catch::Contains("only prescribed motions"));
   CHECK_THROWS_WITH(WallMotion::compose(WallMotion::compose(r, v), v), Catch::Contains("only prescribed motions"));
+}
+
+TEST_CASE("the motion list: one case-file type per motion, keys of their own", "[wall][motion]") {
+  const std::vector<std::string> names = WallMotion::type_names();
+  REQUIRE(static_cast<int>(names.size()) == WallMotionList::size);
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    CAPTURE(names[i]);
+    CHECK(std::string(WallMotion::type_name(static_cast<int>(i))) == names[i]);
+    CHECK(std::count(names.begin(), names.end(), names[i]) == 1);
+    CHECK(names[i] != "composed");  // the case file's word for two motions composed
+    const std::vector<std::string> keys = WallMotion::keys(names[i]);
+    CHECK(std::count(keys.begin(), keys.end(), "type") == 0);
+    CHECK(std::count(keys.begin(), keys.end(), "start_time") <= 1);
+  }
+  CHECK(WallMotion::index_of<FixedMotion> == 0);  // the default record is fixed
+  CHECK(WallMotion{}.holds<FixedMotion>());
+  CHECK(WallMotion::index_of<GyrationWithFreeSpin> == WallMotionList::size - 1);
+  CHECK_THROWS_AS(WallMotion::fixed().get<AxisRotation>(), std::logic_error);
 }

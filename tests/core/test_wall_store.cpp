@@ -61,11 +61,11 @@ WallStore make_store() {
   store.add(box);
   TriangleMesh rotor = make_cylinder_mesh(0.1, 0.2, 16, Facing::outward, Ends::capped);
   rotor.transform(rotation_between({0, 0, 1}, {1, 0, 0}), {-0.1, 0.05, 0.1});
-  store.add({"rotor", rotor, WallMotion::axis_rotation(AxisRotation::make({0, 0.05, 0.1}, {1, 0, 0}, 1098 * rpm)), 1});
+  store.add({"rotor", rotor, WallMotion::make(AxisRotation::make({0, 0.05, 0.1}, {1, 0, 0}, 1098 * rpm)), 1});
   const Gyration g = Gyration::make({0, 0, -0.1718}, {0, 0, 1}, 0.5 * math::pi / 180, 616 * rpm);
   store.add({"mantle", make_frustum_mesh(0.1639, 0.06, 0.1, 24, Facing::outward, Ends::open),
-             WallMotion::gyrating_and_spinning(GyrationWithFreeSpin::make(g, 1.304), 0.5), 1});
-  Wall plate{"plate", make_plane({0, 0, 0.3}, {0, 0, -1}, 0.1, 0.1), WallMotion::translation({0, 0, -0.05}), 1, 0.2, 0.6};
+             WallMotion::make(GyrationWithFreeSpin::make(g, 1.304), 0.5), 1});
+  Wall plate{"plate", make_plane({0, 0, 0.3}, {0, 0, -1}, 0.1, 0.1), WallMotion::make(Translation::at_velocity({0, 0, -0.05})), 1, 0.2, 0.6};
   store.add(plate);
   return store;
 }
@@ -156,7 +156,7 @@ TEST_CASE("wall store: free spin from the host and the device API, axis torque",
 
   // The device pose includes the spin: compare one triangle with the host formula.
   WallMotion m = store.wall(mantle).motion;
-  m.spin = s;
+  m.set_spin_state(s);
   TriangleMesh mesh = store.wall(mantle).mesh;
   const Pose p = m.pose(t);
   mesh.transform(p.rotation, p.translation);

@@ -64,7 +64,7 @@ void add_plates(Simulation& sim, bool with_top, double top, double speed) {
   Wall lid;
   lid.name = "top";
   lid.mesh = make_plane(Vec3{0, 0, top}, Vec3{0, 0, -1}, 0.02, 0.02);
-  lid.motion = WallMotion::translation(Vec3{0, 0, -speed});
+  lid.motion = WallMotion::make(Translation::at_velocity(Vec3{0, 0, -speed}));
   lid.material = 1;
   sim.add_wall(lid);
 }

@@ -21,7 +21,7 @@ struct Scene {
     Wall table;
     table.name = "table";
     table.mesh = make_plane(Vec3{0, 0, 0.0005}, Vec3{0, 0, 1}, 0.5 * hx, 0.5 * hx);
-    table.motion = WallMotion::free_spinning(FreeSpin::make(Vec3{0, 0, 0}, Vec3{0, 0, 1}, 1e-6, 0.0, 3.0));
+    table.motion = WallMotion::make(FreeSpin::make(Vec3{0, 0, 0}, Vec3{0, 0, 1}, 1e-6, 0.0, 3.0));
     table.material = 1;
     sim.add_wall(table);
     sim.prepare();

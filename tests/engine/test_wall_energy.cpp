@@ -32,7 +32,7 @@ double particle_mass(const Simulation& sim) {
 TEST_CASE("a rotating wall: its work equals the particles' energy gain plus what contacts absorbed", "[simulation][wall]") {
   SimulationSettings set;
   Simulation sim(test::two_materials(1e7, 1e9, 0.3, 0.5, 0.5), set);
-  blocks_on_plate(sim, WallMotion::axis_rotation(AxisRotation::make(Vec3{0, 0, 0}, Vec3{0, 0, 1}, 20.0)));
+  blocks_on_plate(sim, WallMotion::make(AxisRotation::make(Vec3{0, 0, 0}, Vec3{0, 0, 1}, 20.0)));
   sim.prepare();
   const EnergyReport e0 = sim.energies();
   const int steps = static_cast<int>(0.1 / sim.timestep());
@@ -66,7 +66,7 @@ TEST_CASE("a rotating wall's power is its angular velocity times the torque of i
   SimulationSettings set;
   Simulation sim(test::two_materials(1e7, 1e9, 0.3, 0.5, 0.5), set);
   const double omega = 20.0;
-  blocks_on_plate(sim, WallMotion::axis_rotation(AxisRotation::make(Vec3{0, 0, 0}, Vec3{0, 0, 1}, omega)));
+  blocks_on_plate(sim, WallMotion::make(AxisRotation::make(Vec3{0, 0, 0}, Vec3{0, 0, 1}, omega)));
   sim.prepare();
   const int steps = static_cast<int>(0.05 / sim.timestep());
   int driven = 0;
@@ -126,7 +126,7 @@ TEST_CASE("a free-spinning wall is spun up by the particles' torque", "[simulati
   SimulationSettings set;
   Simulation sim(test::two_materials(1e7, 1e9, 0.3, 0.5, 0.5), set);
   const double inertia = 2e-6;  // kg m2, comparable with the blocks' own
-  blocks_on_plate(sim, WallMotion::free_spinning(FreeSpin::make(Vec3{0, 0, 0}, Vec3{0, 0, 1}, inertia, 0.0, 0.0)));
+  blocks_on_plate(sim, WallMotion::make(FreeSpin::make(Vec3{0, 0, 0}, Vec3{0, 0, 1}, inertia, 0.0, 0.0)));
   {
     auto x = Kokkos::create_mirror_view_and_copy(HostSpace(), sim.particles().position);
     auto v = Kokkos::create_mirror_view(sim.particles().velocity);

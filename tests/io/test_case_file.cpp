@@ -147,19 +147,20 @@ TEST_CASE("case file: a good case is parsed to exact values", "[case_file]") {
   CHECK(c.walls[0].name == "box");
   CHECK(c.walls[0].material == c.materials.find("steel"));
   CHECK(c.walls[0].mesh.num_triangles() == 12);
-  CHECK(c.walls[0].motion.kind == oredem::MotionKind::fixed);
+  CHECK(c.walls[0].motion.holds<oredem::FixedMotion>());
   const oredem::WallMotion& cone = c.walls[1].motion;
-  CHECK(cone.kind == oredem::MotionKind::gyration_free_spin);
-  CHECK(cone.gyration.precession_speed == Approx(616 * 2 * M_PI / 60).epsilon(1e-15));
-  CHECK(cone.gyration.inclination == Approx(0.5 * M_PI / 180).epsilon(1e-15));
-  CHECK(same(cone.gyration.pivot, Vec3{0, 0, -0.1718}));
-  CHECK(cone.spin.moment_of_inertia == 1.304);
+  REQUIRE(cone.holds<oredem::GyrationWithFreeSpin>());
+  const oredem::Gyration& gyration = cone.get<oredem::GyrationWithFreeSpin>().gyration;
+  CHECK(gyration.precession_speed == Approx(616 * 2 * M_PI / 60).epsilon(1e-15));
+  CHECK(gyration.inclination == Approx(0.5 * M_PI / 180).epsilon(1e-15));
+  CHECK(same(gyration.pivot, Vec3{0, 0, -0.1718}));
+  CHECK(cone.spin_state().moment_of_inertia == 1.304);
   CHECK(cone.start_time == 2.0);
   CHECK(c.walls[1].on_time == 0.1);
   CHECK(c.walls[1].off_time == 1.0);
   CHECK(c.walls[2].mesh.num_triangles() == 2);
   CHECK(same(c.walls[2].mesh.normals[0], Vec3{0, 0, 1}));
-  CHECK(c.walls[2].motion.rotation.angular_speed == Approx(2 * M_PI).epsilon(1e-15));
+  CHECK(c.walls[2].motion.get<oredem::AxisRotation>().angular_speed == Approx(2 * M_PI).epsilon(1e-15));
   CHECK(std::isinf(c.walls[0].on_time));
 
   REQUIRE(c.particles.size() == 2);
@@ -285,11 +286,12 @@ TEST_CASE("case file: a translation given as positions in time is the table's li
                                                  "      start_time: 50 ms\n"));
   REQUIRE(c.walls.size() == 3);
   const oredem::WallMotion& m = c.walls[2].motion;
-  REQUIRE(m.kind == oredem::MotionKind::tabulated_translation);
+  REQUIRE(m.holds<oredem::Translation>());
   CHECK(m.start_time == 0.05);
-  REQUIRE(m.table.num_knots == 4);
-  CHECK(m.table.time[3] == 0.4);
-  CHECK(same(m.table.translation[2], Vec3{0.01, 0, -0.005}));
+  const oredem::TabulatedTranslation& table = m.get<oredem::Translation>().table;
+  REQUIRE(table.num_knots == 4);
+  CHECK(table.time[3] == 0.4);
+  CHECK(same(table.translation[2], Vec3{0.01, 0, -0.005}));
 
   // Hand-computed: at world time t the table is read at tau = t - 50 ms, linear in each segment.
   struct Expected {
@@ -319,7 +321,8 @@ TEST_CASE("case file: a translation given as positions in time is the table's li
   std::string rows;
   for (int k = 0; k < oredem::TabulatedTranslation::max_knots; ++k)
     rows += "        - [" + std::to_string(k) + " ms, 0, 0, " + std::to_string(k % 3) + " mm]\n";
-  CHECK(parse(with_positions(rows)).walls[2].motion.table.num_knots == oredem::TabulatedTranslation::max_knots);
+  CHECK(parse(with_positions(rows)).walls[2].motion.get<oredem::Translation>().table.num_knots ==
+        oredem::TabulatedTranslation::max_knots);
 }
 
 TEST_CASE("case file: errors of a translation given as positions name the line and the key", "[case_file][motion]") {
@@ -375,9 +378,9 @@ TEST_CASE("case file: a composed motion is its two motions one after the other",
                                "point: [0, 10 mm, 0] }, { type: translation, velocity: [0, 0, -1 m/s] }] }";
   const CaseDescription c = parse(edit(kPlateMotion, composed));
   const oredem::WallMotion& m = c.walls[2].motion;
-  REQUIRE(m.kind == oredem::MotionKind::composed);
-  CHECK(m.inner == oredem::MotionKind::rotation);
-  CHECK(m.outer == oredem::MotionKind::constant_velocity);
+  REQUIRE(m.composed());
+  CHECK(m.get<oredem::AxisRotation>().angular_speed == Approx(2 * M_PI).epsilon(1e-15));
+  CHECK_FALSE(m.get_outer<oredem::Translation>().tabulated());
   CHECK(m.start_time == 0.1);
   // By hand at t = 0.35 s (tau 0.25 s): a quarter turn (60 rpm) about +z through (0, 10 mm, 0),
   // then 0.25 m down. The point (10 mm, 10 mm, 0) turns to (0, 20 mm, 0) and drops.
@@ -392,9 +395,6 @@ TEST_CASE("case file: a composed motion is its two motions one after the other",
   const std::string k = "walls.plate.motion";
   check_edit(kPlateMotion, "    motion: { type: composed, motions: [{ type: rotation, speed: 60 rpm }] }", k + ".motions",
              "expected a sequence of 2");
-  check_edit(kPlateMotion,
-             "    motion: { type: composed, motions: [{ type: rotation, speed: 60 rpm }, { type: rotation, speed: 1 rpm }] }",
-             k + ".motions[1].type", "must be of different kinds");
   check_edit(kPlateMotion,
              "    motion: { type: composed, motions: [{ type: free_spin, moment_of_inertia: 1 kg m2 }, { type: rotation, "
              "speed: 1 rpm }] }",

@@ -6,7 +6,7 @@
 #include "io/CaseReader.hpp"
 
 using oredem::Quantity;
-using oredem::io::Bound;
+using oredem::Bound;
 using oredem::io::CaseError;
 using oredem::io::CaseNode;
 using oredem::io::CaseReader;

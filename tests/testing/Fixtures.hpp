@@ -204,7 +204,7 @@ inline void add_box_and_press(Simulation& sim, double half) {
   Wall press;
   press.name = "press";
   press.mesh = make_plane(Vec3{0, 0, 0.0245}, Vec3{0, 0, -1}, half - 0.001, half - 0.001);
-  press.motion = WallMotion::translation(Vec3{0, 0, -1.0});
+  press.motion = WallMotion::make(Translation::at_velocity(Vec3{0, 0, -1.0}));
   press.material = 1;
   sim.add_wall(press);
 }

@@ -20,7 +20,7 @@ namespace oredem::verification {
 namespace {
 
 namespace fs = std::filesystem;
-using io::Bound;
+using oredem::Bound;
 using io::CaseError;
 using io::CaseNode;
 using io::CaseReader;
