@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -17,11 +18,8 @@
 #include "core/Units.hpp"
 #include "io/CaseFile.hpp"
 #include "io/Checkpoint.hpp"
-#include "io/ParticleOutput.hpp"
+#include "io/RunOutput.hpp"
 #include "io/RunCheckpoint.hpp"
-#include "io/RunSeries.hpp"
-#include "io/RunSizeDistribution.hpp"
-#include "io/SeriesFile.hpp"
 #include "engine/Simulation.hpp"
 
 // Last: <signal.h> defines si_value, a parameter name in core/Units.hpp.
@@ -113,34 +111,34 @@ int run_case(const io::CaseDescription& c, const RunOptions& o) {
   const fs::path dir(o.out_dir);
   const std::string checkpoint_path = (dir / "checkpoint.h5").string();
 
-  ParticleOutput out(o.out_dir);
-  std::vector<int> wall_ids;
-  for (int w = 0; w < sim.walls().num_walls(); ++w)
-    for (int t = sim.walls().triangle_begin(w); t < sim.walls().triangle_begin(w + 1); ++t) wall_ids.push_back(w);
-  if (restart) {
+  std::error_code made;
+  fs::create_directories(dir, made);
+  if (!fs::is_directory(dir)) throw CliError("run: cannot create the output folder " + o.out_dir);
+  // The outputs (io/RunOutputs.cpp), each resumed on a restart from its progress in the checkpoint.
+  std::vector<std::unique_ptr<io::RunOutput>> outputs = io::make_run_outputs();
+  const io::RunOutputContext context{c, o.out_dir, o.quiet};
+  for (auto& output : outputs) {
+    const auto saved = run.outputs.find(output->name());
+    const std::vector<long long> none;
+    const std::vector<long long>* resume = restart ? (saved != run.outputs.end() ? &saved->second : &none) : nullptr;
     try {
-      out.resume(static_cast<int>(run.particle_frames), static_cast<int>(run.wall_frames));
-    } catch (const std::runtime_error& e) {
-      throw CliError(std::string("run: --restart: ") + e.what());
+      output->open(sim, context, resume);
+    } catch (const std::exception& e) {
+      throw CliError(std::string("run: ") + (restart ? "--restart: " : "") + "output " + output->name() + ": " + e.what());
     }
   }
-  SeriesFile series = [&] {
-    try {
-      return SeriesFile((dir / "series.csv").string(), run_series_columns(sim.walls()), restart ? run.series_rows : -1);
-    } catch (const std::exception& e) {
-      throw CliError(std::string("run: ") + e.what());
-    }
-  }();
+  long long frames = restart ? run.frames : 0;
 
   double last_output_time = -1;
   auto write_output = [&] {
     last_output_time = sim.time();
-    out.write_particles(sim.time(), sim.particles(), sim.shapes());
-    if (sim.walls().num_walls() > 0) out.write_walls(sim.time(), sim.walls().triangles_to_host(), wall_ids);
-    series.write(run_series_row(sim));
+    for (auto& output : outputs) output->frame(sim);
+    ++frames;
   };
   auto write_state = [&] {
-    const RunProgress p{out.num_particle_frames(), out.num_wall_frames(), series.rows()};
+    RunProgress p;
+    p.frames = frames;
+    for (const auto& output : outputs) p.outputs[output->name()] = output->progress();
     write_checkpoint(checkpoint_path, sim.particles(), sim.shapes(), run_checkpoint_extras(sim.snapshot(), p, c.name));
   };
 
@@ -153,7 +151,7 @@ int run_case(const io::CaseDescription& c, const RunOptions& o) {
                  std::ceil((duration - sim.time()) / dt), duration, restart ? " (restarted)" : "");
   if (!restart) write_output();
   // The next frame: the frames written so far are at 0, interval, 2 interval, ...
-  double next_output = static_cast<double>(out.num_particle_frames()) * interval;
+  double next_output = static_cast<double>(frames) * interval;
   while (reached(next_output)) next_output += interval;
   double next_checkpoint = o.checkpoint_every > 0 ? (std::floor(sim.time() / o.checkpoint_every + 1e-9) + 1) * o.checkpoint_every
                                                   : std::numeric_limits<double>::infinity();
@@ -199,7 +197,7 @@ int run_case(const io::CaseDescription& c, const RunOptions& o) {
   // The final state is always in a frame, a series row and the checkpoint.
   if (!stopped && sim.steps() > start_steps && last_output_time != sim.time()) write_output();
   write_state();
-  io::write_run_size_distribution(sim, c, o.out_dir, o.quiet);
+  for (auto& output : outputs) output->finish(sim);
 
   const double wall_s = std::chrono::duration<double>(Clock::now() - wall_start).count();
   std::printf("oredem run %s: %s at t = %.6g s after %lld steps (%lld this run), %d particles, %d neighbour-list "

@@ -159,6 +159,7 @@ class Simulation {
   Simulation(MaterialLibrary materials, SimulationSettings settings);
 
   ShapeStore& shapes() { return shapes_; }
+  const ShapeStore& shapes() const { return shapes_; }
   ParticleStore& particles() { return particles_; }
   const ParticleStore& particles() const { return particles_; }
   const MaterialLibrary& materials() const { return library_; }

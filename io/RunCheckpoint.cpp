@@ -3,12 +3,16 @@
 #include <cstdint>
 #include <cstring>
 #include <stdexcept>
+#include <string>
 #include <type_traits>
 #include <vector>
 
 namespace oredem {
 
 namespace {
+
+/// Each output's progress is the int64 array of this prefix and its name.
+const std::string kOutputPrefix = "run_output_progress_";
 
 template <class T>
 void add_records(CheckpointExtras& x, const std::string& name, const std::vector<T>& v) {
@@ -46,7 +50,9 @@ CheckpointExtras run_checkpoint_extras(const SimulationSnapshot& s, const RunPro
     x.add_ints("fresh_fragment_handover_parent", s.handover_parent);
     x.add_doubles("fresh_fragment_handover_budget", s.handover_budget);
   }
-  x.add_int64s("run_frames_walls_rows", std::vector<std::int64_t>{run.particle_frames, run.wall_frames, run.series_rows});
+  x.add_int64s("run_output_frames", std::vector<std::int64_t>{run.frames});
+  for (const auto& [name, progress] : run.outputs)
+    x.add_int64s(kOutputPrefix + name, std::vector<std::int64_t>(progress.begin(), progress.end()));
   x.add_bytes("run_case_name", case_name.data(), case_name.size());
   return x;
 }
@@ -56,8 +62,24 @@ SimulationSnapshot run_snapshot_from(const CheckpointExtras& x, RunProgress& run
     SimulationSnapshot s;
     const auto& d = x.doubles("simulation_time_timestep_skin_absorbed");
     const auto& i = x.int64s("simulation_steps_rebuilds");
-    const auto& r = x.int64s("run_frames_walls_rows");
-    if (d.size() != 4 || i.size() != 2 || r.size() != 3) throw std::runtime_error(path + ": malformed run state");
+    if (d.size() != 4 || i.size() != 2) throw std::runtime_error(path + ": malformed run state");
+    run = RunProgress{};
+    if (x.has_int64s("run_frames_walls_rows")) {
+      // Written before the outputs were a list: particle frames (one per output frame), wall
+      // frames and series rows.
+      const auto& r = x.int64s("run_frames_walls_rows");
+      if (r.size() != 3) throw std::runtime_error(path + ": malformed run state");
+      run.frames = r[0];
+      run.outputs["frames"] = {r[0], r[1]};
+      run.outputs["series"] = {r[2]};
+    } else {
+      const auto& f = x.int64s("run_output_frames");
+      if (f.size() != 1) throw std::runtime_error(path + ": malformed run state");
+      run.frames = f[0];
+      for (const auto& [name, values] : x.all_int64s())
+        if (name.rfind(kOutputPrefix, 0) == 0)
+          run.outputs[name.substr(kOutputPrefix.size())] = std::vector<long long>(values.begin(), values.end());
+    }
     s.time = d[0];
     s.timestep = d[1];
     s.skin = d[2];
@@ -85,7 +107,6 @@ SimulationSnapshot run_snapshot_from(const CheckpointExtras& x, RunProgress& run
       s.handover_parent = x.ints("fresh_fragment_handover_parent");
       if (s.handover_parent.size() != s.fresh_slots.size()) throw std::runtime_error(path + ": malformed fragment hand-over");
     }
-    run = {r[0], r[1], r[2]};
     return s;
   } catch (const std::out_of_range& e) {
     throw std::runtime_error(path + " is not a checkpoint of oredem run (" + e.what() + ")");

@@ -5,11 +5,14 @@
 // malformed.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <cctype>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 
 #include "io/RunCheckpoint.hpp"
+#include "io/RunOutput.hpp"
 #include "io/SeriesFile.hpp"
 #include "tests/io/test_output_hdf5.hpp"
 
@@ -111,7 +114,11 @@ TEST_CASE("run checkpoint schema: read back as written; missing or malformed arr
   s.fresh_slots = {8, 9};
   s.handover_parent = {0, -1};
   s.handover_budget = {0.25};
-  const RunProgress progress{5, 4, 6};
+  RunProgress progress;
+  progress.frames = 5;
+  progress.outputs["frames"] = {5, 4};
+  progress.outputs["series"] = {6};
+  progress.outputs["size_distribution"] = {};
   const CheckpointExtras x = run_checkpoint_extras(s, progress, "tiny");
 
   RunProgress run;
@@ -132,16 +139,38 @@ TEST_CASE("run checkpoint schema: read back as written; missing or malformed arr
   CHECK(r.fresh_slots == s.fresh_slots);
   CHECK(r.handover_parent == s.handover_parent);
   CHECK(r.handover_budget == s.handover_budget);
-  CHECK(run.particle_frames == 5);
-  CHECK(run.wall_frames == 4);
-  CHECK(run.series_rows == 6);
+  CHECK(run.frames == 5);
+  CHECK(run.outputs == progress.outputs);
+
+  // A checkpoint written before the outputs were a list: particle frames, wall frames and series
+  // rows in one array, read as the outputs `frames` and `series`.
+  CheckpointExtras old = x;
+  old.add_int64s("run_frames_walls_rows", std::vector<std::int64_t>{7, 3, 8});
+  run_snapshot_from(old, run, "c.h5");
+  CHECK(run.frames == 7);
+  CHECK(run.outputs.at("frames") == std::vector<long long>{7, 3});
+  CHECK(run.outputs.at("series") == std::vector<long long>{8});
 
   // Not a run's checkpoint (an array missing), a malformed state, a record cut short.
   CHECK_THROWS_WITH(run_snapshot_from(CheckpointExtras{}, run, "c.h5"), Catch::Contains("c.h5 is not a checkpoint of oredem run"));
   CheckpointExtras bad = x;
-  bad.add_int64s("run_frames_walls_rows", std::vector<std::int64_t>{1, 2});
+  bad.add_int64s("run_output_frames", std::vector<std::int64_t>{1, 2});
   CHECK_THROWS_WITH(run_snapshot_from(bad, run, "c.h5"), Catch::Contains("malformed run state"));
   bad = x;
   bad.add_bytes("contact_pp_keys", std::vector<std::uint8_t>(sizeof(ContactKey) + 1));
   CHECK_THROWS_WITH(run_snapshot_from(bad, run, "c.h5"), Catch::Contains("not a whole record"));
+}
+
+TEST_CASE("run outputs: each has a name of its own that a checkpoint can key", "[io][series]") {
+  const auto outputs = oredem::io::make_run_outputs();
+  REQUIRE(outputs.size() >= 3);
+  std::vector<std::string> names;
+  for (const auto& o : outputs) {
+    const std::string n = o->name();
+    CAPTURE(n);
+    CHECK_FALSE(n.empty());
+    CHECK(std::all_of(n.begin(), n.end(), [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; }));
+    CHECK(std::count(names.begin(), names.end(), n) == 0);
+    names.push_back(n);
+  }
 }
