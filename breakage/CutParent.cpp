@@ -265,8 +265,8 @@ bool polyhedron_from_cell(const std::vector<Vec3>& in_vertices, const std::vecto
     }
   }
 
-  // 7. What ConvexPolyhedron::check() tests, on flat arrays (check() itself builds maps and was
-  // a tenth of a cut): Euler, every directed edge once with its twin, every vertex in three
+  // 7. What ConvexPolyhedron::check() tests, on flat arrays (check() itself builds maps, a cost
+  // that shows in a cut's profile): Euler, every directed edge once with its twin, every vertex in three
   // faces or more, faces planar and every vertex inside every face plane within 1e-9 of the
   // bounding-box diagonal; and a positive volume.
   if (V - out.num_edges() + F != 2) return false;

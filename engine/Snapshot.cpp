@@ -69,8 +69,7 @@ void Simulation::restore(const SimulationSnapshot& s) {
   if (!handover_budget_.empty()) set_handover(s.fresh_slots, s.handover_parent);
   // The checkpoint's contacts, by key, through the remap a rebuild uses.
   const Kokkos::pair<int, int> slots(0, particles_.num_slots());
-  auto ids = Kokkos::create_mirror_view_and_copy(HostSpace(), Kokkos::subview(particles_.id, slots));
-  const std::vector<std::int64_t> slot_id(ids.data(), ids.data() + ids.extent(0));
+  const Kokkos::View<const std::int64_t*, MemorySpace> slot_id = Kokkos::subview(particles_.id, slots);
   pp_contacts_.restore(broad_.particle_pairs(), keyed_contacts(s.pp_keys, s.pp_history, slot_id, true));
   pw_contacts_.restore(broad_.wall_pairs(), keyed_contacts(s.pw_keys, s.pw_history, slot_id, false));
 }

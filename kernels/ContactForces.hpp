@@ -216,8 +216,8 @@ struct ParticlePairForces {
 
   /// \brief Asks for the history of \p pair, which operator() reads first, ahead of its call (a
   /// CPU hint, no effect on results). In a settled polyhedron bed the pairs that are not idle lie
-  /// scattered over a history array of several MB, and the wait for those loads is otherwise a tenth of the
-  /// step.
+  /// scattered over a history array of several MB, and the wait for those loads is otherwise a
+  /// measurable share of the step (bench/RESULTS.md).
   KOKKOS_INLINE_FUNCTION void prefetch(const int pair) const { math::prefetch(&out.history(pair), sizeof(ContactHistory)); }
 
   KOKKOS_INLINE_FUNCTION void operator()(const int pair) const {

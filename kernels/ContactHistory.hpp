@@ -11,10 +11,10 @@
 #include <algorithm>
 #include <cstdint>
 #include <numeric>
-#include <unordered_map>
 #include <vector>
 
 #include <Kokkos_Core.hpp>
+#include <Kokkos_Sort.hpp>
 
 #include "core/Types.hpp"
 #include "kernels/ContactLaw.hpp"
@@ -88,58 +88,136 @@ struct KeyedContacts {
   Kokkos::View<ContactHistory*, MemorySpace> history;
 };
 
-inline KeyedContacts keyed_contacts(const std::vector<ContactKey>& keys, const std::vector<ContactHistory>& history,
-                                    const std::vector<std::int64_t>& slot_id, bool second_is_particle) {
-  std::unordered_map<std::int64_t, int> slot_of;
-  slot_of.reserve(slot_id.size());
-  for (std::size_t s = 0; s < slot_id.size(); ++s) slot_of[slot_id[s]] = static_cast<int>(s);
-  struct Entry {
-    int row, neighbor;
-    ContactKey key;
-    ContactHistory history;
-  };
-  std::vector<Entry> entries;
-  entries.reserve(keys.size());
-  for (std::size_t c = 0; c < keys.size(); ++c) {
-    const auto a = slot_of.find(keys[c].a);
-    if (a == slot_of.end()) continue;
-    Entry e{a->second, static_cast<int>(keys[c].b), keys[c], history[c]};
-    if (second_is_particle) {
-      const auto b = slot_of.find(keys[c].b);
-      if (b == slot_of.end()) continue;
-      e.neighbor = b->second;
-      if (e.neighbor < e.row) {
-        std::swap(e.row, e.neighbor);
-        std::swap(e.key.a, e.key.b);
-      }
-    }
-    entries.push_back(e);
+namespace keyed_detail {
+
+/// \brief The first position in sorted[0, n) not less than \p v.
+KOKKOS_INLINE_FUNCTION int lower_bound(const Kokkos::View<std::int64_t*, MemorySpace>& sorted, int n, std::int64_t v) {
+  int lo = 0, hi = n;
+  while (lo < hi) {
+    const int mid = lo + (hi - lo) / 2;
+    if (sorted(mid) < v)
+      lo = mid + 1;
+    else
+      hi = mid;
   }
-  std::sort(entries.begin(), entries.end(),
-            [](const Entry& x, const Entry& y) { return x.row < y.row || (x.row == y.row && x.neighbor < y.neighbor); });
-  const int rows = static_cast<int>(slot_id.size()), m = static_cast<int>(entries.size());
-  std::vector<int> begin(rows, 0), end(rows, 0), neighbors(m), pairs(m);
-  std::vector<ContactKey> sorted_keys(m);
-  std::vector<ContactHistory> sorted_history(m);
-  for (int k = 0; k < m; ++k) {
-    neighbors[k] = entries[k].neighbor;
-    pairs[k] = k;
-    sorted_keys[k] = entries[k].key;
-    sorted_history[k] = entries[k].history;
-    ++end[entries[k].row];
+  return lo;
+}
+
+/// \brief The slot of a particle id (-1 where no slot has it).
+struct SlotOf {
+  Kokkos::View<std::int64_t*, MemorySpace> sorted;  ///< the slots' ids, ascending
+  Kokkos::View<int*, MemorySpace> slot_at;          ///< the slot of each sorted id
+  int n;
+  KOKKOS_INLINE_FUNCTION int operator()(std::int64_t id) const {
+    const int p = lower_bound(sorted, n, id);
+    return p < n && sorted(p) == id ? slot_at(p) : -1;
   }
-  for (int r = 0, at = 0; r < rows; ++r) {
-    begin[r] = at;
-    at += end[r];
-    end[r] = at;
-  }
+};
+
+}  // namespace keyed_detail
+
+/// \brief keyed_contacts of contacts on the device: every step on the device (the slots' ids
+/// sorted, each key's slots found by binary search, the contacts counted and placed per row and
+/// each row sorted by its other side), so that it serves a restart and, later, particles that
+/// migrate or are re-sorted. \p slot_id holds the id of every slot now (unique: a particle keeps
+/// its id for life, and a dead slot the id it had); contacts whose particles have no slot are
+/// dropped. The result depends only on the input, not on the thread count.
+inline KeyedContacts keyed_contacts(const Kokkos::View<const ContactKey*, MemorySpace>& keys,
+                                    const Kokkos::View<const ContactHistory*, MemorySpace>& history,
+                                    const Kokkos::View<const std::int64_t*, MemorySpace>& slot_id, bool second_is_particle) {
+  using Policy = Kokkos::RangePolicy<ExecutionSpace>;
+  using IntView = Kokkos::View<int*, MemorySpace>;
+  const int n = static_cast<int>(slot_id.extent(0)), m = static_cast<int>(keys.extent(0));
+  // id -> slot: the ids sorted, and the slot at each sorted position.
+  Kokkos::View<std::int64_t*, MemorySpace> sorted(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::keyed_contacts::ids"), n);
+  Kokkos::deep_copy(sorted, slot_id);
+  if (n > 1) Kokkos::sort(sorted);
+  const IntView slot_at(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::keyed_contacts::slot_at"), n);
+  Kokkos::parallel_for(
+      "oredem::keyed_contacts::slot_at", Policy(0, n),
+      KOKKOS_LAMBDA(const int s) { slot_at(keyed_detail::lower_bound(sorted, n, slot_id(s))) = s; });
+  const keyed_detail::SlotOf slot_of{sorted, slot_at, n};
+
+  // Each contact's row and other side (the lower slot first for a particle pair), counted per row.
+  const IntView row(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::keyed_contacts::row"), m);
+  const IntView other(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::keyed_contacts::other"), m);
+  const IntView count("oredem::keyed_contacts::count", n);
+  Kokkos::parallel_for(
+      "oredem::keyed_contacts::find_slots", Policy(0, m), KOKKOS_LAMBDA(const int c) {
+        int a = slot_of(keys(c).a), b = static_cast<int>(keys(c).b);
+        if (second_is_particle) {
+          b = a < 0 ? -1 : slot_of(keys(c).b);
+          if (b >= 0 && b < a) {
+            const int t = a;
+            a = b;
+            b = t;
+          }
+        }
+        const bool kept = a >= 0 && b >= 0;
+        row(c) = kept ? a : -1;
+        other(c) = b;
+        if (kept) Kokkos::atomic_add(&count(a), 1);
+      });
+  const IntView offsets("oredem::keyed_contacts::offsets", n + 1);
+  const int kept = broadphase::exclusive_scan("oredem::keyed_contacts::scan", count, offsets);
+
+  // Placed per row (in any order), then each row sorted by its other side.
+  const IntView fill("oredem::keyed_contacts::fill", n);
+  const IntView source(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::keyed_contacts::source"), kept);
   KeyedContacts out;
-  out.rows = PairIncidenceList{to_device("oredem::keyed_contacts::begin", begin), to_device("oredem::keyed_contacts::end", end),
-                               to_device("oredem::keyed_contacts::neighbors", neighbors),
-                               to_device("oredem::keyed_contacts::pairs", pairs)};
-  out.keys = to_device("oredem::keyed_contacts::keys", sorted_keys);
-  out.history = to_device("oredem::keyed_contacts::history", sorted_history);
+  out.rows.begin = IntView(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::keyed_contacts::begin"), n);
+  out.rows.end = IntView(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::keyed_contacts::end"), n);
+  out.rows.neighbors = IntView(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::keyed_contacts::neighbors"), kept);
+  out.rows.pairs = IntView(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::keyed_contacts::pairs"), kept);
+  out.keys = Kokkos::View<ContactKey*, MemorySpace>(Kokkos::view_alloc(Kokkos::WithoutInitializing, "oredem::keyed_contacts::keys"), kept);
+  out.history = Kokkos::View<ContactHistory*, MemorySpace>("oredem::keyed_contacts::history", kept);
+  const KeyedContacts o = out;
+  Kokkos::parallel_for(
+      "oredem::keyed_contacts::place", Policy(0, m), KOKKOS_LAMBDA(const int c) {
+        const int r = row(c);
+        if (r < 0) return;
+        const int e = offsets(r) + Kokkos::atomic_fetch_add(&fill(r), 1);
+        o.rows.neighbors(e) = other(c);
+        source(e) = c;
+      });
+  Kokkos::parallel_for(
+      "oredem::keyed_contacts::sort_rows", Policy(0, n), KOKKOS_LAMBDA(const int r) {
+        const int b = offsets(r), e = offsets(r + 1);
+        o.rows.begin(r) = b;
+        o.rows.end(r) = e;
+        for (int k = b + 1; k < e; ++k) {  // insertion sort: rows are short, and their sides unique
+          const int v = o.rows.neighbors(k), src = source(k);
+          int q = k - 1;
+          while (q >= b && o.rows.neighbors(q) > v) {
+            o.rows.neighbors(q + 1) = o.rows.neighbors(q);
+            source(q + 1) = source(q);
+            --q;
+          }
+          o.rows.neighbors(q + 1) = v;
+          source(q + 1) = src;
+        }
+      });
+  Kokkos::parallel_for(
+      "oredem::keyed_contacts::gather", Policy(0, kept), KOKKOS_LAMBDA(const int e) {
+        const int c = source(e);
+        ContactKey k = keys(c);
+        if (second_is_particle && slot_id(row(c)) != k.a) {  // turned round: the lower slot first
+          const std::int64_t t = k.a;
+          k.a = k.b;
+          k.b = t;
+        }
+        o.keys(e) = k;
+        o.history(e) = history(c);
+        o.rows.pairs(e) = e;
+      });
   return out;
+}
+
+/// \brief The same for a checkpoint's contacts, held on the host.
+inline KeyedContacts keyed_contacts(const std::vector<ContactKey>& keys, const std::vector<ContactHistory>& history,
+                                    const Kokkos::View<const std::int64_t*, MemorySpace>& slot_id, bool second_is_particle) {
+  return keyed_contacts(to_device("oredem::keyed_contacts::saved_keys", keys),
+                        to_device("oredem::keyed_contacts::saved_history", history), slot_id, second_is_particle);
 }
 
 }  // namespace oredem

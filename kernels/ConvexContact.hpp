@@ -160,8 +160,8 @@ KOKKOS_INLINE_FUNCTION int support_index_climb(const ConvexShapeView& s, const V
 
 /// \brief A vertex farthest along d: support_index_climb from \p start on shapes of
 /// `climb_min_vertices` vertices or more, support_index (the scan) on smaller ones (a box: the scan
-/// of 8 vertices costs less than a climb's indirect loads and branches; the climb made a box bed's
-/// pair kernel 6% slower), without the adjacency, or with a start out of range.
+/// of 8 vertices costs less than a climb's indirect loads and branches, bench/RESULTS.md), without
+/// the adjacency, or with a start out of range.
 KOKKOS_INLINE_FUNCTION int support_index_from(const ConvexShapeView& s, const Vec3& d, int start) {
   if (s.vertex_neighbor_offsets == nullptr || s.num_vertices < climb_min_vertices || start < 0 ||
       start >= s.num_vertices)

@@ -5,12 +5,9 @@
 // oredem_fragmenter (CGAL, Boost) stays a host-only target compiled by the host compiler, and
 // any target may include this header. All coordinates are double, in the caller's units.
 //
-// Budget (ARCHITECTURE.md): about 2 ms per 20-fragment breakage. Measured by
-// tests/fragmenter/test_fragmenter.cpp ("timing"), which prints the time per breakage for 20 and
-// 100 fragments of a 25-vertex parent. Measured (Release, g++, one core of a shared 2-core
-// machine under load 4-5): 20 fragments 1.0-1.4 ms (seed packing 0.15-0.2 ms of it), 100 fragments
-// 4.4-6.4 ms. Most of the rest is the plane clipping and its allocations; the regular triangulation
-// itself is a few percent.
+// Budget (ARCHITECTURE.md): about 2 ms per 20-fragment breakage, in plane clipping and its
+// allocations more than in the regular triangulation; `BM_Breakage` and `BM_BreakageBurst`
+// measure it (bench/RESULTS.md).
 #pragma once
 
 #include <array>

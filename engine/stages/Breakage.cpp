@@ -290,7 +290,7 @@ void Simulation::replace_broken() {
         failed[k] = std::current_exception();
       }
     };
-    // One parent: on this thread (a worker thread's allocations made it 30% slower).
+    // One parent: on this thread (a worker thread's allocations make a lone cut slower).
     if (nq == 1)
       cut_one(0);
     else

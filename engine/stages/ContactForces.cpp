@@ -60,7 +60,7 @@ void Simulation::compute_forces() {
                                pp_contacts_.horizons(), path_};
   // Dynamic chunks: the cost of a pair ranges from a distance test (bounding spheres apart) to
   // GJK/EPA on two many-vertex fragments, and the fragments of a breakage sit in a few rows, so
-  // equal static shares leave one thread waiting for the other (a tenth of a fragmentation run).
+  // equal static shares leave one thread waiting for the other (measured in a fragmentation run).
   // Each pair writes only its own entries: the result does not depend on the schedule.
   Kokkos::parallel_for("oredem::particle_pair_forces",
                        Kokkos::RangePolicy<ExecutionSpace, Kokkos::Schedule<Kokkos::Dynamic>>(

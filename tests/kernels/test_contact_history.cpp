@@ -6,7 +6,11 @@
 
 #include <Kokkos_Core.hpp>
 
+#include <algorithm>
 #include <cstdint>
+#include <map>
+#include <random>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -122,14 +126,14 @@ TEST_CASE("keyed contacts: a checkpoint's contacts find their pairs after the pa
   for (int k = 0; k < 4; ++k) pp_h.push_back(distinct_history(k));
   for (int k = 0; k < 2; ++k) pw_h.push_back(distinct_history(10 + k));
   const std::vector<std::int64_t> slot_id{13, 12, 11, 10};
-  const KeyedContacts pp = keyed_contacts(pp_keys, pp_h, slot_id, true);
-  const KeyedContacts pw = keyed_contacts(pw_keys, pw_h, slot_id, false);
+  const auto id = device_view(slot_id, "test::slot_id");
+  const KeyedContacts pp = keyed_contacts(pp_keys, pp_h, id, true);
+  const KeyedContacts pw = keyed_contacts(pw_keys, pw_h, id, false);
 
   // The lists now: every particle pair of the four slots (lower slot first), and wall pairs of
   // slot 2 with triangles 3 and 4 and of slot 0 with triangle 2.
   const PairList pairs = make_pairs({0, 0, 0, 1, 1, 2}, {1, 2, 3, 2, 3, 3});
   const PairList walls = make_pairs({2, 2, 0}, {3, 4, 2});
-  const auto id = device_view(slot_id, "test::slot_id");
   Kokkos::View<ContactKey*, MemorySpace> keys("test::keys", pairs.num_pairs()), wall_keys("test::wall_keys", walls.num_pairs());
   fill_contact_keys(pairs, id, true, keys);
   fill_contact_keys(walls, id, false, wall_keys);
@@ -151,4 +155,82 @@ TEST_CASE("keyed contacts: a checkpoint's contacts find their pairs after the pa
   CHECK(same_history(hw(0), ContactHistory{}));  // (11, triangle 3): not saved
   CHECK(same_history(hw(1), pw_h[0]));           // (11, triangle 4)
   CHECK(same_history(hw(2), pw_h[1]));           // (13, triangle 2)
+}
+
+TEST_CASE("keyed contacts: thousands of saved contacts grouped on the device as a brute-force pass groups them",
+          "[history]") {
+  // 600 slots holding ids drawn sparsely and shuffled; 4000 distinct saved particle pairs among
+  // 700 ids (some without a slot now: dropped) and 1500 wall pairs. Every kept contact must be in
+  // the row of its lower slot (its key turned round where the slots are in the other order), each
+  // row sorted by its other side, every history with its own key.
+  std::mt19937_64 rng(7);
+  std::vector<std::int64_t> ids(700);
+  for (int k = 0; k < 700; ++k) ids[k] = 3 * k + 1000000007LL * (k % 5);
+  std::shuffle(ids.begin(), ids.end(), rng);
+  const std::vector<std::int64_t> slot_id(ids.begin(), ids.begin() + 600);
+  std::map<std::int64_t, int> slot_of;
+  for (int s = 0; s < 600; ++s) slot_of[slot_id[s]] = s;
+  std::set<std::pair<std::int64_t, std::int64_t>> seen;
+  std::vector<ContactKey> pp_keys, pw_keys;
+  std::uniform_int_distribution<int> pick(0, 699), triangle(0, 49);
+  while (pp_keys.size() < 4000) {
+    const std::int64_t a = ids[pick(rng)], b = ids[pick(rng)];
+    if (a == b || seen.count({a, b}) || seen.count({b, a})) continue;
+    seen.insert({a, b});
+    pp_keys.push_back({a, b});
+  }
+  seen.clear();
+  while (pw_keys.size() < 1500) {
+    const std::int64_t a = ids[pick(rng)], t = triangle(rng);
+    if (seen.insert({a, t}).second) pw_keys.push_back({a, t});
+  }
+  std::vector<ContactHistory> pp_h, pw_h;
+  for (std::size_t k = 0; k < pp_keys.size(); ++k) pp_h.push_back(distinct_history(static_cast<int>(k)));
+  for (std::size_t k = 0; k < pw_keys.size(); ++k) pw_h.push_back(distinct_history(static_cast<int>(k) + 5000));
+  const auto id = device_view(slot_id, "test::slot_id");
+
+  for (const bool particles : {true, false}) {
+    INFO((particles ? "particle pairs" : "wall pairs"));
+    const std::vector<ContactKey>& keys = particles ? pp_keys : pw_keys;
+    const std::vector<ContactHistory>& history = particles ? pp_h : pw_h;
+    // Brute force: the kept contacts by (row, other side).
+    std::map<std::pair<int, int>, int> expected;
+    for (std::size_t c = 0; c < keys.size(); ++c) {
+      const auto a = slot_of.find(keys[c].a);
+      if (a == slot_of.end()) continue;
+      int row = a->second, other = static_cast<int>(keys[c].b);
+      if (particles) {
+        const auto b = slot_of.find(keys[c].b);
+        if (b == slot_of.end()) continue;
+        other = b->second;
+        if (other < row) std::swap(row, other);
+      }
+      expected[{row, other}] = static_cast<int>(c);
+    }
+    const KeyedContacts got = keyed_contacts(keys, history, id, particles);
+    const auto begin = host(got.rows.begin), end = host(got.rows.end), neighbors = host(got.rows.neighbors);
+    const auto pairs = host(got.rows.pairs);
+    const auto k = host(got.keys);
+    const auto h = host(got.history);
+    REQUIRE(static_cast<int>(got.rows.num_rows()) == 600);
+    REQUIRE(static_cast<std::size_t>(neighbors.extent(0)) == expected.size());
+    std::size_t found = 0;
+    int at = 0;
+    for (int r = 0; r < 600; ++r) {
+      REQUIRE(begin(r) == at);
+      REQUIRE(end(r) >= begin(r));
+      at = end(r);
+      for (int e = begin(r); e < end(r); ++e) {
+        if (e > begin(r)) REQUIRE(neighbors(e) > neighbors(e - 1));
+        const auto x = expected.find({r, neighbors(e)});
+        REQUIRE(x != expected.end());
+        ++found;
+        const int p = pairs(e);
+        const ContactKey want = particles ? ContactKey{slot_id[r], slot_id[neighbors(e)]} : ContactKey{slot_id[r], neighbors(e)};
+        CHECK(k(p) == want);
+        CHECK(same_history(h(p), history[x->second]));
+      }
+    }
+    CHECK(found == expected.size());
+  }
 }
