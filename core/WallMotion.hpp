@@ -159,13 +159,21 @@ struct WallMotion {
     return motion_detail::get<index_of<M>>(outer);
   }
 
-  /// \brief Whether \p kind is a prescribed motion (one that compose() accepts).
-  KOKKOS_INLINE_FUNCTION static bool prescribed(int kind, const Storage& s) {
-    return motion_detail::visit(kind, s, [](const auto& m) { return std::decay_t<decltype(m)>::prescribed; });
+  /// \brief Whether the motion of index \p kind is prescribed (one that compose() accepts).
+  static bool prescribed(int kind) {
+    bool p = false;
+    int k = 0;
+    motion_detail::for_each_type(WallMotionList{}, [&](auto m) { p = p || (k++ == kind && decltype(m)::prescribed); });
+    return p;
   }
   /// \brief The case file's name of the motion of index \p kind.
   static const char* type_name(int kind) {
-    return motion_detail::visit(kind, Storage{}, [](const auto& m) { return std::decay_t<decltype(m)>::type; });
+    const char* name = "";
+    int k = 0;
+    motion_detail::for_each_type(WallMotionList{}, [&](auto m) {
+      if (k++ == kind) name = decltype(m)::type;
+    });
+    return name;
   }
   /// \brief The case file's motion types, in the list's order.
   static std::vector<std::string> type_names() {
@@ -180,7 +188,7 @@ struct WallMotion {
   /// std::invalid_argument otherwise (a free spin composes only with a gyration, as
   /// gyration_free_spin).
   static WallMotion compose(const WallMotion& a, const WallMotion& b) {
-    if (a.composed() || b.composed() || !prescribed(a.kind, a.motion) || !prescribed(b.kind, b.motion))
+    if (a.composed() || b.composed() || !prescribed(a.kind) || !prescribed(b.kind))
       throw std::invalid_argument(
           "only prescribed motions compose (translation, rotation, gyration; a free spin composes with a gyration "
           "as gyration_free_spin)");
@@ -238,7 +246,7 @@ struct WallMotion {
   }
   /// \brief The free-spin state (a default FreeSpin for motions without one: what a checkpoint
   /// stores for every wall).
-  FreeSpin spin_state() const {
+  KOKKOS_INLINE_FUNCTION FreeSpin spin_state() const {
     FreeSpin s;
     motion_detail::visit(kind, motion, [&](const auto& m) {
       if constexpr (std::decay_t<decltype(m)>::free_spin) s = m.spin_state();
@@ -248,6 +256,10 @@ struct WallMotion {
   /// \brief Sets the free-spin state; throws std::logic_error for a motion without one.
   void set_spin_state(const FreeSpin& s) {
     if (!has_free_spin()) throw std::logic_error("WallMotion::set_spin_state: the motion has no free spin");
+    assign_spin_state(s);
+  }
+  /// \brief set_spin_state without the check (a no-op for motions without free spin).
+  KOKKOS_INLINE_FUNCTION void assign_spin_state(const FreeSpin& s) {
     motion_detail::visit(kind, motion, [&](auto& m) {
       if constexpr (std::decay_t<decltype(m)>::free_spin) m.spin_state() = s;
     });
