@@ -1,7 +1,8 @@
 #pragma once
 /// \file
 /// \brief What the scene builders draw for each particle from a seeded std::mt19937_64: a uniform
-/// number, a uniform random orientation, and the size class of a size range. The case-file scene
+/// number and a uniform random orientation (core/RandomDraws.hpp), and the size class of a size
+/// range. The case-file scene
 /// (CaseScene.hpp) and the verification cases (cases/verification/driver/) draw the same way, so
 /// a seed means the same particles in both.
 
@@ -9,20 +10,14 @@
 #include <cmath>
 #include <random>
 
+#include "core/RandomDraws.hpp"
 #include "core/Vec3.hpp"
 
 namespace oredem::scene {
 
-/// \brief Uniform in [0, 1) from 53 random bits (the same on every standard library, unlike
-/// std::uniform_real_distribution).
-inline double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
-
-/// \brief A uniformly distributed rotation (Shoemake's method): three draws of uniform01.
-inline Quat random_rotation(std::mt19937_64& rng) {
-  const double u1 = uniform01(rng), u2 = uniform01(rng), u3 = uniform01(rng);
-  const double a = std::sqrt(1 - u1), b = std::sqrt(u1), t2 = 2 * M_PI * u2, t3 = 2 * M_PI * u3;
-  return normalized(Quat{b * std::cos(t3), a * std::sin(t2), a * std::cos(t2), b * std::sin(t3)});
-}
+// The draws every scene shares with the inlets (core/RandomDraws.hpp).
+using oredem::random_rotation;
+using oredem::uniform01;
 
 /// \brief Number of size classes a size range is binned into (at most; fewer for fewer particles).
 constexpr int kMaxSizeClasses = 64;
