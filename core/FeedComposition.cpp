@@ -167,13 +167,16 @@ FeedSizeDistribution::FeedSizeDistribution(std::vector<SizeClass> pieces) : piec
   number_below_.insert(number_below_.end(), cumulative.begin(), cumulative.end());
 }
 
+std::size_t FeedSizeDistribution::piece_at(double size) const {
+  const auto it = std::upper_bound(pieces_.begin(), pieces_.end(), size,
+                                   [](double s, const SizeClass& p) { return s < p.lower; });
+  return static_cast<std::size_t>(it - pieces_.begin()) - 1;
+}
+
 double FeedSizeDistribution::mass_passing(double size) const {
   if (!(size > min_size())) return 0;
   if (size >= max_size()) return 1;
-  // The last piece that starts at or below size.
-  const auto it = std::upper_bound(pieces_.begin(), pieces_.end(), size,
-                                   [](double s, const SizeClass& p) { return s < p.lower; });
-  const std::size_t k = static_cast<std::size_t>(it - pieces_.begin()) - 1;
+  const std::size_t k = piece_at(size);
   const SizeClass& p = pieces_[k];
   if (size >= p.upper) return mass_below_[k] + p.mass_fraction;  // in a gap after piece k
   return mass_below_[k] + p.mass_fraction * std::log(size / p.lower) / std::log(p.upper / p.lower);
@@ -182,9 +185,7 @@ double FeedSizeDistribution::mass_passing(double size) const {
 double FeedSizeDistribution::number_passing(double size) const {
   if (!(size > min_size())) return 0;
   if (size >= max_size()) return 1;
-  const auto it = std::upper_bound(pieces_.begin(), pieces_.end(), size,
-                                   [](double s, const SizeClass& p) { return s < p.lower; });
-  const std::size_t k = static_cast<std::size_t>(it - pieces_.begin()) - 1;
+  const std::size_t k = piece_at(size);
   const SizeClass& p = pieces_[k];
   const double in_piece = number_below_[k + 1] - number_below_[k];
   if (size >= p.upper) return number_below_[k + 1];

@@ -82,6 +82,8 @@ class FeedSizeDistribution {
 
  private:
   explicit FeedSizeDistribution(std::vector<SizeClass> pieces);
+  /// The last piece that starts below \p size (min_size() < size < max_size()).
+  std::size_t piece_at(double size) const;
 
   std::vector<SizeClass> pieces_;        // in increasing order, not overlapping
   std::vector<double> mass_below_;       // mass fraction below each piece's lower size
