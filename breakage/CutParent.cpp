@@ -15,34 +15,80 @@
 #include "breakage/fragmenter/Fragmenter.hpp"
 #include "core/SieveSize.hpp"
 
-// Calibration (CutOptions defaults: radius_scale 0.62, radius_exponent 1, volume_factor 1,
-// max_tries 16). Found by a scan (today `oredem report cut-progeny --options RS,GAMMA,VF`): 200
-// primary breakages of spec shape #1 (copper ore, t10 = 1.9 %) per setting, when the progeny was
-// still truncated at max(x_min, r_b d), at x_min = d/10 and at x_min = d/22 (truncation d/20); the
-// mass-weighted cumulative sieve-size distribution of all cells (fragments + fines) compared with
-// the requested truncated progeny at the t-series points above the truncation; the figure of
-// merit was the worst deviation in percentage points over both settings.
-//  - volume_factor: the cells' volume / sieve size^3 is 0.32-0.47 (per requested size), close to the
-//    parent's own (shape #1: 0.40), so seeds are counted with the parent's V / d^3 (factor 1;
-//    0.75 and 1.25 were worse). Fixed first.
-//  - radius_scale: the result is steep in it. Small seed spheres leave gaps that the Laguerre
-//    cells of the small seeds take (radius_scale 0.4: the fine end is 30-40 pp too fine); large
-//    ones overlap until small seeds are hidden and their volume goes to the coarse cells (0.7: the
-//    top point 20 pp too coarse). With 64 packing tries the best was 0.55 (worst 4-5.6 pp); with
-//    16 tries (less time in pack_seed_spheres, which was 18 % of a cut) 0.62 gives worst 1.9, 2.8
-//    and 2.4 pp on three independent samples of 200 breakages (0.60: 3.9, 2.4, 5.9 pp).
-//  - radius_exponent (radius ~ s^gamma): 1.3 and 1.6 were worse at every radius_scale tried.
-// Check on a sample not used for the choice (the [psd] test, 100 breakages from seed 20000),
-// percent passing d/1.2, d/1.5, d/2, d/4, d/10 requested -> got (the same at every x_min up to
-// d/10 now that the truncation is r_b d = d/20):
-//   48.7 -> 47.5, 20.0 -> 21.2, 13.2 -> 10.4, 3.3 -> 3.9, 0.73 -> 0.51
-// Shapes #2-#4 (not calibrated; `oredem report cut-progeny` prints them, measured then):
-// within 10 pp but barely: the flat #2 worst (+9.4 pp at d/1.5, +9.4 at d/1.2: too fine),
-// #3 +8.6 pp at d/1.5, #4 -6.0 pp at d/1.2 (too coarse).
-// About 20 % of the seeds are hidden at these settings (17 seeds give about 14 cells at d/10,
-// 51 give 36 at d/22); that is part of the calibration, not a loss: the cells still partition
-// the parent. Only shape #1 and copper ore were calibrated; the other materials' progenies (all
-// with t10 of 1.3-2.1 %) were not checked.
+// Calibration (calibrated_cut below; spec section 4: "calibrate the seed radii so that the cells'
+// sieve sizes follow the requested progeny").
+//
+// What is matched: the percent of the parent's volume in cells (fragments + fines) whose sieve
+// size passes d/n, against the truncated progeny asked for (copper ore's primary progeny at r_b =
+// 0.05, truncated at d/20 and renormalised: what every Tavares cut is asked for), at d/1.2, d/1.5,
+// d/2, d/4 and d/10, as breakage/CutProgenyCheck measures it. The figure of merit is the error
+// RELATIVE to the requested value at each point (the verification's t4 and t10 are 3.3 % and
+// 0.73 % of a cut, where an error of 1 pp is 30-140 %): the mean of ln(got / requested)^2 with
+// weight 2 at d/4 and d/10, 1 at d/1.2, d/1.5, d/2 and 0.3 at d/3, d/6, plus half the square of
+// the worst of the five, plus a small penalty on more than 65 seeds a cut (the cost).
+//
+// Two kinds of parent (CutParentKind), calibrated apart: the same seeds cut a Laguerre cell
+// differently from a generated shape (uncalibrated, a fragment parent gives 1.7-1.8x the
+// requested passing d/4 where shape #1 gives 1.2x), and fragments are the parents of nearly all
+// cuts once re-breakage starts (98 % at 3000 J/kg in the drop weight). "original": spec shape #1;
+// "fragment": the largest cell of a first cut of shape #1, rescaled to sieve size d (the DEM cuts
+// any particle born of a breakage as a fragment, engine/stages/Breakage.cpp).
+//
+// The levers, all deterministic functions of the requested sizes (the streams per parent are
+// unchanged): the seed radii (radius_scale * s * (s/d)^(radius_exponent - 1)), the seed count's
+// volume factor, and a pre-distortion of the request handed to draw_fragment_sizes: a weight on
+// the mass of each progeny segment (ProgenyCorrection) and a tilt of the sizes within it
+// (ProgenyTilt). The Laguerre cells move mass between segments (the cells of small seeds come out
+// coarser than the seeds, those of mid-size seeds finer), so one radius scale cannot give d/4 and
+// d/10 together (cases/verification/studies/PROGENY_HIGH_ENERGY.md, E2); the weights and tilts
+// undo part of that transfer. Found by a Nelder-Mead search (common random numbers: the same parents and seeds at
+// each trial; `oredem report cut-progeny --options/--correction/--tilt` evaluates one trial,
+// `--calibrate N` does the plain fixed-point form of the weights' update) on parents and cut
+// seeds from 1, x_min = d/22: 400 parents a trial (original), 500 (fragment). A radius multiplier
+// by seed size on five knots did not improve on the power law and was dropped.
+//
+// Result, percent passing d/n (relative error), 1000 parents each, x_min = d/22; "old" is the
+// previous single calibration (radius_scale 0.62, radius_exponent 1, volume_factor 1, no
+// correction), the same for both kinds:
+//   d/n                      1.2          1.5          2            4            10
+//   requested                48.70        19.98        13.24        3.30         0.73
+// calibration sample (parents from 1):
+//   original, new            48.57 (-0%)  20.46 (+2%)  13.01 (-2%)  3.57 (+8%)   0.76 (+5%)
+//   fragment, new            49.89 (+3%)  23.80 (+19%) 11.22 (-15%) 3.83 (+16%)  0.65 (-11%)
+// check sample (parents from 20000, not used in the search; standard errors 1.1-1.3, 0.5,
+// 0.3-0.4, 0.13, 0.03-0.04 pp):
+//   original, old            47.32 (-3%)  20.18 (+1%)  10.82 (-18%) 3.89 (+18%)  0.54 (-25%)
+//   original, new            47.33 (-3%)  20.43 (+2%)  12.34 (-7%)  3.35 (+2%)   0.73 (+1%)
+//   fragment, old            43.42 (-11%) 22.96 (+15%) 14.57 (+10%) 5.53 (+68%)  0.48 (-33%)
+//   fragment, new            48.25 (-1%)  23.39 (+17%) 10.74 (-19%) 3.83 (+16%)  0.66 (-9%)
+// Reported, not matched (check sample, new / old): d/3 requested 7.42: original 6.38 / 6.17,
+// fragment 6.24 / 8.57; d/6 2.16: 1.90 / 2.12, 2.04 / 2.81; d/15 0.30: 0.16 / 0.10, 0.13 / 0.07;
+// d/20 (the truncation, requested 0): 0.04 / 0.03. The fine end below d/10 stays coarse (d/15
+// -50 to -60 %): a segment's weight sets its mass, not where in it the cells fall.
+// What is left for fragment parents: +17 % at d/1.5 with -19 % at d/2 (the second-largest cell
+// of a fragment comes out too small: mass from [d/1.5, d/1.2] lands in [d/2, d/1.5]); no setting of
+// these levers found did better at both without losing d/4 (the search's compromise).
+// Cost: about 65 (original) and 71 (fragment) seeds a cut against 48 (x_min = d/22), the time a
+// cut 1.2 -> 1.6 ms (original) and 1.55 -> 2.0 ms (fragment) in the report on the shared machine;
+// at x_min = d/15 (BM_Breakage's setting) 1.45 -> 1.9 and 1.8 -> 1.9 ms.
+// Shapes #2-#4 and the fragments of them (not calibrated; `oredem report cut-progeny --shape N
+// [--parent fragment]`), 400 parents from 20000, relative error at d/1.2, d/1.5, d/2, d/4, d/10:
+//   relative error at            d/1.2   d/1.5   d/2     d/4     d/10     (old calibration)
+//   #2 original                 +20 %   +44 %   +17 %   +26 %   +12 %    (+18 +42 +9 +42 -12)
+//   #2 fragment                  +8 %   +20 %   -18 %   +19 %   -11 %    (+3 +28 +20 +87 -26)
+//   #3 original                  +6 %   +52 %   +57 %  +110 %   -13 %    (+3 +43 +41 +138 -54)
+//   #3 fragment                  +0 %   +25 %    -0 %   +55 %    -4 %    (-9 +28 +27 +112 -39)
+//   #4 original                 -12 %   +15 %   +28 %   +68 %    -1 %    (-14 +11 +13 +88 -35)
+//   #4 fragment                 +15 %   +23 %    -9 %   +43 %    -5 %    (+5 +29 +24 +105 -33)
+// Better than before at d/4 and d/10 for every shape, worse at d/2 for the originals of #3 and #4;
+// shapes #2-#4 would need their own calibration (the DEM has no shape kind for it: a case of
+// such shapes gets shape #1's).
+// Volumes and mass: the cells partition the parent whatever the seeds (volumes of fragments
+// plus fines sum to the parent's to round-off); the weights and tilts change which sizes are
+// drawn, not the partition. Packing: 16 tries per seed sphere (kept from the previous calibration,
+// which chose it over 64 for the time in pack_seed_spheres; not searched here). Some of the
+// seeds, small ones, own no cell (hidden by larger overlapping spheres): part of the calibration.
+// Only copper ore was calibrated (the other ores' primary progenies have t10 1.3-2.1 %, r_b 0.05).
 
 namespace oredem::breakage {
 namespace {
@@ -108,6 +154,17 @@ fragmenter::Polyhedron to_fragmenter(const ConvexPolyhedron& p) {
 }
 
 }  // namespace
+
+const CutCalibration& calibrated_cut(CutParentKind kind) {
+  // See the calibration note at the top of this file.
+  static const CutCalibration original{
+      0.6287, 1.008, 0.9833, {1, 1.101, 0.4935, 1.836, 0.1735, 1.038, 1.038, 1.038}, {0, 0, 0, 0, 0, 0, 0, 0}};
+  static const CutCalibration fragment{
+      0.7001, 1.280, 0.7292, {1, 3.216, 1.105, 4.124, 1.550, 2.034, 2.034, 2.034}, {0, 0.920, -0.091, 0.939, -0.051, 0, 0, 0}};
+  return kind == CutParentKind::fragment ? fragment : original;
+}
+
+const ProgenyCorrection& calibrated_progeny_correction(CutParentKind kind) { return calibrated_cut(kind).correction; }
 
 bool polyhedron_from_cell(const std::vector<Vec3>& in_vertices, const std::vector<std::vector<int>>& in_faces,
                           ConvexPolyhedron& out) {
@@ -293,7 +350,8 @@ bool polyhedron_from_cell(const std::vector<Vec3>& in_vertices, const std::vecto
 }
 
 std::vector<double> draw_fragment_sizes(const TruncatedProgenyDistribution& progeny, double parent_size,
-                                        double parent_volume, double volume_factor, std::uint64_t seed) {
+                                        double parent_volume, double volume_factor, std::uint64_t seed,
+                                        const ProgenyCorrection* correction, const ProgenyTilt* tilt) {
   std::vector<double> sizes;
   // A zero truncation (r_b = 0 and no x_min) would make the finest class reach size 0: its
   // lower edge is floored at 1e-3 d (the finest class takes all the volume left, so no mass is
@@ -301,14 +359,21 @@ std::vector<double> draw_fragment_sizes(const TruncatedProgenyDistribution& prog
   const double x_min = std::max(progeny.min_size, 1e-3 * parent_size);
   if (!(x_min < parent_size) || !(parent_volume > 0) || !(volume_factor > 0)) return sizes;
   // Size classes: the distribution's points inside (x_min, d), coarse to fine.
+  // segment[c]: the progeny segment (between points k and k + 1) class c lies in.
   std::vector<double> edges{parent_size};
+  std::vector<int> segment{0};
   for (int k = 1; k < ProgenyDistribution::kNumPoints; ++k)
-    if (progeny.full.size[k] > x_min && progeny.full.size[k] < parent_size) edges.push_back(progeny.full.size[k]);
+    if (progeny.full.size[k] > x_min && progeny.full.size[k] < parent_size) {
+      edges.push_back(progeny.full.size[k]);
+      segment.push_back(k);
+    }
   edges.push_back(x_min);
   const int nc = static_cast<int>(edges.size()) - 1;
   std::vector<double> fraction(nc);
-  for (int c = 0; c < nc; ++c)
+  for (int c = 0; c < nc; ++c) {
     fraction[c] = std::max(0.0, progeny.cumulative_passing(edges[c]) - progeny.cumulative_passing(edges[c + 1])) / 100.0;
+    if (correction) fraction[c] *= (*correction)[std::min<int>(segment[c], static_cast<int>(correction->size()) - 1)];
+  }
   // Within class [a, b] the mass is uniform in ln s, so the number density is ~ s^-3 per ln s:
   // s = (a^-3 - u (a^-3 - b^-3))^(-1/3), and E[s^3] = ln(b/a) / ((a^-3 - b^-3) / 3).
   std::mt19937_64 rng(mix(seed));
@@ -318,7 +383,14 @@ std::vector<double> draw_fragment_sizes(const TruncatedProgenyDistribution& prog
   for (int c = 0; c < nc; ++c) {
     const double b = edges[c], a = edges[c + 1];
     const double ia3 = 1.0 / (a * a * a), ib3 = 1.0 / (b * b * b);
-    const double mean_s3 = std::log(b / a) / ((ia3 - ib3) / 3.0);
+    // A tilt tau (ProgenyTilt) makes the mass density in ln s ~ s^tau within the class: number
+    // density ~ s^(q - 1), q = tau - 3, s = (a^q + u (b^q - a^q))^(1/q),
+    // E[s^3] = ((b^tau - a^tau) / tau) / ((b^q - a^q) / q). tau = 0 is the plain case above.
+    const double tau = tilt ? (*tilt)[std::min<int>(segment[c], static_cast<int>(tilt->size()) - 1)] : 0.0;
+    const bool tilted = tau != 0.0 && std::abs(tau - 3.0) > 1e-6;
+    const double q = tau - 3.0, aq = tilted ? std::pow(a, q) : 0.0, bq = tilted ? std::pow(b, q) : 0.0;
+    const double mean_s3 = tilted ? ((std::pow(b, tau) - std::pow(a, tau)) / tau) / ((bq - aq) / q)
+                                  : std::log(b / a) / ((ia3 - ib3) / 3.0);
     const double share = rest_fraction > 0 ? std::min(1.0, fraction[c] / rest_fraction) : 1.0;
     rest_fraction -= fraction[c];
     const double target = std::max(0.0, rest_volume) * (c + 1 == nc ? 1.0 : share);
@@ -326,7 +398,8 @@ std::vector<double> draw_fragment_sizes(const TruncatedProgenyDistribution& prog
     double whole = std::floor(expected);
     if (u01(rng) < expected - whole) whole += 1;
     for (int i = 0; i < static_cast<int>(whole); ++i) {
-      const double s = std::pow(ia3 - u01(rng) * (ia3 - ib3), -1.0 / 3.0);
+      const double s = tilted ? std::pow(aq + u01(rng) * (bq - aq), 1.0 / q)
+                              : std::pow(ia3 - u01(rng) * (ia3 - ib3), -1.0 / 3.0);
       sizes.push_back(s);
       rest_volume -= volume_factor * s * s * s;
     }
@@ -391,12 +464,17 @@ CutResult cut_parent(const ConvexPolyhedron& parent, double parent_size, const P
   const double parent_volume = polyhedron_volume(parent);
   if (!(parent_volume > 0)) return result;
 
-  const double volume_factor = options.volume_factor * parent_volume / (parent_size * parent_size * parent_size);
+  const CutCalibration& calibration = calibrated_cut(options.parent);
+  const double volume_factor = options.volume_factor.value_or(calibration.volume_factor) * parent_volume /
+                               (parent_size * parent_size * parent_size);
   // Fragment sizes; a draw of fewer than two seeds (possible for a coarse progeny) is redrawn
   // from the next stream, a few times at most.
+  const ProgenyCorrection& correction =
+      options.correction ? *options.correction : calibration.correction;
+  const ProgenyTilt& tilt = options.tilt ? *options.tilt : calibration.tilt;
   for (std::uint64_t attempt = 0; attempt < 16 && result.requested_sizes.size() < 2; ++attempt)
     result.requested_sizes =
-        draw_fragment_sizes(progeny, parent_size, parent_volume, volume_factor, mix(seed) + attempt);
+        draw_fragment_sizes(progeny, parent_size, parent_volume, volume_factor, mix(seed) + attempt, &correction, &tilt);
   if (result.requested_sizes.size() < 2) {
     result.requested_sizes.clear();
     return result;
@@ -408,11 +486,12 @@ CutResult cut_parent(const ConvexPolyhedron& parent, double parent_size, const P
   const fragmenter::Polyhedron fparent = to_fragmenter(parent);
   std::vector<fragmenter::Cell> cells;
   std::vector<double> radii(result.requested_sizes.size());
-  double scale = options.radius_scale;
+  double scale = options.radius_scale.value_or(calibration.radius_scale);
+  const double radius_exponent = options.radius_exponent.value_or(calibration.radius_exponent);
   for (int attempt = 0; attempt < 4 && cells.size() < 2; ++attempt, scale *= 0.8) {
     for (std::size_t i = 0; i < radii.size(); ++i) {
       const double s = result.requested_sizes[i];
-      radii[i] = scale * s * std::pow(s / parent_size, options.radius_exponent - 1.0);
+      radii[i] = scale * s * std::pow(s / parent_size, radius_exponent - 1.0);
     }
     const std::vector<fragmenter::Point> centres =
         fragmenter::pack_seed_spheres(fparent, radii, mix(seed ^ 0x5bd1e995ULL) + attempt, options.max_tries);

@@ -10,7 +10,9 @@
 ///
 /// Plain host code (no Kokkos kernels, no CGAL in this header).
 
+#include <array>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "breakage/Parameters.hpp"
@@ -45,16 +47,61 @@ struct CutResult {
   int hull_fallbacks = 0;               ///< cells made valid only by convex_hull of their vertices
 };
 
-/// \brief Tuning of cut_parent (the defaults are the calibrated values, see CutParent.cpp).
-struct CutOptions {
-  /// Seed sphere radius = radius_scale * s * (s / d)^(radius_exponent - 1) for a requested size s
-  /// of a parent of size d (radius_exponent 1: proportional to the size).
+/// \brief What kind of parent is cut: the cells of a Laguerre cut are not shaped like the
+/// generated particle shapes, and the same seed radii cut them differently (a fragment parent
+/// gives 1.8x the requested passing d/4 where a spec shape #1 gives 1.2x, uncorrected), so each
+/// kind has its own calibrated tuning (CutParent.cpp). The DEM cuts an original particle as
+/// `original` and any fragment (a particle born of a breakage) as `fragment`. The tuning was made
+/// on copper ore's primary progeny; it is applied to every model's progeny (not checked for the
+/// Ab-t10 model's).
+enum class CutParentKind { original, fragment };
+
+/// \brief Weights on the requested progeny's mass in each of its size segments, handed to
+/// draw_fragment_sizes: segment k lies between the progeny's points k and k + 1 (d/1.2^0..:
+/// [d/1.2, d], [d/1.5, d/1.2], [d/2, d/1.5], [d/4, d/2], [d/10, d/4], [d/25, d/10], ...; the
+/// truncation r_b d cuts the finest one). The drawn mass of segment k is taken proportional to
+/// w_k f_k (f_k the requested one), so the weights only matter relative to each other; all ones:
+/// no correction.
+using ProgenyCorrection = std::array<double, ProgenyDistribution::kNumPoints - 1>;
+
+/// \brief The shape of the drawn sizes within each segment of the progeny (as ProgenyCorrection):
+/// the mass density in ln s within segment k is taken ~ s^tau_k (0: uniform in ln s, the
+/// distribution's own shape; positive: the segment's seeds drawn nearer its top).
+using ProgenyTilt = std::array<double, ProgenyDistribution::kNumPoints - 1>;
+
+/// \brief The calibrated tuning of the cut for one parent kind (CutParent.cpp, where the numbers
+/// and how they were found are recorded): seed radii and counts, and the progeny correction.
+struct CutCalibration {
   double radius_scale = 0.62;
   double radius_exponent = 1.0;
+  double volume_factor = 1.0;
+  ProgenyCorrection correction{1, 1, 1, 1, 1, 1, 1, 1};
+  ProgenyTilt tilt{0, 0, 0, 0, 0, 0, 0, 0};
+};
+
+/// \brief The calibrated tuning for a parent kind.
+const CutCalibration& calibrated_cut(CutParentKind kind);
+/// \brief Its progeny correction (calibrated_cut(kind).correction).
+const ProgenyCorrection& calibrated_progeny_correction(CutParentKind kind);
+
+/// \brief Tuning of cut_parent. Unset optionals take the calibrated value of the parent kind
+/// (calibrated_cut, see CutParent.cpp).
+struct CutOptions {
+  /// The kind of parent, which selects the calibrated tuning.
+  CutParentKind parent = CutParentKind::original;
+  /// A progeny correction to use instead of the calibrated one (calibration, tests, the report);
+  /// all ones: the request handed to the draw as it is.
+  std::optional<ProgenyCorrection> correction;
+  /// A within-segment tilt to use instead of the calibrated one (all zeros: none).
+  std::optional<ProgenyTilt> tilt;
+  /// Seed sphere radius = radius_scale * s * (s / d)^(radius_exponent - 1) for a requested size s
+  /// of a parent of size d (radius_exponent 1: proportional to the size).
+  std::optional<double> radius_scale;
+  std::optional<double> radius_exponent;
   /// Volume of a fragment of sieve size s taken as volume_factor * (V / d^3) * s^3, V / d^3 the
   /// parent's own volume per size cubed (fragments taken as similar to the parent), when the
   /// number of seeds of each size is counted from its mass fraction of the parent's volume.
-  double volume_factor = 1.0;
+  std::optional<double> volume_factor;
   /// Random sequential packing: tries per seed sphere (fragmenter::pack_seed_spheres).
   int max_tries = 16;
   /// A cell with volume < min_shape_factor * sieve_size^3 (a flat sliver, which would be a
@@ -91,8 +138,13 @@ CutResult cut_parent(const ConvexPolyhedron& parent, double parent_size, const P
 /// (floor plus a Bernoulli draw of the fraction, so the expected volume is exact), its sizes are
 /// drawn within the class from the number density that makes the mass uniform in ln s (the
 /// distribution is linear in ln s between its points). The finest class takes the rest.
+/// \p correction (optional) weights the classes' fractions by the weight of the progeny segment
+/// each class lies in (ProgenyCorrection); \p tilt (optional) tilts the sizes' distribution
+/// within each class (ProgenyTilt).
 std::vector<double> draw_fragment_sizes(const TruncatedProgenyDistribution& progeny, double parent_size,
-                                        double parent_volume, double volume_factor, std::uint64_t seed);
+                                        double parent_volume, double volume_factor, std::uint64_t seed,
+                                        const ProgenyCorrection* correction = nullptr,
+                                        const ProgenyTilt* tilt = nullptr);
 
 /// \brief What one cell (vertices, CCW outward loops, exact volume and centroid) becomes: a
 /// fragment (returns true; piece.polyhedron valid for ShapeStore::add) or a fine (false; polyhedron

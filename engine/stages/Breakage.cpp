@@ -282,9 +282,13 @@ void Simulation::replace_broken() {
       if (body[k].num_faces() == 0) return;
       try {
         // The progeny of its model (Tavares: the primary one, (3.44); Ab-t10: t10 (3.40) at E_cum').
+        // A fragment (a Laguerre cell of an earlier cut: its origin is another particle) is cut
+        // with the fragment parents' calibration (breakage/CutParent.cpp).
+        breakage::CutOptions options;
+        options.parent = p.origin != p.id ? breakage::CutParentKind::fragment : breakage::CutParentKind::original;
         breakage::visit_breakage_model(library_.materials.at(p.material).props, [&](const auto& model) {
           cuts[k] = breakage::cut_parent(body[k], p.size, model.progeny(p.state, p.size), model.min_breakage_ratio(),
-                                         settings_.breakage_min_size, cut_seed(settings_.breakage_seed, p.id));
+                                         settings_.breakage_min_size, cut_seed(settings_.breakage_seed, p.id), options);
         });
       } catch (...) {
         failed[k] = std::current_exception();

@@ -335,6 +335,9 @@ TEST_CASE("oredem report cut-progeny: a table per shape and x_min, one-line erro
   check_one_line_error(d, "report cut-progeny --shape 5", "--shape");
   check_one_line_error(d, "report cut-progeny --options 0.6,1", "--options");
   check_one_line_error(d, "report cut-progeny --x-min-ratio ten", "--x-min-ratio");
+  check_one_line_error(d, "report cut-progeny --parent cell", "--parent");
+  check_one_line_error(d, "report cut-progeny --correction 1,2", "--correction");
+  check_one_line_error(d, "report cut-progeny --ratios 2,x", "--ratios");
   // One shape and two x_min ratios: two rows, each with the requested and the measured percent
   // passing at the same sizes.
   const std::string cmd = "cd '" + d.string() + "' && '" + std::string(OREDEM_EXE) +

@@ -174,7 +174,7 @@ breakage::CutProgenyComparison compare_psd(double d, double x_min, const breakag
 
 // The verification settings: single impact (x_min = d/10) and drop weight (x_min = d/22, r_b =
 // 0.05 truncates at d/20). The samples (parent shapes and cut seeds from 20000) are not those the
-// calibration was chosen on (from 1, 5000 and 9000).
+// calibration was chosen on (from 1).
 TEST_CASE("cut_parent: 100 primary breakages follow the truncated progeny within 10 pp", "[cut_parent][psd]") {
   const double d = 0.01;
   for (double ratio : {10.0, 22.0}) {
@@ -184,11 +184,54 @@ TEST_CASE("cut_parent: 100 primary breakages follow the truncated progeny within
     // 10 pp is the brief's tolerance. The sampling error of 100 breakages is largest at d/1.2,
     // where a breakage has either one cell above d/1.2 (about 70 % of the parent) or none: the
     // standard deviation of the mean is about 0.35 / sqrt(100) = 3.5 pp, so 10 pp is about three of
-    // them; the calibration's worst point over three samples of 200 was 2.8 pp.
+    // them; the calibration's worst point on its check sample of 1000 is 1.4 pp. The relative bound
+    // is the next test.
     for (std::size_t k = 0; k < c.ratio.size(); ++k) {
       INFO("x_min d/" << ratio << ", passing d/" << c.ratio[k] << ": requested " << c.requested[k] << " %, got "
                       << c.measured[k] << " %");
       CHECK(std::abs(c.measured[k] - c.requested[k]) <= 10.0);
+    }
+  }
+}
+
+// The calibration's own figure of merit (CutParent.cpp): the error relative to the requested
+// value at each sieve point, for the two kinds of parent the DEM cuts: an original (spec shape
+// #1) and a fragment (the largest Laguerre cell of a first cut of shape #1, scaled to d, cut with
+// the fragment calibration), on parents and cut seeds from 20000, apart from the calibration's
+// (from 1). The bound at each point is the calibration's residual there on its own sample of 1000
+// (rounded up) plus three standard errors of this sample's estimate (the ratio
+// estimator over the cuts, CutProgenyComparison::standard_error): what sampling alone can add
+// when the seeds change. At these sample sizes a standard error is 3-4 % of the value at d/1.2 to
+// d/2 and 4-6 % at d/4 and d/10, so the bounds are 9-22 % (original) and 13-35 % (fragment). The
+// old single calibration (radius scale 0.62, no correction) fails them at four points: original
+// d/2 (-18 %) and d/10 (-25 %), fragment d/4 (+73 %) and d/10 (-29 %).
+TEST_CASE("cut_parent: originals and fragments follow the requested progeny within a relative bound",
+          "[cut_parent][psd]") {
+  const double d = 0.01;
+  struct Kind {
+    bool fragment;
+    int breakages;
+    std::array<double, 5> residual;  // |got / requested - 1| on the calibration sample, d/1.2 .. d/10
+  };
+  const std::vector<double> ratios{1.2, 1.5, 2, 4, 10};
+  // Residuals of the calibration on its sample (1000 parents from seed 1; CutParent.cpp), rounded
+  // up: original -0.3, +2.4, -1.8, +8.3, +5.1 %; fragment +2.5, +19.1, -15.2, +16.0, -11.0 %.
+  const Kind kinds[] = {{false, 1000, {0.01, 0.03, 0.02, 0.09, 0.06}}, {true, 500, {0.03, 0.20, 0.16, 0.17, 0.12}}};
+  for (const Kind& kind : kinds) {
+    breakage::CutProgenySample sample;
+    sample.fragment_parent = kind.fragment;
+    sample.ratios = ratios;
+    const breakage::CutProgenyComparison c =
+        breakage::compare_cut_progeny(copper(), sample, d, d / 22, kind.breakages, 20000);
+    CHECK(c.cuts == kind.breakages);
+    CHECK(c.invalid == 0);
+    for (std::size_t k = 0; k < ratios.size(); ++k) {
+      const double bound = kind.residual[k] + 3 * c.standard_error[k] / c.requested[k];
+      INFO((kind.fragment ? "fragment" : "original") << " parents, passing d/" << ratios[k] << ": requested "
+                                                     << c.requested[k] << " %, got " << c.measured[k] << " +- "
+                                                     << c.standard_error[k] << " %, relative error "
+                                                     << c.measured[k] / c.requested[k] - 1 << ", bound " << bound);
+      CHECK(std::abs(c.measured[k] / c.requested[k] - 1) <= bound);
     }
   }
 }
