@@ -9,17 +9,17 @@
 # 96 per energy) and what it can see:
 # - one energy above E50 (P0 >= 0.5 at 5.5 mm is E >= about 560 J/kg; here P0 = 0.65), where the
 #   spec bars t4 and t2, with 288 particles. The higher energies are barred at full size only
-#   (drop_weight_fragmentation.yaml, scripts/verify): there the DEM's t4 lies 12-23% above the
-#   model at 1000-3000 J/kg at x_min 0.25 mm, inside the bar but too close to it for a CI sample
-#   to tell a defect from chance, and at this case's x_min 14-38% above it at 1500-3000 J/kg.
+#   (drop_weight_fragmentation.yaml, scripts/verify): there the DEM's t4 lies above the model by
+#   a margin that grows with energy (re-breakage; cases/verification/studies/PROGENY_HIGH_ENERGY.md),
+#   more at this case's x_min than at 0.25 mm, too close to the bar for a CI sample to tell a
+#   defect from chance.
 # - x_min = 0.55 mm (d/10, as the single impacts) instead of 0.25 mm: a 20-fold shorter run
 #   (fewer, larger fragments, a 2.2 times longer timestep). The progeny a cut asks for does not
 #   depend on x_min (it is truncated at r_b d), and t4 and t2 are measured at d/4 = 1.4 mm and
 #   d/2 = 2.75 mm, so cells below x_min pass both sieves whether they stay or leave as tracked
 #   fines. What x_min changes is mechanical: fines that leave no longer carry load between the
 #   weight and the larger fragments, which then break more. At 750 J/kg, where a broken particle
-#   breaks about once, that is small (t4 9.0-9.4 % here against 9.4 % at full size); at 3000 J/kg
-#   it makes t4 34 % against 30 % (cases/verification/RESULTS.md).
+#   breaks about once, that is small; at 3000 J/kg it adds a few points of t4 (the study above).
 materials_file: ../materials.yaml
 verification:
   type: drop_weight_fragmentation
