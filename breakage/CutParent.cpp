@@ -164,7 +164,6 @@ const CutCalibration& calibrated_cut(CutParentKind kind) {
   return kind == CutParentKind::fragment ? fragment : original;
 }
 
-const ProgenyCorrection& calibrated_progeny_correction(CutParentKind kind) { return calibrated_cut(kind).correction; }
 
 bool polyhedron_from_cell(const std::vector<Vec3>& in_vertices, const std::vector<std::vector<int>>& in_faces,
                           ConvexPolyhedron& out) {
@@ -385,12 +384,15 @@ std::vector<double> draw_fragment_sizes(const TruncatedProgenyDistribution& prog
     const double ia3 = 1.0 / (a * a * a), ib3 = 1.0 / (b * b * b);
     // A tilt tau (ProgenyTilt) makes the mass density in ln s ~ s^tau within the class: number
     // density ~ s^(q - 1), q = tau - 3, s = (a^q + u (b^q - a^q))^(1/q),
-    // E[s^3] = ((b^tau - a^tau) / tau) / ((b^q - a^q) / q). tau = 0 is the plain case above.
+    // E[s^3] = ((b^tau - a^tau) / tau) / ((b^q - a^q) / q). tau = 0 is the plain case above;
+    // tau = 3 (q = 0) is the limit s = a (b / a)^u, E[s^3] = ((b^3 - a^3) / 3) / ln(b / a).
     const double tau = tilt ? (*tilt)[std::min<int>(segment[c], static_cast<int>(tilt->size()) - 1)] : 0.0;
-    const bool tilted = tau != 0.0 && std::abs(tau - 3.0) > 1e-6;
-    const double q = tau - 3.0, aq = tilted ? std::pow(a, q) : 0.0, bq = tilted ? std::pow(b, q) : 0.0;
-    const double mean_s3 = tilted ? ((std::pow(b, tau) - std::pow(a, tau)) / tau) / ((bq - aq) / q)
-                                  : std::log(b / a) / ((ia3 - ib3) / 3.0);
+    const double q = tau - 3.0;
+    const bool log_uniform = std::abs(q) < 1e-9, tilted = tau != 0.0 && !log_uniform;
+    const double aq = tilted ? std::pow(a, q) : 0.0, bq = tilted ? std::pow(b, q) : 0.0;
+    const double mean_s3 = log_uniform ? ((b * b * b - a * a * a) / 3.0) / std::log(b / a)
+                           : tilted    ? ((std::pow(b, tau) - std::pow(a, tau)) / tau) / ((bq - aq) / q)
+                                       : std::log(b / a) / ((ia3 - ib3) / 3.0);
     const double share = rest_fraction > 0 ? std::min(1.0, fraction[c] / rest_fraction) : 1.0;
     rest_fraction -= fraction[c];
     const double target = std::max(0.0, rest_volume) * (c + 1 == nc ? 1.0 : share);
@@ -398,8 +400,10 @@ std::vector<double> draw_fragment_sizes(const TruncatedProgenyDistribution& prog
     double whole = std::floor(expected);
     if (u01(rng) < expected - whole) whole += 1;
     for (int i = 0; i < static_cast<int>(whole); ++i) {
-      const double s = tilted ? std::pow(aq + u01(rng) * (bq - aq), 1.0 / q)
-                              : std::pow(ia3 - u01(rng) * (ia3 - ib3), -1.0 / 3.0);
+      const double u = u01(rng);
+      const double s = log_uniform ? a * std::pow(b / a, u)
+                       : tilted    ? std::pow(aq + u * (bq - aq), 1.0 / q)
+                                   : std::pow(ia3 - u * (ia3 - ib3), -1.0 / 3.0);
       sizes.push_back(s);
       rest_volume -= volume_factor * s * s * s;
     }

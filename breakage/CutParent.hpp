@@ -81,8 +81,6 @@ struct CutCalibration {
 
 /// \brief The calibrated tuning for a parent kind.
 const CutCalibration& calibrated_cut(CutParentKind kind);
-/// \brief Its progeny correction (calibrated_cut(kind).correction).
-const ProgenyCorrection& calibrated_progeny_correction(CutParentKind kind);
 
 /// \brief Tuning of cut_parent. Unset optionals take the calibrated value of the parent kind
 /// (calibrated_cut, see CutParent.cpp).

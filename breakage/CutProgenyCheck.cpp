@@ -138,7 +138,7 @@ ProgenyCorrection calibrate_progeny_correction(const TavaresParameters& p, const
                                                double x_min, int breakages, std::uint64_t seed0, CutOptions options,
                                                int iterations, double damping, std::vector<CutProgenyComparison>* log) {
   const CutParentKind kind = sample.fragment_parent ? CutParentKind::fragment : CutParentKind::original;
-  ProgenyCorrection w = options.correction ? *options.correction : calibrated_progeny_correction(kind);
+  ProgenyCorrection w = options.correction ? *options.correction : calibrated_cut(kind).correction;
   for (int it = 0; it < iterations; ++it) {
     options.correction = w;
     const CutProgenyComparison c = compare_cut_progeny(p, sample, d, x_min, breakages, seed0, options);
