@@ -62,6 +62,33 @@ struct RunOptions {
   bool quiet = false;
 };
 
+/// Fed, held, discharged and lost, per material and in all, and the ledger's closure.
+void print_feed_summary(const Simulation& sim, const io::CaseDescription& c) {
+  if (sim.num_inlets() == 0 && sim.outlet_names().empty() && sim.lost_count() == 0) return;
+  const MassBalance b = sim.mass_balance();
+  std::printf("  mass balance (kg): initial + fed = in the DEM + tracked fines + discharged + lost\n");
+  auto row = [&](const char* name, int m) {
+    auto v = [&](const std::vector<double>& x) { return m < 0 ? b.total(x) : x[m]; };
+    std::printf("    %-16s %.9g + %.9g = %.9g + %.9g + %.9g + %.9g (residual %.2g)\n", name, v(b.initial), v(b.fed),
+                v(b.in_dem), v(b.fines), v(b.discharged), v(b.lost), b.residual(m));
+  };
+  row("all", -1);
+  for (std::size_t m = 0; m < c.materials.materials.size(); ++m)
+    if (b.initial[m] + b.fed[m] > 0) row(c.materials.materials[m].name.c_str(), static_cast<int>(m));
+  for (int k = 0; k < sim.num_inlets(); ++k) {
+    const InletProgress& p = sim.inlet_progress(k);
+    const double deficit = sim.inlet_deficit(k);
+    std::printf("  inlet %s: fed %lld particles, %.6g kg%s\n", sim.inlet(k).name.c_str(), p.fed_count, p.fed_mass,
+                deficit > (sim.inlet(k).schedule.by_count ? 1.0 : sim.inlet(k).composition.mean_particle_mass())
+                    ? (", still owing " + std::to_string(deficit) + (sim.inlet(k).schedule.by_count ? " particles" : " kg") +
+                       " (blocked)").c_str()
+                    : "");
+  }
+  if (sim.lost_count() > 0)
+    std::printf("  warning: %lld particles were lost (left the domain); they are in discharge.csv with exit 'lost'\n",
+                sim.lost_count());
+}
+
 int run_case(const io::CaseDescription& c, const RunOptions& o) {
   using Clock = std::chrono::steady_clock;
   const auto wall_start = Clock::now();
@@ -88,6 +115,7 @@ int run_case(const io::CaseDescription& c, const RunOptions& o) {
     counts = scene::add_case_particles(c, sim);
   }
   scene::add_case_walls(c, sim);
+  scene::add_case_feed(c, sim);
   sim.prepare();
   if (restart) {
     try {
@@ -174,6 +202,7 @@ int run_case(const io::CaseDescription& c, const RunOptions& o) {
       write_state();
       while (reached(next_checkpoint)) next_checkpoint += o.checkpoint_every;
     }
+    for (const std::string& w : sim.take_warnings()) std::fprintf(stderr, "oredem: warning: %s\n", w.c_str());
     if (g_stop_signal) {
       stopped = true;
       break;
@@ -205,6 +234,8 @@ int run_case(const io::CaseDescription& c, const RunOptions& o) {
               c.file.c_str(), stopped ? "stopped by a signal" : "finished", sim.time(), static_cast<long long>(sim.steps()),
               static_cast<long long>(sim.steps() - start_steps), sim.particles().num_alive(), sim.rebuilds(), wall_s,
               o.out_dir.c_str());
+  for (const std::string& w : sim.take_warnings()) std::fprintf(stderr, "oredem: warning: %s\n", w.c_str());
+  print_feed_summary(sim, c);
   if (sim.late_rebuilds() > 0)
     std::printf("  warning: %lld times the neighbour lists were found outrun at a check, %lld steps in all, in which a "
                 "contact may have been missed (a body sped up faster than the check interval allowed for: "

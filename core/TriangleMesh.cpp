@@ -21,6 +21,14 @@ Vec3 raw_normal(const Vec3& a, const Vec3& b, const Vec3& c) { return cross(b - 
 
 bool finite(const Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
+/// Vertex k of the regular polygon of \p segments vertices inscribed in the circle of radius
+/// \p r at height \p z: every generator that shares a rim uses this, so that the rims coincide
+/// exactly.
+Vec3 polygon_vertex(double r, int k, int segments, double z) {
+  const double phi = 2 * math::pi * k / segments;
+  return {r * std::cos(phi), r * std::sin(phi), z};
+}
+
 }  // namespace
 
 // ---- TriangleMesh ----
@@ -535,10 +543,7 @@ TriangleMesh make_frustum_mesh(double bottom_radius, double top_radius, double h
       m.vertices.push_back({0, 0, z[s]});
       continue;
     }
-    for (int k = 0; k < segments; ++k) {
-      const double phi = 2 * math::pi * k / segments;
-      m.vertices.push_back({r[s] * std::cos(phi), r[s] * std::sin(phi), z[s]});
-    }
+    for (int k = 0; k < segments; ++k) m.vertices.push_back(polygon_vertex(r[s], k, segments, z[s]));
   }
   auto at = [&](int s, int k) { return r[s] == 0 ? ring[s] : ring[s] + k % segments; };
   // Lateral surface, outward (counter-clockwise seen from outside: bottom k, bottom k+1, top k+1, top k).
@@ -574,6 +579,33 @@ TriangleMesh make_frustum_mesh(double bottom_radius, double top_radius, double h
 TriangleMesh make_cylinder_mesh(double radius, double height, int segments, Facing facing, Ends ends) {
   if (!(radius > 0)) throw std::invalid_argument("make_cylinder_mesh: radius must be positive");
   return make_frustum_mesh(radius, radius, height, segments, facing, ends);
+}
+
+TriangleMesh make_disc_mesh(double radius, int segments) {
+  if (!(radius > 0) || !std::isfinite(radius)) throw std::invalid_argument("make_disc_mesh: radius must be positive");
+  if (segments < 3) throw std::invalid_argument("make_disc_mesh: at least 3 segments");
+  TriangleMesh m;
+  for (int k = 0; k < segments; ++k) m.vertices.push_back(polygon_vertex(radius, k, segments, 0));
+  m.vertices.push_back({0, 0, 0});
+  for (int k = 0; k < segments; ++k) m.triangles.push_back({segments, k, (k + 1) % segments});  // normal +z
+  m.update_normals();
+  return m;
+}
+
+TriangleMesh make_annulus_mesh(double inner_radius, double outer_radius, int segments) {
+  if (!(inner_radius > 0) || !(outer_radius > inner_radius) || !std::isfinite(outer_radius))
+    throw std::invalid_argument("make_annulus_mesh: radii must satisfy 0 < inner_radius < outer_radius");
+  if (segments < 3) throw std::invalid_argument("make_annulus_mesh: at least 3 segments");
+  TriangleMesh m;
+  for (int k = 0; k < segments; ++k) m.vertices.push_back(polygon_vertex(inner_radius, k, segments, 0));
+  for (int k = 0; k < segments; ++k) m.vertices.push_back(polygon_vertex(outer_radius, k, segments, 0));
+  for (int k = 0; k < segments; ++k) {
+    const int i0 = k, i1 = (k + 1) % segments, o0 = segments + i0, o1 = segments + i1;
+    m.triangles.push_back({i0, o0, o1});  // counter-clockwise seen from +z
+    m.triangles.push_back({i0, o1, i1});
+  }
+  m.update_normals();
+  return m;
 }
 
 std::vector<int> sharp_edge_flags(const std::vector<Triangle>& triangles, double cos_flat) {

@@ -1,7 +1,7 @@
 #pragma once
 /// \file
 /// \brief Host-side triangle meshes for walls: read from STL (ascii or binary) and OBJ files,
-/// written to them, and generated primitives (plane, box, cylinder, cone frustum).
+/// written to them, and generated primitives (plane, box, cylinder, cone frustum, disc, annulus).
 ///
 /// Orientation convention (everywhere in oredem): a triangle's vertices (a, b, c) are
 /// counter-clockwise seen from the side its normal points to, normal = (b - a) x (c - a)
@@ -137,6 +137,21 @@ TriangleMesh make_frustum_mesh(double bottom_radius, double top_radius, double h
 
 /// \brief A cylinder: make_frustum_mesh(radius, radius, height, segments, facing, ends).
 TriangleMesh make_cylinder_mesh(double radius, double height, int segments, Facing facing, Ends ends);
+
+/// \brief A flat disc in the body plane z = 0, facing +z: a regular polygon of \p segments (>= 3)
+/// vertices on the circle of \p radius (inscribed), vertex k at angle 2 pi k / segments from +x
+/// towards +y (the vertices of make_frustum_mesh's rings), then a centre vertex, fanned into
+/// \p segments triangles. Place it with transform().
+TriangleMesh make_disc_mesh(double radius, int segments);
+
+/// \brief A flat ring in the body plane z = 0, facing +z, between two regular polygons of
+/// \p segments (>= 3) vertices: vertex k (k < segments) of the inner one at \p inner_radius and
+/// vertex segments + k of the outer one at \p outer_radius, both at angle 2 pi k / segments.
+/// The inner vertices equal make_disc_mesh(inner_radius, segments)'s exactly (the same formula),
+/// and the outer ones make_frustum_mesh's bottom ring of outer_radius, so that a disc plugs the
+/// hole and a mantle meets the rim without gaps once all are placed by the same transform().
+/// 2 segments triangles; 0 < inner_radius < outer_radius.
+TriangleMesh make_annulus_mesh(double inner_radius, double outer_radius, int segments);
 
 /// \brief Which edges of each triangle of a mesh are sharp (bit e for the edge from vertex e to
 /// e + 1): boundary edges and convex edges (the neighbour bends away from the normal side);

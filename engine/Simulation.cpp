@@ -23,6 +23,17 @@ Simulation::Simulation(MaterialLibrary materials, SimulationSettings settings)
     : library_(std::move(materials)), settings_(settings) {}
 
 std::vector<int> Simulation::add_particles(const std::vector<ParticleSpec>& specs) {
+  std::vector<int> slots = insert_specs(specs);
+  // After the first step the ledger counts them as fed (before it, they are the initial mass).
+  if (initial_mass_set_) {
+    fed_mass_.resize(library_.materials.size(), 0.0);
+    auto mass = Kokkos::create_mirror_view_and_copy(HostSpace(), particles_.mass);
+    for (std::size_t k = 0; k < specs.size(); ++k) fed_mass_[specs[k].material] += mass(slots[k]);
+  }
+  return slots;
+}
+
+std::vector<int> Simulation::insert_specs(const std::vector<ParticleSpec>& specs) {
   const HostShapeAccessor shapes = shapes_.host_accessor();
   std::vector<ParticleInit> batch;
   batch.reserve(specs.size());
@@ -171,10 +182,13 @@ void Simulation::prepare() {
     for (int s = 0; s < n; ++s)
       if (alive(s)) particle_materials_.insert(material(s));
   }
+  for (const InletState& st : inlets_)
+    for (const BlendComponent& b : st.spec.composition.blend())
+      if (b.mass_fraction > 0) particle_materials_.insert(b.material);
   breakable_present_ = false;
   for (int m : particle_materials_)
     if (breakage::is_breakable(library_.materials[m].props.model)) breakable_present_ = true;
-  if (n > 0) {
+  if (n > 0 || !inlets_.empty()) {
     dt_ = settings_.timestep > 0 ? settings_.timestep : rule_timestep();
     if (!(dt_ > 0) || !std::isfinite(dt_)) throw std::invalid_argument("cannot derive a timestep: no contact type present");
     skin_ = settings_.skin > 0 ? settings_.skin : rule_skin();
@@ -182,6 +196,7 @@ void Simulation::prepare() {
   broad_ = BroadPhase(skin_, broad_.capacity());
   lists_built_ = false;
   build_lists();
+  prepare_feed();
 }
 
 /// The stages of a step, in order. Each is a member of Simulation in the file of its name under
@@ -199,10 +214,13 @@ const Stage kStages[] = {
     {"oredem::walls", &Simulation::update_walls},               // stages/Walls.cpp
     {"oredem::clock", &Simulation::advance_clock},              // stages/Walls.cpp
     {"oredem::breakage", &Simulation::break_particles},         // stages/Breakage.cpp
+    {"oredem::sinks", &Simulation::discharge_particles},        // stages/Sinks.cpp
+    {"oredem::sources", &Simulation::feed_particles},           // stages/Sources.cpp
 };
 
 void Simulation::step(int n) {
   if (!lists_built_) throw std::logic_error("Simulation::step: call prepare() first");
+  if (!initial_mass_set_) set_initial_mass();
   for (int s = 0; s < n; ++s) {
     for (const Stage& stage : kStages) {
       Kokkos::Profiling::pushRegion(stage.name);
@@ -213,6 +231,15 @@ void Simulation::step(int n) {
 }
 
 void Simulation::remove_particles(const std::vector<int>& slots) {
+  // The ledger counts them as discharged (without a record: no outlet took them).
+  if (initial_mass_set_) {
+    discharged_mass_.resize(library_.materials.size(), 0.0);
+    auto mass = Kokkos::create_mirror_view_and_copy(HostSpace(), particles_.mass);
+    auto material = Kokkos::create_mirror_view_and_copy(HostSpace(), particles_.material);
+    auto alive = Kokkos::create_mirror_view_and_copy(HostSpace(), particles_.alive);
+    for (int s : slots)
+      if (s >= 0 && s < particles_.num_slots() && alive(s)) discharged_mass_[material(s)] += mass(s);
+  }
   particles_.remove(slots);
   if (lists_built_) build_lists(slots);  // patched (or rebuilt where the broad phase refuses a patch)
 }

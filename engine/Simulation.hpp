@@ -13,6 +13,7 @@
 #include <memory>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Kokkos_Core.hpp>
@@ -23,6 +24,7 @@
 #include "core/ShapeStore.hpp"
 #include "core/WallStore.hpp"
 #include "core/Types.hpp"
+#include "engine/Feed.hpp"
 #include "kernels/ContactForces.hpp"
 #include "kernels/ContactHistory.hpp"
 #include "kernels/ContactStore.hpp"
@@ -141,6 +143,16 @@ struct SimulationSnapshot {
   /// the handed-over budgets (-1: none), and per parent the energy to hand over, J.
   std::vector<int> handover_parent;
   std::vector<double> handover_budget;
+  /// Feed and discharge: per inlet its progress, its feed stream's and its placement's generator
+  /// states, and its shape entries (triples: prototype, size bin, shape store id); the records
+  /// of what left; the masses fed, discharged and lost per material (kg) and the initial mass.
+  std::vector<InletProgress> inlet_progress;
+  std::vector<std::string> inlet_streams, inlet_placements;
+  std::vector<std::vector<std::int64_t>> inlet_shapes;
+  std::vector<DischargeRecord> discharges;
+  std::vector<CrossingRecord> crossings;
+  std::vector<double> initial_mass, fed_mass, discharged_mass, lost_mass;
+  std::vector<double> domain;  ///< lo then hi (6 values), empty without a domain
 };
 
 /// \brief A particle to add, placed by the centroid and body orientation of a stored shape;
@@ -230,6 +242,42 @@ class Simulation {
   void remove_particles(const std::vector<int>& slots);
   /// \brief Total mass of the tracked fines so far, kg.
   double fines_mass() const;
+
+  // Feed and discharge (engine/Feed.hpp; stages `sinks` and `sources`, engine/stages/). Add them
+  // before prepare().
+  /// \brief Adds an inlet; returns its index. Throws std::invalid_argument for a material, a
+  /// prototype or a schedule that does not fit, or a particle that cannot fit the inlet.
+  int add_inlet(Inlet inlet);
+  /// \brief Adds an outlet (it removes and records every particle whose centre enters it);
+  /// returns its index.
+  int add_outlet(const std::string& name, const OutletGeometry& geometry);
+  /// \brief Adds a sensor plane (it records every centre that crosses it); returns its index.
+  int add_sensor(const std::string& name, const SensorGeometry& geometry);
+  /// \brief A particle whose centre leaves \p box (or is not finite) is removed and recorded as
+  /// lost. Without a domain nothing is lost.
+  void set_domain(const DomainBox& box);
+  bool has_domain() const { return has_domain_; }
+  const DomainBox& domain() const { return domain_; }
+  int num_inlets() const { return static_cast<int>(inlets_.size()); }
+  const Inlet& inlet(int k) const { return inlets_[k].spec; }
+  const InletProgress& inlet_progress(int k) const { return inlets_[k].progress; }
+  /// \brief What inlet \p k owed at its last insertion and could not place: kg, or particles
+  /// when it feeds by count. Above half a particle only while it is blocked (choke feeding);
+  /// carried to its next insertion.
+  double inlet_deficit(int k) const;
+  const std::vector<std::string>& outlet_names() const { return outlet_names_; }
+  const std::vector<std::string>& sensor_names() const { return sensor_names_; }
+  /// \brief Every particle that left through an outlet or was lost, in order.
+  const std::vector<DischargeRecord>& discharges() const { return discharges_; }
+  /// \brief Every crossing of a sensor, in order.
+  const std::vector<CrossingRecord>& crossings() const { return crossings_; }
+  /// \brief Number of particles lost so far.
+  long long lost_count() const { return lost_count_; }
+  /// \brief Warnings for the user since the last call (an inlet blocked, the first particle
+  /// lost), each once; the run prints them.
+  std::vector<std::string> take_warnings() { return std::exchange(warnings_, {}); }
+  /// \brief The mass ledger now (copies the particles' masses to the host).
+  MassBalance mass_balance() const;
   /// \brief Kinetic plus potential energy the tracked fines took with them, J.
   double fines_energy() const;
   /// \brief Wall-clock seconds the host spent replacing broken particles (queue transfer, cutting,
@@ -274,6 +322,18 @@ class Simulation {
   void advance_clock();
   /// \brief Stage `breakage`: replace_broken() on a step where particles broke (with replace_broken).
   void break_particles();
+  /// \brief Stage `sinks`: the particles whose centres entered an outlet or left the domain are
+  /// recorded and removed, the sensors' crossings recorded (every step with outlets or sensors,
+  /// every kMaxCheckInterval steps with a domain alone).
+  void discharge_particles();
+  /// \brief Stage `sources`: each inlet due inserts what it owes, where it finds room.
+  void feed_particles();
+  /// \brief Inserts what inlet \p k owes at the current time; returns the slots filled.
+  std::vector<int> feed_inlet(int k);
+  /// \brief The live particles whose bounding spheres reach the box [lo, hi] grown by \p reach
+  /// (centres and bounding radii, host copies), and the active walls' triangles that do.
+  void obstacles_near(const Vec3& lo, const Vec3& hi, double reach, std::vector<Vec3>& centres,
+                      std::vector<double>& radii, std::vector<Triangle>& triangles) const;
   /// \brief Brings the neighbour lists and the per-pair data up to date: a full build, or, when
   /// \p changed lists the slots removed or inserted since the lists were made and the broad phase
   /// allows it, those slots patched in (BroadPhase::patch). The contact history is carried over
@@ -399,6 +459,54 @@ class Simulation {
   int rebuilds_ = 0;
   int patches_ = 0;
   double list_update_seconds_ = 0;
+
+  /// An inlet at run time: its description, its stream of feed particles, the generator of its
+  /// placements and velocities, its progress, and per prototype the unit-size body (principal
+  /// frame, sieve size 1) that each particle's shape is scaled from.
+  struct InletState {
+    Inlet spec;
+    FeedStream stream;
+    std::mt19937_64 placement;
+    InletProgress progress;
+    struct Unit {
+      ConvexPolyhedron body;
+      double volume = 0, bounding_radius = 0;  ///< at sieve size 1
+      Vec3 inertia;                            ///< principal moments at unit size and density
+      PrincipalFrameChange frame;
+    };
+    std::vector<Unit> units;
+    double largest_radius = 0;  ///< bounding radius of its largest particle, m
+    std::map<std::pair<int, long long>, int> shapes;  ///< (prototype, size bin) -> shape store id
+  };
+  std::vector<InletState> inlets_;
+  std::vector<std::string> outlet_names_, sensor_names_;
+  std::vector<OutletGeometry> outlets_host_;
+  std::vector<SensorGeometry> sensors_host_;
+  Kokkos::View<OutletGeometry*, MemorySpace> outlets_;
+  Kokkos::View<SensorGeometry*, MemorySpace> sensors_;
+  bool has_domain_ = false;
+  DomainBox domain_;
+  Kokkos::View<int*, MemorySpace> exit_code_, sink_crossed_;  ///< per slot: what the sinks found (kernels/Sinks.hpp)
+  std::vector<std::string> warnings_;  ///< not yet taken by take_warnings()
+  std::vector<DischargeRecord> discharges_;
+  std::vector<CrossingRecord> crossings_;
+  long long lost_count_ = 0;
+  bool initial_mass_set_ = false;
+  std::vector<double> initial_mass_, fed_mass_, discharged_mass_, lost_mass_;  ///< per material, kg
+  /// The shape entry of inlet \p k's prototype \p prototype at size bin \p bin (made on first use).
+  int inlet_shape(int k, int prototype, long long bin);
+  /// The smallest particle each inlet can feed, per (material, size): for the timestep rule.
+  void add_inlet_lightest(std::map<std::pair<int, double>, double>& lightest, std::set<int>& materials) const;
+  /// add_particles without the ledger (inlets count what they feed themselves).
+  std::vector<int> insert_specs(const std::vector<ParticleSpec>& specs);
+  /// At prepare(): the outlets and sensors on the device, each inlet's insertion interval.
+  void prepare_feed();
+  /// restore()'s part for feed and discharge.
+  void restore_feed(const SimulationSnapshot& s);
+  /// The initial mass of the ledger: what is in the run at its first step.
+  void set_initial_mass();
+  /// The smallest sieve size any inlet can feed (+inf without inlets).
+  double inlet_smallest_size() const;
 };
 
 }  // namespace oredem

@@ -31,6 +31,8 @@ double Simulation::rule_timestep() const {
     auto it = lightest.find(key);
     if (it == lightest.end() || mass(s) < it->second) lightest[key] = mass(s);
   }
+  // The inlets' smallest particles, present or to come.
+  add_inlet_lightest(lightest, particle_materials);
   return timestep_for(lightest, particle_materials);
 }
 
@@ -79,6 +81,7 @@ double Simulation::rule_skin() const {
         if (alive(i)) m = math::min(m, size(i));
       },
       Kokkos::Min<double>(min_size));
+  min_size = std::min(min_size, inlet_smallest_size());
   return min_size < std::numeric_limits<double>::max() ? 0.2 * min_size : skin_;
 }
 

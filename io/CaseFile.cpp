@@ -74,12 +74,41 @@ Vec3 direction_or(const CaseNode& parent, const std::string& key, const Vec3& fa
   return normalized(d);
 }
 
+/// \p node's `min` and `max` (lengths), with max above min in every coordinate.
+void read_box(const CaseNode& node, Vec3& lo, Vec3& hi) {
+  node.expect_map();
+  node.check_keys({"min", "max"});
+  lo = vector_quantity(node.child("min"), Quantity::length);
+  hi = vector_quantity(node.child("max"), Quantity::length);
+  for (int d = 0; d < 3; ++d)
+    if (!(hi[d] > lo[d])) node.child("max").fail("must be above min in every coordinate");
+}
+
+/// A required unit direction at \p parent's \p key: zero is refused.
+Vec3 direction(const CaseNode& parent, const std::string& key) {
+  parent.child(key);  // required
+  return direction_or(parent, key, Vec3{});
+}
+
+/// Names of walls, inlets, outlets and sensors: they become parts of series column names
+/// ("wall_<name>_...", "inlet_<name>_...").
+void check_name(const std::string& name, const CaseNode& n, const std::string& what) {
+  bool plain = !name.empty();
+  for (char c : name) plain = plain && (std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-');
+  if (!plain) n.fail(what + " name may hold letters, digits, '_' and '-' only");
+}
+
+std::string format_point(const Vec3& p) {
+  return "[" + format_quantity(p.x, Quantity::length, 4) + ", " + format_quantity(p.y, Quantity::length, 4) + ", " +
+         format_quantity(p.z, Quantity::length, 4) + "]";
+}
+
 // ---- settings ----
 
 CaseSettings read_settings(const CaseNode& root) {
   const CaseNode s = root.map("settings");
   s.check_keys({"duration", "output_interval", "timestep", "loading_steps", "gravity", "seed", "skin", "minimum_size",
-                "fragment_inheritance"});
+                "fragment_inheritance", "domain"});
   CaseSettings out;
   out.duration = s.quantity("duration", Quantity::time, Bound::positive);
   out.output_interval = s.quantity("output_interval", Quantity::time, Bound::positive);
@@ -103,6 +132,16 @@ CaseSettings read_settings(const CaseNode& root) {
     out.fragment_inheritance = f->as_enum(Choices<FragmentInheritance>{{"none", FragmentInheritance::none},
                                                                        {"damage", FragmentInheritance::damage},
                                                                        {"stored_energy", FragmentInheritance::stored_energy}});
+  out.domain_at = location(s);
+  if (const auto d = s.optional_child("domain")) {
+    out.domain_at = location(*d);
+    if (!(d->is_scalar() && d->as_string() == "auto")) {
+      if (!d->is_map()) d->fail("expected auto or { min: [x, y, z], max: [x, y, z] }, got " + d->describe());
+      DomainBox box;
+      read_box(*d, box.lo, box.hi);
+      out.domain = box;
+    }
+  }
   if (out.output_interval > out.duration) s.child("output_interval").fail("is longer than the duration");
   return out;
 }
@@ -193,7 +232,7 @@ CaseShape read_shape(const std::string& name, const CaseNode& n, const std::stri
 
 TriangleMesh read_wall_mesh(const CaseNode& n, const std::string& base_dir) {
   n.expect_map();
-  const std::string type = n.enumeration("type", {"box", "plane", "cylinder", "frustum", "file"});
+  const std::string type = n.enumeration("type", {"box", "plane", "cylinder", "frustum", "disc", "annulus", "file"});
   const Choices<Facing> facings{{"inward", Facing::inward}, {"outward", Facing::outward}};
   const Choices<Ends> ends{{"open", Ends::open}, {"capped", Ends::capped}};
   TriangleMesh mesh;
@@ -227,6 +266,26 @@ TriangleMesh read_wall_mesh(const CaseNode& n, const std::string& base_dir) {
                                n.enumeration_or("ends", ends, Ends::open));
       const Vec3 axis = direction_or(n, "axis", Vec3{0, 0, 1});
       mesh.transform(rotation_between(Vec3{0, 0, 1}, axis), vector_or(n, "base", Quantity::length, Vec3{}));
+    } else if (type == "disc" || type == "annulus") {
+      const bool disc = type == "disc";
+      if (disc)
+        n.check_keys({"type", "centre", "normal", "radius", "segments"});
+      else
+        n.check_keys({"type", "centre", "normal", "inner_radius", "outer_radius", "segments"});
+      const long long segments = n.integer_or("segments", 48, Bound::positive);
+      if (segments < 3 || segments > 100000) n.child("segments").fail("must be between 3 and 100000");
+      if (disc) {
+        mesh = make_disc_mesh(n.quantity("radius", Quantity::length, Bound::positive), static_cast<int>(segments));
+      } else {
+        const double ri = n.quantity("inner_radius", Quantity::length, Bound::positive);
+        const double ro = n.quantity("outer_radius", Quantity::length, Bound::positive);
+        if (!(ri < ro)) n.child("inner_radius").fail("must be below outer_radius");
+        mesh = make_annulus_mesh(ri, ro, static_cast<int>(segments));
+      }
+      // Built about +z at the origin and placed like a cylinder, so that a disc and an annulus of
+      // the same centre, normal and segments share their rim's vertices exactly.
+      const Vec3 nd = direction_or(n, "normal", Vec3{0, 0, 1});
+      mesh.transform(rotation_between(Vec3{0, 0, 1}, nd), vector_or(n, "centre", Quantity::length, Vec3{}));
     } else {
       n.check_keys({"type", "file", "scale", "flip"});
       const std::string file = existing_file(n.child("file"), base_dir);
@@ -348,9 +407,7 @@ WallMotion read_motion(const CaseNode& n) {
 Wall read_wall(const std::string& name, const CaseNode& n, const MaterialLibrary& lib, const std::string& base_dir) {
   n.expect_map();
   n.check_keys({"material", "mesh", "motion", "on_time", "off_time"});
-  bool plain = !name.empty();
-  for (char c : name) plain = plain && (std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-');
-  if (!plain) n.fail("a wall name may hold letters, digits, '_' and '-' only");
+  check_name(name, n, "a wall");
   Wall w;
   w.name = name;
   w.material = material_index(lib, n.child("material"));
@@ -374,6 +431,38 @@ int shape_index(const std::vector<CaseShape>& shapes, const CaseNode& node) {
   node.fail("unknown shape '" + name + "'" + did_you_mean(name, known) + "; shapes: " + join(known));
 }
 
+/// What a shape mix's fractions must add up to.
+enum class MixSum {
+  normalize,  ///< any positive weights, divided by their sum (particles: `fraction: 3` and `1`)
+  one         ///< fractions that sum to 1 within 1e-9 (inlets, like their blend and size classes)
+};
+
+/// `shape:` of a generator or an inlet: a shape name, or a mix [{name, fraction}, ...] by number.
+std::vector<CaseShapeFraction> read_shape_mix(const CaseNode& shape, const std::vector<CaseShape>& shapes, MixSum sum) {
+  std::vector<CaseShapeFraction> out;
+  if (!shape.is_sequence()) {
+    out.push_back({shape_index(shapes, shape), 1.0});
+    return out;
+  }
+  double total = 0;
+  for (const CaseNode& e : shape.elements()) {
+    e.expect_map();
+    e.check_keys({"name", "fraction"});
+    out.push_back({shape_index(shapes, e.child("name")), e.number("fraction", Bound::positive)});
+    if (sum == MixSum::one && out.back().fraction > 1) e.child("fraction").fail("a number fraction must be at most 1");
+    total += out.back().fraction;
+  }
+  if (out.empty()) shape.fail("needs at least one shape");
+  if (sum == MixSum::one) {
+    if (!(std::abs(total - 1) <= 1e-9))
+      shape.fail("the number fractions sum to " + format_quantity(total, Quantity::dimensionless, 12) +
+                 ", not 1 (within 1e-9)");
+  } else {
+    for (auto& f : out) f.fraction /= total;
+  }
+  return out;
+}
+
 CaseLattice read_lattice(const CaseNode& n, const CaseDescription& c) {
   n.expect_map();
   const std::string type = n.enumeration("type", {"lattice", "random"});
@@ -384,20 +473,7 @@ CaseLattice read_lattice(const CaseNode& n, const CaseDescription& c) {
   if (!g.random_placement) keys.insert(keys.end(), {"origin", "columns", "spacing"});  // lattice sites
   n.check_keys(keys);
   g.at = location(n);
-  const CaseNode shape = n.child("shape");
-  if (shape.is_sequence()) {
-    double total = 0;
-    for (const CaseNode& e : shape.elements()) {
-      e.expect_map();
-      e.check_keys({"name", "fraction"});
-      g.shapes.push_back({shape_index(c.shapes, e.child("name")), e.number("fraction", Bound::positive)});
-      total += g.shapes.back().fraction;
-    }
-    if (g.shapes.empty()) shape.fail("needs at least one shape");
-    for (auto& f : g.shapes) f.fraction /= total;
-  } else {
-    g.shapes.push_back({shape_index(c.shapes, shape), 1.0});
-  }
+  g.shapes = read_shape_mix(n.child("shape"), c.shapes, MixSum::normalize);
   g.material = material_index(c.materials, n.child("material"));
   const auto size = n.optional_child("size");
   const auto range = n.optional_child("size_range");
@@ -415,12 +491,7 @@ CaseLattice read_lattice(const CaseNode& n, const CaseDescription& c) {
   if (const auto region = n.optional_child("region")) {
     region->expect_map();
     region->check_keys({"box"});
-    const CaseNode box = region->map("box");
-    box.check_keys({"min", "max"});
-    g.region_min = vector_quantity(box.child("min"), Quantity::length);
-    g.region_max = vector_quantity(box.child("max"), Quantity::length);
-    for (int d = 0; d < 3; ++d)
-      if (!(g.region_max[d] > g.region_min[d])) box.child("max").fail("must be above min in every coordinate");
+    read_box(region->map("box"), g.region_min, g.region_max);
     g.has_region = true;
     g.region_at = location(*region);
     for (const char* k : {"origin", "columns"})
@@ -455,9 +526,254 @@ CaseLattice read_lattice(const CaseNode& n, const CaseDescription& c) {
   return g;
 }
 
+// ---- inlets, outlets, sensors ----
+
+/// The missing-key error for \p key of \p parent, naming the alternative: `key 'a.key': missing
+/// required key (or other)`.
+CaseError missing_one_of(const CaseNode& parent, const std::string& key, const std::string& other) {
+  return CaseError(parent.file(), parent.line(), parent.key().empty() ? key : parent.key() + "." + key,
+                   "missing required key (or " + other + ")");
+}
+
+/// The one entry of a map that must hold exactly one of \p kinds (checked by check_keys).
+std::pair<std::string, CaseNode> one_of(const CaseNode& n, const std::vector<std::string>& kinds) {
+  n.expect_map();
+  n.check_keys(kinds);
+  const auto entries = n.entries();
+  std::string list;
+  for (std::size_t k = 0; k < kinds.size(); ++k) list += (k == 0 ? "" : k + 1 == kinds.size() ? " or " : ", ") + kinds[k];
+  if (entries.empty()) n.fail("give one of " + list);
+  if (entries.size() > 1) entries[1].second.fail("give one of " + list + ", not both " + entries[0].first + " and " + entries[1].first);
+  return entries[0];
+}
+
+/// The 0-based index that a FeedSizeDistribution message starts with after \p word ("row 2: ..."),
+/// or -1.
+int leading_index(const std::string& message, const std::string& word) {
+  if (message.rfind(word, 0) != 0) return -1;
+  const std::size_t first = word.size();
+  std::size_t end = first;
+  while (end < message.size() && end < first + 9 && std::isdigit(static_cast<unsigned char>(message[end]))) ++end;
+  return end > first ? std::stoi(message.substr(first, end - first)) : -1;
+}
+
+/// A size table's rows, each a sequence of \p width values (\p example shows one).
+std::vector<CaseNode> table_rows(const CaseNode& table, std::size_t width, const std::string& what, const std::string& example) {
+  if (!table.is_sequence()) table.fail("expected a sequence of rows " + what + ", e.g. " + example + ", got " + table.describe());
+  const std::vector<CaseNode> rows = table.elements();
+  for (const CaseNode& row : rows)
+    if (!row.is_sequence() || row.yaml().size() != width) row.fail("a row must be " + what + ", e.g. " + example);
+  return rows;
+}
+
+/// Builds a size distribution; its errors name their 0-based row, which becomes the row's node.
+template <class Build>
+FeedSizeDistribution size_distribution(const CaseNode& table, const std::vector<CaseNode>& rows, const std::string& word,
+                                       Build&& build) {
+  try {
+    return build();
+  } catch (const std::invalid_argument& e) {
+    const int k = leading_index(e.what(), word);
+    if (k >= 0 && k < static_cast<int>(rows.size())) rows[k].fail(e.what());
+    table.fail(e.what());
+  }
+}
+
+FeedSizeDistribution read_feed_sizes(const CaseNode& sizes) {
+  const auto [kind, table] = one_of(sizes, {"passing", "classes"});
+  if (kind == "passing") {
+    const std::vector<CaseNode> rows = table_rows(table, 2, "[sieve size, % passing]", "[6 mm, 40 %]");
+    std::vector<PassingRow> r;
+    for (const CaseNode& row : rows) {
+      const std::vector<CaseNode> e = row.elements();
+      r.push_back({e[0].as_quantity(Quantity::length, Bound::positive), e[1].as_quantity(Quantity::percent, Bound::non_negative)});
+    }
+    return size_distribution(table, rows, "row ", [&] { return FeedSizeDistribution::from_passing_table(r); });
+  }
+  const std::vector<CaseNode> rows = table_rows(table, 3, "[lower size, upper size, mass fraction]", "[4 mm, 6 mm, 0.4]");
+  std::vector<SizeClass> r;
+  for (const CaseNode& row : rows) {
+    const std::vector<CaseNode> e = row.elements();
+    const std::vector<double> d = quantities({e[0], e[1]}, Quantity::length, Bound::positive, "[4, 6 mm, 0.4]");
+    r.push_back({d[0], d[1], e[2].as_number(Bound::non_negative)});
+  }
+  return size_distribution(table, rows, "size class ", [&] { return FeedSizeDistribution::from_size_classes(r); });
+}
+
+/// An inlet's `area:`; \p reference is the point that must lie among the walls.
+InletGeometry read_inlet_area(const CaseNode& area, Vec3& reference) {
+  const auto [kind, g] = one_of(area, {"rectangle", "disc", "box"});
+  g.expect_map();
+  InletGeometry out;
+  if (kind == "box") {
+    out.kind = InletArea::box;
+    read_box(g, out.box_min, out.box_max);
+    reference = 0.5 * (out.box_min + out.box_max);
+    return out;
+  }
+  if (kind == "rectangle")
+    g.check_keys({"centre", "normal", "u_direction", "size"});
+  else
+    g.check_keys({"centre", "normal", "radius"});
+  out.centre = vector_quantity(g.child("centre"), Quantity::length);
+  out.normal = direction(g, "normal");
+  reference = out.centre;
+  if (kind == "disc") {
+    out.kind = InletArea::disc;
+    out.radius = g.quantity("radius", Quantity::length, Bound::positive);
+    return out;
+  }
+  out.kind = InletArea::rectangle;
+  const std::vector<double> size = quantities(g.child("size"), Quantity::length, 2, Bound::positive);
+  out.size_u = size[0];
+  out.size_v = size[1];
+  Vec3 u, v;
+  perpendicular_frame(out.normal, u, v);
+  if (const auto ud = g.optional_child("u_direction")) {
+    const Vec3 d = direction_or(g, "u_direction", Vec3{});
+    const Vec3 w = d - dot(d, out.normal) * out.normal;  // exactly in the plane
+    if (!(norm(w) > 1e-9)) ud->fail("must not be parallel to the normal");
+    u = normalized(w);
+  }
+  out.u_direction = u;
+  return out;
+}
+
+/// An inlet must feed among the walls: outside their box its particles fall out of the domain.
+/// A direction in which the box is flat (a single floor plane) does not bound the inlet.
+void check_inlet_among_walls(const CaseNode& area, const Vec3& point, const std::vector<Wall>& walls) {
+  const std::string consequence = ": particles would fall out of the domain";
+  if (walls.empty()) area.fail("the inlet lies outside every wall (the case has no walls)" + consequence);
+  Vec3 lo, hi;
+  walls[0].mesh.bounding_box(lo, hi);
+  for (const Wall& w : walls) {
+    Vec3 a, b;
+    w.mesh.bounding_box(a, b);
+    for (int d = 0; d < 3; ++d) {
+      lo[d] = std::min(lo[d], a[d]);
+      hi[d] = std::max(hi[d], b[d]);
+    }
+  }
+  const double tolerance = 1e-9 * norm(hi - lo);
+  for (int d = 0; d < 3; ++d) {
+    if (!(hi[d] - lo[d] > tolerance)) continue;
+    if (point[d] < lo[d] - tolerance || point[d] > hi[d] + tolerance)
+      area.fail("the inlet lies outside every wall (walls' bounding box " + format_point(lo) + " to " + format_point(hi) +
+                ")" + consequence + " (its centre is " + format_point(point) + ")");
+  }
+}
+
+CaseInlet read_inlet(const std::string& name, const CaseNode& n, const CaseDescription& c) {
+  n.expect_map();
+  check_name(name, n, "an inlet");
+  n.check_keys({"area", "mass_rate", "count_rate", "start_time", "stop_time", "total_mass", "total_count",
+                "insertion_interval", "sizes", "shape", "material", "blend", "velocity", "velocity_spread",
+                "random_orientation"});
+  CaseInlet in;
+  in.name = name;
+  in.at = location(n);
+  const CaseNode area = n.child("area");
+  in.geometry_at = location(area);
+  Vec3 reference;
+  in.geometry = read_inlet_area(area, reference);
+
+  InletSchedule& s = in.schedule;
+  const auto mass_rate = n.optional_child("mass_rate"), count_rate = n.optional_child("count_rate");
+  if (mass_rate && count_rate) count_rate->fail("give mass_rate or count_rate, not both");
+  if (!mass_rate && !count_rate) throw missing_one_of(n, "mass_rate", "count_rate");
+  s.by_count = count_rate.has_value();
+  s.rate = s.by_count ? count_rate->as_quantity(Quantity::frequency, Bound::positive)
+                      : mass_rate->as_quantity(Quantity::mass_flow, Bound::positive);
+  s.start_time = n.quantity_or("start_time", Quantity::time, 0.0, Bound::non_negative);
+  if (const auto stop = n.optional_child("stop_time")) {
+    s.stop_time = stop->as_quantity(Quantity::time, Bound::non_negative);
+    if (!(s.stop_time > s.start_time)) stop->fail("must be later than start_time");
+  }
+  if (const auto total = n.optional_child("total_mass")) {
+    if (s.by_count) total->fail("goes with mass_rate (with count_rate, give total_count)");
+    s.total = total->as_quantity(Quantity::mass, Bound::positive);
+  }
+  if (const auto total = n.optional_child("total_count")) {
+    if (!s.by_count) total->fail("goes with count_rate (with mass_rate, give total_mass)");
+    s.total = static_cast<double>(total->as_integer(Bound::positive));
+  }
+  if (const auto i = n.optional_child("insertion_interval"))
+    s.interval = (i->is_scalar() && i->as_string() == "auto") ? 0.0 : i->as_quantity(Quantity::time, Bound::positive);
+
+  in.sizes = read_feed_sizes(n.map("sizes"));
+  in.shapes = read_shape_mix(n.child("shape"), c.shapes, MixSum::one);
+
+  const auto material = n.optional_child("material"), blend = n.optional_child("blend");
+  if (material && blend) blend->fail("give material or blend, not both");
+  if (material) {
+    in.blend.push_back({material_index(c.materials, *material), 1.0});
+  } else if (blend) {
+    if (!blend->is_sequence())
+      blend->fail("expected a sequence [{material: a, fraction: 0.6}, {material: b, fraction: 0.4}], got " + blend->describe());
+    double total = 0;
+    for (const CaseNode& e : blend->elements()) {
+      e.expect_map();
+      e.check_keys({"material", "fraction"});
+      const int m = material_index(c.materials, e.child("material"));
+      for (const CaseBlendEntry& b : in.blend)
+        if (b.material == m) e.child("material").fail("material '" + e.child("material").as_string() + "' is already in the blend");
+      const double f = e.number("fraction", Bound::non_negative);
+      if (f > 1) e.child("fraction").fail("a mass fraction must be at most 1");
+      in.blend.push_back({m, f});
+      total += f;
+    }
+    if (in.blend.empty()) blend->fail("needs at least one material");
+    if (!(std::abs(total - 1) <= 1e-9))
+      blend->fail("the mass fractions sum to " + format_quantity(total, Quantity::dimensionless, 12) + ", not 1 (within 1e-9)");
+  } else {
+    throw missing_one_of(n, "material", "blend");
+  }
+
+  in.velocity = vector_or(n, "velocity", Quantity::velocity, Vec3{});
+  in.velocity_spread = n.quantity_or("velocity_spread", Quantity::velocity, 0.0, Bound::non_negative);
+  in.random_orientation = n.boolean_or("random_orientation", true);
+  check_inlet_among_walls(area, reference, c.walls);
+  return in;
+}
+
+CaseOutlet read_outlet(const std::string& name, const CaseNode& n) {
+  n.expect_map();
+  check_name(name, n, "an outlet");
+  CaseOutlet out;
+  out.name = name;
+  out.at = location(n);
+  const auto [kind, g] = one_of(n, {"box", "half_space"});
+  OutletGeometry& o = out.geometry;
+  if (kind == "box") {
+    o.kind = OutletRegion::box;
+    read_box(g, o.box_min, o.box_max);
+  } else {
+    o.kind = OutletRegion::half_space;
+    g.expect_map();
+    g.check_keys({"point", "normal"});
+    o.point = vector_quantity(g.child("point"), Quantity::length);
+    o.normal = direction(g, "normal");
+  }
+  return out;
+}
+
+CaseSensor read_sensor(const std::string& name, const CaseNode& n) {
+  n.expect_map();
+  check_name(name, n, "a sensor");
+  n.check_keys({"point", "normal", "radius"});
+  CaseSensor out;
+  out.name = name;
+  out.at = location(n);
+  out.geometry.point = vector_quantity(n.child("point"), Quantity::length);
+  out.geometry.normal = direction(n, "normal");
+  out.geometry.radius = n.quantity_or("radius", Quantity::length, 0.0, Bound::non_negative);
+  return out;
+}
+
 CaseDescription read_case(const CaseReader& reader, const std::string& base_dir) {
   const CaseNode root = reader.root().expect_map();
-  root.check_keys({"materials", "pairs", "materials_file", "settings", "shapes", "walls", "particles"});
+  root.check_keys({"materials", "pairs", "materials_file", "settings", "shapes", "walls", "particles", "inlets",
+                   "outlets", "sensors"});
   CaseDescription c;
   c.file = reader.file();
   c.name = fs::path(reader.file()).stem().string();
@@ -470,14 +786,34 @@ CaseDescription read_case(const CaseReader& reader, const std::string& base_dir)
     walls->expect_map();
     for (const auto& [name, node] : walls->entries()) c.walls.push_back(read_wall(name, node, c.materials, base_dir));
   }
-  const CaseNode particles = root.child("particles");
-  for (const CaseNode& g : particles.elements()) c.particles.push_back(read_lattice(g, c));
-  if (c.particles.empty()) particles.fail("needs at least one generator");
+  if (const auto inlets = root.optional_child("inlets")) {
+    inlets->expect_map();
+    for (const auto& [name, node] : inlets->entries()) c.inlets.push_back(read_inlet(name, node, c));
+  }
+  if (const auto outlets = root.optional_child("outlets")) {
+    outlets->expect_map();
+    for (const auto& [name, node] : outlets->entries()) c.outlets.push_back(read_outlet(name, node));
+  }
+  if (const auto sensors = root.optional_child("sensors")) {
+    sensors->expect_map();
+    for (const auto& [name, node] : sensors->entries()) c.sensors.push_back(read_sensor(name, node));
+  }
+  // Particles come from generators, inlets or both.
+  if (const auto particles = root.optional_child("particles")) {
+    for (const CaseNode& g : particles->elements()) c.particles.push_back(read_lattice(g, c));
+    if (c.particles.empty() && c.inlets.empty()) particles->fail("needs at least one generator (or give inlets)");
+  } else if (c.inlets.empty()) {
+    throw missing_one_of(root, "particles", "inlets");
+  }
   // Breakable particles need the minimum global size: it bounds the fragments (smaller cells
   // leave the DEM as tracked fines) and so the timestep.
   if (!(c.settings.minimum_size > 0)) {
-    for (const CaseLattice& g : c.particles) {
-      const Material& m = c.materials.materials[g.material];
+    std::vector<int> used;
+    for (const CaseLattice& g : c.particles) used.push_back(g.material);
+    for (const CaseInlet& in : c.inlets)
+      for (const CaseBlendEntry& b : in.blend) used.push_back(b.material);
+    for (const int k : used) {
+      const Material& m = c.materials.materials[k];
       if (m.props.model != breakage::BreakageModelKind::unbreakable)
         throw c.settings.minimum_size_at.error("settings.minimum_size is required: material '" + m.name +
                                                "' breaks (give the smallest fragment size the run resolves, e.g. "

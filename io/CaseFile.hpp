@@ -1,8 +1,9 @@
 #pragma once
 /// \file
 /// \brief Case files of `oredem run`: a YAML file parsed into a plain CaseDescription (materials,
-/// settings, named shapes, named walls, particle generators); cases/scene/CaseScene.hpp builds
-/// the Simulation from it. Every error is a CaseError `FILE:LINE: key 'a.b': message` (one line).
+/// settings, named shapes, named walls, particle generators, inlets, outlets and sensors);
+/// cases/scene/CaseScene.hpp builds the Simulation from it. Every error is a CaseError
+/// `FILE:LINE: key 'a.b': message` (one line).
 /// The shipped, commented examples are cases/examples/settling_bed.yaml and
 /// cases/examples/turntable.yaml.
 ///
@@ -25,6 +26,10 @@
 ///                                   # the DEM as tracked fines
 ///       fragment_inheritance: none  # optional, default none | damage | stored_energy: what a
 ///                                   # fragment takes over from its parent (core/FragmentInheritance.hpp)
+///       domain: auto                # optional, default auto (the box of the walls, particles and
+///                                   # inlets, grown by half its largest side on every side), or
+///                                   # { min: [x, y, z m], max: [x, y, z m] }: a particle whose
+///                                   # centre leaves it is removed as lost
 ///     shapes:                       # required, named; sizes are set by the particle generators
 ///       ore:    { type: generated, preset: 1, seed: 7 }   # spec shapes #1..#4, or instead of preset
 ///               # vertical_aspect_ratio, horizontal_aspect_ratio, corners, superquadric_degree
@@ -42,6 +47,14 @@
 ///           #           +z), segments (default 48), facing inward|outward (default inward),
 ///           #           ends open|capped (default open)
 ///           # frustum:  bottom_radius, top_radius, height, base, axis, segments, facing, ends
+///           # disc:     centre (default origin), normal (default +z), radius, segments (default
+///           #           48): a regular polygon facing along the normal
+///           # annulus:  centre, normal, inner_radius, outer_radius, segments: a flat ring facing
+///           #           along the normal; its hole's vertices are those of the disc of the same
+///           #           centre, normal, radius and segments, and its rim those of a cylinder or
+///           #           frustum of that radius whose base is the centre and axis the normal
+///           #           (a flat-bottomed hopper: an annulus floor with a disc plug switched off
+///           #           by off_time)
 ///           # file:     file (STL/OBJ, relative to the case file), scale (default 1), flip (false)
 ///           centre: [0, 0, 20 mm]
 ///           size: [40 mm, 40 mm, 40 mm]
@@ -63,7 +76,7 @@
 ///           # (each type's keys are in its file in core/motions/)
 ///         on_time: 0 s              # optional: the wall takes part for on_time <= t < off_time
 ///         off_time: 0.4 s           # optional
-///     particles:                    # required, a list of generators
+///     particles:                    # a list of generators; required unless there is an inlet
 ///       - type: lattice
 ///         shape: ore                # a shape name, or a mix: [{name: ore, fraction: 0.7}, ...]
 ///         material: copper_ore
@@ -85,10 +98,46 @@
 ///         region: { box: { min: [-20 mm, -20 mm, 5 mm], max: [20 mm, 20 mm, 60 mm] } }
 ///         count: 100                # random sequential placement fills up to about a third of
 ///                                   # the box with bounding spheres; beyond, an error says so
+///     inlets:                       # optional, named (names like walls'): particles fed during the run
+///       feeder:
+///         area:                     # exactly one of (the centre, or the box's centre, must lie
+///                                   # within the walls' bounding box: core/FeedRegions.hpp):
+///           rectangle: { centre: [0, 0, 0.2 m], normal: [0, 0, -1], u_direction: [1, 0, 0],
+///                        size: [0.1 m, 0.05 m] }   # normal: the direction particles enter along;
+///                                   # u_direction (optional, the first side) is made orthogonal
+///                                   # to it and must not be parallel to it
+///           # disc:   { centre, normal, radius }
+///           # box:    { min: [...], max: [...] }   # particles appear inside the volume
+///         mass_rate: 5 t/h          # or count_rate: 200 1/s (particles per second); exactly one
+///         start_time: 0 s           # optional, default 0
+///         stop_time: 2 s            # optional, default never; later than start_time
+///         total_mass: 10 kg         # optional, with mass_rate (or total_count: 1000 with count_rate)
+///         insertion_interval: auto  # optional: auto or a time between insertions, e.g. 5 ms
+///         sizes:                    # by mass, exactly one of:
+///           passing: [[4 mm, 0 %], [6 mm, 40 %], [8 mm, 100 %]]  # sieve size and cumulative %
+///                                   # passing: sizes increasing, passing never decreasing, from 0 %
+///                                   # at the smallest size to 100 % (core/FeedComposition.hpp)
+///           # classes: [[4 mm, 6 mm, 0.4], [6 mm, 8 mm, 0.6]]   # lower, upper, mass fraction (sum 1)
+///         shape: ore                # a shape name or a mix [{name: ore, fraction: 0.7}, ...] by
+///                                   # number, the fractions summing to 1
+///         material: copper_ore      # or blend: [{material: a, fraction: 0.6}, {material: b,
+///                                   # fraction: 0.4}] by mass, the fractions summing to 1
+///         velocity: [0, 0, -1 m/s]  # optional, default 0
+///         velocity_spread: 0.1 m/s  # optional, default 0
+///         random_orientation: true  # optional, default true
+///     outlets:                      # optional, named: remove and record the particles whose centre
+///       chute:                      # enters them; exactly one of
+///         box: { min: [-0.1, -0.1, -0.3 m], max: [0.1, 0.1, -0.2 m] }
+///         # half_space: { point: [0, 0, -0.2 m], normal: [0, 0, -1] }  # the side the normal points to
+///     sensors:                      # optional, named: count the centres crossing a plane
+///       section: { point: [0, 0, 0.1 m], normal: [0, 0, -1], radius: 0.1 m }  # radius optional
+///                                   # (default 0: the whole plane); crossing along the normal
+///                                   # counts +1, against it -1
 ///
 /// Vectors are sequences of three quantities; an element without a unit takes the unit of the
 /// last element that has one (`[0, 0, -9.81 m/s2]`, `[10, 20, 5 mm]`), and at least one needs it
-/// (except for the zero vector: `[0, 0, 0]`).
+/// (except for the zero vector: `[0, 0, 0]`). Directions (normals, axes, u_direction) are
+/// normalized; a zero direction is an error.
 /// Everything random is drawn from settings.seed (std::mt19937_64 with our own uniform mapping,
 /// so the same on every standard library).
 
@@ -98,6 +147,8 @@
 #include <vector>
 
 #include "core/ConvexPolyhedron.hpp"
+#include "core/FeedComposition.hpp"
+#include "core/FeedRegions.hpp"
 #include "core/FragmentInheritance.hpp"
 #include "core/Material.hpp"
 #include "core/Vec3.hpp"
@@ -128,6 +179,11 @@ struct CaseSettings {
   FragmentInheritance fragment_inheritance = FragmentInheritance::none;
   CaseLocation timestep_at;    ///< settings.timestep (or settings when absent)
   CaseLocation minimum_size_at;  ///< settings.minimum_size (or settings when absent)
+  /// settings.domain: the box outside which a particle is lost; absent (or `auto`): the box of
+  /// the walls, particles and inlets at the start, grown by half its largest side on every side
+  /// (cases/scene/CaseScene.cpp).
+  std::optional<DomainBox> domain;
+  CaseLocation domain_at;
 };
 
 /// \brief The kinds of `shapes:` entries.
@@ -169,6 +225,41 @@ struct CaseLattice {
   CaseLocation region_at;       ///< particles[i].region or particles[i].count
 };
 
+/// \brief One material of an inlet's ore blend.
+struct CaseBlendEntry {
+  int material = 0;  ///< index into the material library
+  double mass_fraction = 1;
+};
+
+/// \brief An `inlets:` entry (named), in SI: where, how much and when, what.
+struct CaseInlet {
+  std::string name;
+  InletGeometry geometry;
+  InletSchedule schedule;
+  std::optional<FeedSizeDistribution> sizes;  ///< always set by the reader
+  std::vector<CaseBlendEntry> blend;          ///< mass fractions, summing to 1
+  std::vector<CaseShapeFraction> shapes;      ///< number fractions, summing to 1
+  Vec3 velocity;                              ///< m/s
+  double velocity_spread = 0;                 ///< m/s
+  bool random_orientation = true;
+  CaseLocation at;           ///< inlets.<name>
+  CaseLocation geometry_at;  ///< inlets.<name>.area (errors found when the scene is built)
+};
+
+/// \brief An `outlets:` entry (named).
+struct CaseOutlet {
+  std::string name;
+  OutletGeometry geometry;
+  CaseLocation at;
+};
+
+/// \brief A `sensors:` entry (named).
+struct CaseSensor {
+  std::string name;
+  SensorGeometry geometry;
+  CaseLocation at;
+};
+
 /// \brief A parsed case file.
 struct CaseDescription {
   std::string file;  ///< the case file's path as given
@@ -178,6 +269,9 @@ struct CaseDescription {
   std::vector<CaseShape> shapes;
   std::vector<Wall> walls;  ///< meshes in world coordinates at rest, motions in SI
   std::vector<CaseLattice> particles;
+  std::vector<CaseInlet> inlets;
+  std::vector<CaseOutlet> outlets;
+  std::vector<CaseSensor> sensors;
 };
 
 /// \brief Reads and checks a case file; throws CaseError (FILE:LINE: key 'a.b': message).

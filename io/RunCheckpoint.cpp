@@ -50,6 +50,20 @@ CheckpointExtras run_checkpoint_extras(const SimulationSnapshot& s, const RunPro
     x.add_ints("fresh_fragment_handover_parent", s.handover_parent);
     x.add_doubles("fresh_fragment_handover_budget", s.handover_budget);
   }
+  // Feed and discharge (engine/Feed.hpp).
+  add_records(x, "inlet_progress", s.inlet_progress);
+  for (std::size_t k = 0; k < s.inlet_progress.size(); ++k) {
+    x.add_bytes("inlet_stream_" + std::to_string(k), s.inlet_streams[k].data(), s.inlet_streams[k].size());
+    x.add_bytes("inlet_placement_" + std::to_string(k), s.inlet_placements[k].data(), s.inlet_placements[k].size());
+    x.add_int64s("inlet_shapes_" + std::to_string(k), s.inlet_shapes[k]);
+  }
+  add_records(x, "discharge_records", s.discharges);
+  add_records(x, "sensor_crossings", s.crossings);
+  x.add_doubles("mass_initial", s.initial_mass);
+  x.add_doubles("mass_fed", s.fed_mass);
+  x.add_doubles("mass_discharged", s.discharged_mass);
+  x.add_doubles("mass_lost", s.lost_mass);
+  x.add_doubles("domain", s.domain);
   x.add_int64s("run_output_frames", std::vector<std::int64_t>{run.frames});
   for (const auto& [name, progress] : run.outputs)
     x.add_int64s(kOutputPrefix + name, std::vector<std::int64_t>(progress.begin(), progress.end()));
@@ -106,6 +120,25 @@ SimulationSnapshot run_snapshot_from(const CheckpointExtras& x, RunProgress& run
       s.handover_budget = x.doubles("fresh_fragment_handover_budget");
       s.handover_parent = x.ints("fresh_fragment_handover_parent");
       if (s.handover_parent.size() != s.fresh_slots.size()) throw std::runtime_error(path + ": malformed fragment hand-over");
+    }
+    // Checkpoints written before feed and discharge have none: no inlet, nothing left, and
+    // the ledger starts from the particles of the restart.
+    if (x.has_bytes("inlet_progress")) {
+      s.inlet_progress = records<InletProgress>(x, "inlet_progress");
+      for (std::size_t k = 0; k < s.inlet_progress.size(); ++k) {
+        const auto& stream = x.bytes("inlet_stream_" + std::to_string(k));
+        const auto& placement = x.bytes("inlet_placement_" + std::to_string(k));
+        s.inlet_streams.emplace_back(stream.begin(), stream.end());
+        s.inlet_placements.emplace_back(placement.begin(), placement.end());
+        s.inlet_shapes.push_back(x.int64s("inlet_shapes_" + std::to_string(k)));
+      }
+      s.discharges = records<DischargeRecord>(x, "discharge_records");
+      s.crossings = records<CrossingRecord>(x, "sensor_crossings");
+      s.initial_mass = x.doubles("mass_initial");
+      s.fed_mass = x.doubles("mass_fed");
+      s.discharged_mass = x.doubles("mass_discharged");
+      s.lost_mass = x.doubles("mass_lost");
+      s.domain = x.doubles("domain");
     }
     return s;
   } catch (const std::out_of_range& e) {

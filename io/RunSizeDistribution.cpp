@@ -27,6 +27,7 @@ void write_run_size_distribution(const Simulation& sim, const CaseDescription& c
   std::vector<std::string> material_names, group_names;
   for (const auto& m : c.materials.materials) material_names.push_back(m.name);
   for (std::size_t g = 0; g < c.particles.size(); ++g) group_names.push_back("particles" + std::to_string(g));
+  for (const CaseInlet& in : c.inlets) group_names.push_back("inlet_" + in.name);
   const SizeDistribution psd = size_distribution(records, material_names, group_names);
   const std::filesystem::path folder(dir);
   const std::string csv = (folder / "size_distribution.csv").string();

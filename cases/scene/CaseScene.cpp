@@ -235,6 +235,76 @@ void add_case_walls(const io::CaseDescription& c, Simulation& sim) {
   for (const Wall& w : c.walls) sim.add_wall(w);
 }
 
+void add_case_feed(const io::CaseDescription& c, Simulation& sim) {
+  const int nm = static_cast<int>(c.materials.materials.size());
+  for (std::size_t k = 0; k < c.inlets.size(); ++k) {
+    const io::CaseInlet& in = c.inlets[k];
+    std::vector<BlendComponent> blend;
+    for (const io::CaseBlendEntry& b : in.blend) {
+      if (b.material < 0 || b.material >= nm) throw in.at.error("no material with index " + std::to_string(b.material));
+      blend.push_back({c.materials.materials[b.material].name, b.material, c.materials.materials[b.material].props.density,
+                       b.mass_fraction});
+    }
+    std::vector<FeedShape> mix;
+    std::vector<FeedPrototype> prototypes;
+    for (const io::CaseShapeFraction& f : in.shapes) {
+      const io::CaseShape& shape = c.shapes[f.shape];
+      FeedPrototype proto;
+      proto.sphere = shape.is_sphere();
+      double volume_per_size3 = M_PI / 6;
+      if (!proto.sphere) {
+        proto.polyhedron = shape.prototype;
+        ConvexPolyhedron unit = shape.prototype;
+        scale_to_sieve_size(unit, 1.0);
+        volume_per_size3 = mass_properties(unit).volume;
+      }
+      mix.push_back({shape.name, static_cast<int>(prototypes.size()), volume_per_size3, f.fraction});
+      prototypes.push_back(std::move(proto));
+    }
+    try {
+      Inlet inlet{in.name, in.geometry, in.schedule, FeedComposition(*in.sizes, blend, mix), std::move(prototypes),
+                  in.velocity, in.velocity_spread, in.random_orientation,
+                  c.settings.seed ^ (0xD1B54A32D192ED03ULL * (k + 1)), static_cast<int>(c.particles.size() + k)};
+      sim.add_inlet(std::move(inlet));
+    } catch (const std::invalid_argument& e) {
+      throw in.geometry_at.error(e.what());
+    }
+  }
+  for (const io::CaseOutlet& o : c.outlets) sim.add_outlet(o.name, o.geometry);
+  for (const io::CaseSensor& s : c.sensors) sim.add_sensor(s.name, s.geometry);
+  if (c.settings.domain) {
+    sim.set_domain(*c.settings.domain);
+    return;
+  }
+  // auto: the box of the walls at rest, the particles and the inlets, grown by half its largest
+  // side on every side (a particle that far out has left the machine).
+  Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
+  auto take = [&lo, &hi](const Vec3& x) {
+    for (int d = 0; d < 3; ++d) {
+      lo[d] = std::min(lo[d], x[d]);
+      hi[d] = std::max(hi[d], x[d]);
+    }
+  };
+  for (const Wall& w : c.walls)
+    for (const Vec3& v : w.mesh.vertices) take(v);
+  const ParticleStore& p = sim.particles();
+  if (p.num_slots() > 0) {
+    auto x = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.position);
+    auto alive = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.alive);
+    for (int s = 0; s < p.num_slots(); ++s)
+      if (alive(s)) take(x(s));
+  }
+  for (const io::CaseInlet& in : c.inlets) {
+    Vec3 a, b;
+    in.geometry.bounds(0, a, b);
+    take(a);
+    take(b);
+  }
+  if (!(lo.x <= hi.x)) return;  // nothing to bound
+  const double grow = 0.5 * std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z});
+  sim.set_domain({lo - grow * Vec3{1, 1, 1}, hi + grow * Vec3{1, 1, 1}});
+}
+
 void check_timestep(const io::CaseDescription& c, const Simulation& sim) {
   if (!(c.settings.timestep > 0)) return;
   const double rule = sim.rule_timestep();

@@ -31,6 +31,12 @@ SceneCounts add_case_particles(const io::CaseDescription& c, Simulation& sim);
 /// \brief Adds the case's walls.
 void add_case_walls(const io::CaseDescription& c, Simulation& sim);
 
+/// \brief Adds the case's inlets, outlets, sensors and domain (settings.domain, or auto: the box
+/// of the walls, particles and inlets grown by half its largest side on every side). Call after
+/// add_case_particles and add_case_walls, before prepare(). An inlet the engine refuses (its
+/// largest particles do not fit its area) is a CaseError at its area.
+void add_case_feed(const io::CaseDescription& c, Simulation& sim);
+
 /// \brief After prepare(): a fixed timestep above the Loading N-Steps rule's is a CaseError at
 /// settings.timestep.
 void check_timestep(const io::CaseDescription& c, const Simulation& sim);

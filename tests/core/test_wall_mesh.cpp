@@ -57,6 +57,8 @@ Vec3 triangle_centroid(const TriangleMesh& m, int t) {
 /// Area of a regular n-gon inscribed in a circle of radius r.
 double polygon_area(double r, int n) { return 0.5 * n * r * r * std::sin(2 * math::pi / n); }
 
+bool same_bits(const Vec3& a, const Vec3& b) { return a.x == b.x && a.y == b.y && a.z == b.z; }
+
 void require_closed_and_balanced(const TriangleMesh& m) {
   REQUIRE(m.check().empty());
   const MeshEdgeReport e = m.edge_report();
@@ -192,6 +194,76 @@ TEST_CASE("plane mesh: a rectangle of two triangles facing the normal", "[wall][
   CHECK(dot(u, n) == Approx(0).margin(1e-15));
   CHECK_THROWS_AS(make_plane(c, {0, 0, 1}, 1, 1, {0, 0, 1}), std::invalid_argument);
   CHECK_THROWS_AS(make_plane(c, {0, 0, 0}, 1, 1), std::invalid_argument);
+}
+
+TEST_CASE("disc mesh: a regular polygon fanned about its centre, facing +z", "[wall][mesh]") {
+  const double r = 0.07;
+  for (int n : {3, 7, 48}) {
+    INFO("segments " << n);
+    const TriangleMesh m = make_disc_mesh(r, n);
+    REQUIRE(m.check().empty());
+    CHECK(m.num_vertices() == n + 1);
+    CHECK(m.num_triangles() == n);
+    CHECK(m.area() == Approx(polygon_area(r, n)).epsilon(1e-14));
+    for (const Vec3& nt : m.normals) CHECK(norm(nt - Vec3{0, 0, 1}) < 1e-15);
+    const MeshEdgeReport e = m.edge_report();
+    CHECK(e.boundary == n);
+    CHECK(e.interior == n);
+    CHECK(e.misoriented == 0);
+    for (int k = 0; k < n; ++k) CHECK(norm(m.vertices[k]) == Approx(r).epsilon(1e-15));
+    CHECK(m.vertices[0].x == r);  // vertex 0 on +x
+    CHECK(m.vertices[1].y > 0);   // then towards +y
+  }
+  CHECK_THROWS_AS(make_disc_mesh(0, 8), std::invalid_argument);
+  CHECK_THROWS_AS(make_disc_mesh(0.1, 2), std::invalid_argument);
+}
+
+TEST_CASE("annulus mesh: a ring facing +z whose hole a disc of the inner radius fills exactly", "[wall][mesh]") {
+  const double ri = 0.03, ro = 0.11;
+  for (int n : {3, 16, 48}) {
+    INFO("segments " << n);
+    const TriangleMesh a = make_annulus_mesh(ri, ro, n);
+    REQUIRE(a.check().empty());
+    CHECK(a.num_vertices() == 2 * n);
+    CHECK(a.num_triangles() == 2 * n);
+    CHECK(a.area() == Approx(polygon_area(ro, n) - polygon_area(ri, n)).epsilon(1e-14));
+    for (const Vec3& nt : a.normals) CHECK(norm(nt - Vec3{0, 0, 1}) < 1e-15);
+    const MeshEdgeReport e = a.edge_report();
+    CHECK(e.boundary == 2 * n);  // the rim and the hole
+    CHECK(e.misoriented == 0);
+    CHECK(e.non_manifold == 0);
+
+    // The disc of the inner radius has the hole's vertices bit for bit, and the two together
+    // are one polygon of the outer radius without a seam: the disc's rim edges are the
+    // annulus's hole edges run the other way.
+    const TriangleMesh d = make_disc_mesh(ri, n);
+    for (int k = 0; k < n; ++k) {
+      CHECK(same_bits(a.vertices[k], d.vertices[k]));
+      CHECK(norm(a.vertices[n + k]) == Approx(ro).epsilon(1e-15));
+    }
+    TriangleMesh plugged = a;
+    plugged.append(d);
+    plugged.weld_vertices();
+    CHECK(plugged.num_vertices() == 2 * n + 1);
+    CHECK(plugged.edge_report().boundary == n);
+    CHECK(plugged.edge_report().misoriented == 0);
+    CHECK(plugged.area() == Approx(polygon_area(ro, n)).epsilon(1e-14));
+
+    // The rim is a frustum's bottom ring of the outer radius (a flat floor meets a mantle).
+    const TriangleMesh mantle = make_cylinder_mesh(ro, 0.2, n, Facing::inward, Ends::open);
+    for (int k = 0; k < n; ++k) CHECK(same_bits(a.vertices[n + k], mantle.vertices[k]));
+
+    // Placed along another normal by the same transform, they still coincide exactly.
+    const Quat q = rotation_between({0, 0, 1}, normalized(Vec3{1, -2, 0.5}));
+    TriangleMesh at = a, dt = d;
+    at.transform(q, {0.1, 0.2, -0.3});
+    dt.transform(q, {0.1, 0.2, -0.3});
+    for (int k = 0; k < n; ++k) CHECK(same_bits(at.vertices[k], dt.vertices[k]));
+    for (const Vec3& nt : at.normals) CHECK(norm(nt - normalized(Vec3{1, -2, 0.5})) < 1e-14);
+  }
+  CHECK_THROWS_AS(make_annulus_mesh(0.1, 0.1, 8), std::invalid_argument);
+  CHECK_THROWS_AS(make_annulus_mesh(0, 0.1, 8), std::invalid_argument);
+  CHECK_THROWS_AS(make_annulus_mesh(0.05, 0.1, 2), std::invalid_argument);
 }
 
 TEST_CASE("rotation_between and transform place a primitive along another axis", "[wall][mesh]") {

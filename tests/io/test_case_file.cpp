@@ -71,19 +71,19 @@ bool same(const Vec3& a, const Vec3& b) { return a.x == b.x && a.y == b.y && a.z
 
 CaseDescription parse(const std::string& text) { return read_case_string(text, "case.yaml", kCases); }
 
-/// The line (1-based) of kGood that holds \p text.
-int line_of(const std::string& text) {
-  const auto at = kGood.find(text);
+/// The line (1-based) of \p base that holds \p text.
+int line_in(const std::string& base, const std::string& text) {
+  const auto at = base.find(text);
   REQUIRE(at != std::string::npos);
   int line = 1;
-  for (std::size_t i = 0; i < at; ++i) line += kGood[i] == '\n';
+  for (std::size_t i = 0; i < at; ++i) line += base[i] == '\n';
   return line;
 }
 
-/// kGood with the line holding \p old replaced by \p replacement.
-std::string edit(const std::string& old, const std::string& replacement) {
-  const int line = line_of(old);
-  std::string out, rest = kGood;
+/// \p base with the line holding \p old replaced by \p replacement.
+std::string edit_in(const std::string& base, const std::string& old, const std::string& replacement) {
+  const int line = line_in(base, old);
+  std::string out, rest = base;
   for (int l = 1; !rest.empty(); ++l) {
     const auto nl = rest.find('\n');
     out += (l == line ? replacement : rest.substr(0, nl)) + "\n";
@@ -91,6 +91,12 @@ std::string edit(const std::string& old, const std::string& replacement) {
   }
   return out;
 }
+
+/// The line (1-based) of kGood that holds \p text.
+int line_of(const std::string& text) { return line_in(kGood, text); }
+
+/// kGood with the line holding \p old replaced by \p replacement.
+std::string edit(const std::string& old, const std::string& replacement) { return edit_in(kGood, old, replacement); }
 
 /// Parsing \p text must throw a one-line CaseError at case.yaml:LINE for KEY holding \p fragment.
 void check_error(const std::string& text, int line, const std::string& key, const std::string& fragment) {
@@ -439,4 +445,362 @@ TEST_CASE("case file: settings.fragment_inheritance is none by default, damage o
             .settings.fragment_inheritance == oredem::FragmentInheritance::none);
   check_error(edit("  minimum_size: 0.5 mm", "  minimum_size: 0.5 mm\n  fragment_inheritance: damaged"),
               line_of("  minimum_size: 0.5 mm") + 1, "settings.fragment_inheritance", "damage");
+}
+
+namespace {
+
+// A case fed by inlets only (no particles:), with outlets, sensors, a domain, and a flat-bottomed
+// hopper floor (an annulus) plugged by a disc. Line numbers matter to the tests below: keep them.
+const std::string kFeed = R"(materials_file: materials.yaml
+settings:
+  duration: 0.5 s
+  output_interval: 10 ms
+  minimum_size: 0.5 mm
+  domain: { min: [-1, -1, -2 m], max: [1, 1, 2 m] }
+shapes:
+  ore: { type: generated, preset: 1, seed: 7 }
+  ball: { type: sphere }
+walls:
+  bin:
+    material: steel
+    mesh: { type: box, centre: [0, 0, 0.2 m], size: [0.4 m, 0.4 m, 0.4 m] }
+  floor:
+    material: steel
+    mesh: { type: annulus, centre: [0, 0, 0.05 m], inner_radius: 30 mm, outer_radius: 0.15 m, segments: 24 }
+  plug:
+    material: steel
+    mesh: { type: disc, centre: [0, 0, 0.05 m], radius: 30 mm, segments: 24 }
+    off_time: 0.2 s
+inlets:
+  feeder:
+    area:
+      rectangle: { centre: [0, 0, 0.35 m], normal: [0, 0, -2], u_direction: [1, 0, 1], size: [0.1 m, 50 mm] }
+    mass_rate: 5 t/h
+    start_time: 0.1 s
+    stop_time: 2 s
+    total_mass: 10 kg
+    insertion_interval: auto
+    sizes:
+      passing:
+        - [4 mm, 0 %]
+        - [6 mm, 40 %]
+        - [8 mm, 100]
+    shape: [{ name: ore, fraction: 0.7 }, { name: ball, fraction: 0.3 }]
+    blend:
+      - { material: copper_ore, fraction: 0.6 }
+      - { material: granulite, fraction: 0.4 }
+    velocity: [0, 0, -1 m/s]
+    velocity_spread: 0.1 m/s
+    random_orientation: false
+  drip:
+    area: { disc: { centre: [0.1, 0, 0.3 m], normal: [0, 0, -1], radius: 20 mm } }
+    count_rate: 200 1/s
+    total_count: 1000
+    insertion_interval: 5 ms
+    sizes:
+      classes: [[4 mm, 6 mm, 0.25], [6, 8 mm, 0.75]]
+    shape: ore
+    material: limestone_1
+  cloud:
+    area: { box: { min: [-0.1, -0.1, 0.2 m], max: [0.1, 0.1, 0.3 m] } }
+    mass_rate: 1 kg/s
+    sizes: { passing: [[5 mm, 0 %], [10 mm, 100 %]] }
+    shape: ball
+    material: copper_ore
+outlets:
+  chute: { box: { min: [-0.03, -0.03, -0.2 m], max: [0.03, 0.03, 0 m] } }
+  below: { half_space: { point: [0, 0, -0.5 m], normal: [0, 0, -3] } }
+sensors:
+  orifice: { point: [0, 0, 0.04 m], normal: [0, 0, -1], radius: 30 mm }
+  level: { point: [0, 0, 0.1 m], normal: [0, 0, 1] }
+)";
+
+int feed_line(const std::string& text) { return line_in(kFeed, text); }
+
+/// The line of kFeed holding \p old replaced by \p replacement must give an error at that line.
+void check_feed_edit(const std::string& old, const std::string& replacement, const std::string& key,
+                     const std::string& fragment) {
+  check_error(edit_in(kFeed, old, replacement), feed_line(old), key, fragment);
+}
+
+bool near(const Vec3& a, const Vec3& b) { return norm(a - b) <= 1e-15 * (1 + norm(b)); }
+
+}  // namespace
+
+TEST_CASE("case file: inlets, outlets, sensors and the domain are parsed to SI values", "[case_file][feed]") {
+  using oredem::InletArea;
+  using oredem::OutletRegion;
+  const CaseDescription c = parse(kFeed);
+  CHECK(c.particles.empty());
+  REQUIRE(c.settings.domain.has_value());
+  CHECK(same(c.settings.domain->lo, Vec3{-1, -1, -2}));
+  CHECK(same(c.settings.domain->hi, Vec3{1, 1, 2}));
+  CHECK(c.settings.domain_at.key == "settings.domain");
+  CHECK(c.settings.domain_at.line == feed_line("  domain:"));
+  CHECK_FALSE(parse(edit_in(kFeed, "  domain: { min", "  domain: auto")).settings.domain.has_value());
+  CHECK_FALSE(parse(edit_in(kFeed, "  domain: { min", "")).settings.domain.has_value());
+
+  // The hopper floor and its plug: facing up, the plug's rim on the floor's hole bit for bit.
+  REQUIRE(c.walls.size() == 3);
+  const oredem::TriangleMesh& floor = c.walls[1].mesh;
+  const oredem::TriangleMesh& plug = c.walls[2].mesh;
+  CHECK(floor.num_triangles() == 48);
+  CHECK(plug.num_triangles() == 24);
+  for (const Vec3& n : floor.normals) CHECK(near(n, Vec3{0, 0, 1}));
+  for (const Vec3& n : plug.normals) CHECK(near(n, Vec3{0, 0, 1}));
+  for (int k = 0; k < 24; ++k) {
+    CHECK(same(floor.vertices[k], plug.vertices[k]));
+    CHECK(floor.vertices[k].z == 0.05);
+  }
+  CHECK(floor.area() == Approx(0.5 * 24 * std::sin(2 * M_PI / 24) * (0.15 * 0.15 - 0.03 * 0.03)).epsilon(1e-14));
+  CHECK(c.walls[2].off_time == 0.2);
+
+  REQUIRE(c.inlets.size() == 3);
+  const auto& f = c.inlets[0];
+  CHECK(f.name == "feeder");
+  CHECK(f.at.key == "inlets.feeder");
+  CHECK(f.at.line == feed_line("  feeder:"));
+  CHECK(f.geometry_at.key == "inlets.feeder.area");
+  CHECK(f.geometry_at.line == feed_line("  feeder:") + 1);
+  CHECK(f.geometry.kind == InletArea::rectangle);
+  CHECK(same(f.geometry.centre, Vec3{0, 0, 0.35}));
+  CHECK(same(f.geometry.normal, Vec3{0, 0, -1}));
+  CHECK(near(f.geometry.u_direction, Vec3{1, 0, 0}));  // [1, 0, 1] made orthogonal to the normal
+  CHECK(dot(f.geometry.u_direction, f.geometry.normal) == 0);
+  CHECK(f.geometry.size_u == 0.1);
+  CHECK(f.geometry.size_v == 0.05);
+  CHECK_FALSE(f.schedule.by_count);
+  CHECK(f.schedule.rate == Approx(5000.0 / 3600).epsilon(1e-15));
+  CHECK(f.schedule.start_time == 0.1);
+  CHECK(f.schedule.stop_time == 2.0);
+  CHECK(f.schedule.total == 10.0);
+  CHECK(f.schedule.interval == 0);
+  REQUIRE(f.sizes.has_value());
+  CHECK(f.sizes->min_size() == 0.004);
+  CHECK(f.sizes->max_size() == 0.008);
+  CHECK(f.sizes->mass_passing(0.006) == Approx(0.4).epsilon(1e-14));
+  REQUIRE(f.shapes.size() == 2);
+  CHECK(f.shapes[0].shape == 0);
+  CHECK(f.shapes[0].fraction == 0.7);
+  CHECK(f.shapes[1].shape == 1);
+  CHECK(f.shapes[1].fraction == 0.3);
+  REQUIRE(f.blend.size() == 2);
+  CHECK(f.blend[0].material == c.materials.find("copper_ore"));
+  CHECK(f.blend[0].mass_fraction == 0.6);
+  CHECK(f.blend[1].material == c.materials.find("granulite"));
+  CHECK(f.blend[1].mass_fraction == 0.4);
+  CHECK(same(f.velocity, Vec3{0, 0, -1}));
+  CHECK(f.velocity_spread == 0.1);
+  CHECK_FALSE(f.random_orientation);
+
+  const auto& d = c.inlets[1];
+  CHECK(d.name == "drip");
+  CHECK(d.geometry.kind == InletArea::disc);
+  CHECK(same(d.geometry.centre, Vec3{0.1, 0, 0.3}));
+  CHECK(same(d.geometry.normal, Vec3{0, 0, -1}));
+  CHECK(d.geometry.radius == 0.02);
+  CHECK(d.schedule.by_count);
+  CHECK(d.schedule.rate == 200);
+  CHECK(d.schedule.total == 1000);
+  CHECK(d.schedule.interval == 0.005);
+  CHECK(d.schedule.start_time == 0);
+  CHECK(std::isinf(d.schedule.stop_time));
+  REQUIRE(d.sizes->pieces().size() == 2);
+  CHECK(d.sizes->pieces()[1].lower == 0.006);
+  CHECK(d.sizes->pieces()[1].upper == 0.008);
+  CHECK(d.sizes->mass_passing(0.006) == Approx(0.25).epsilon(1e-14));
+  REQUIRE(d.shapes.size() == 1);
+  CHECK(d.shapes[0].fraction == 1);
+  REQUIRE(d.blend.size() == 1);
+  CHECK(d.blend[0].material == c.materials.find("limestone_1"));
+  CHECK(d.blend[0].mass_fraction == 1);
+  CHECK(same(d.velocity, Vec3{}));
+  CHECK(d.velocity_spread == 0);
+  CHECK(d.random_orientation);
+
+  const auto& b = c.inlets[2];
+  CHECK(b.geometry.kind == InletArea::box);
+  CHECK(same(b.geometry.box_min, Vec3{-0.1, -0.1, 0.2}));
+  CHECK(same(b.geometry.box_max, Vec3{0.1, 0.1, 0.3}));
+  CHECK(b.schedule.rate == 1);
+  CHECK(std::isinf(b.schedule.total));
+  CHECK(b.sizes->mass_passing(std::sqrt(0.005 * 0.01)) == Approx(0.5).epsilon(1e-14));  // linear in log size
+
+  REQUIRE(c.outlets.size() == 2);
+  CHECK(c.outlets[0].name == "chute");
+  CHECK(c.outlets[0].at.key == "outlets.chute");
+  CHECK(c.outlets[0].geometry.kind == OutletRegion::box);
+  CHECK(same(c.outlets[0].geometry.box_min, Vec3{-0.03, -0.03, -0.2}));
+  CHECK(same(c.outlets[0].geometry.box_max, Vec3{0.03, 0.03, 0}));
+  CHECK(c.outlets[1].geometry.kind == OutletRegion::half_space);
+  CHECK(same(c.outlets[1].geometry.point, Vec3{0, 0, -0.5}));
+  CHECK(same(c.outlets[1].geometry.normal, Vec3{0, 0, -1}));
+
+  REQUIRE(c.sensors.size() == 2);
+  CHECK(c.sensors[0].name == "orifice");
+  CHECK(c.sensors[0].at.line == feed_line("  orifice:"));
+  CHECK(same(c.sensors[0].geometry.point, Vec3{0, 0, 0.04}));
+  CHECK(same(c.sensors[0].geometry.normal, Vec3{0, 0, -1}));
+  CHECK(c.sensors[0].geometry.radius == 0.03);
+  CHECK(c.sensors[1].geometry.radius == 0);
+  CHECK(same(c.sensors[1].geometry.normal, Vec3{0, 0, 1}));
+}
+
+TEST_CASE("case file: particles are optional with an inlet, required without", "[case_file][feed]") {
+  const std::string inlet = "inlets:\n"
+                            "  feeder:\n"
+                            "    area: { disc: { centre: [0, 0, 30 mm], normal: [0, 0, -1], radius: 10 mm } }\n"
+                            "    count_rate: 100 1/s\n"
+                            "    sizes: { classes: [[4 mm, 6 mm, 1]] }\n"
+                            "    shape: ore\n"
+                            "    material: copper_ore\n";
+  const std::string particles = kGood.substr(kGood.find("particles:"));
+  const std::string no_particles = kGood.substr(0, kGood.find("particles:"));
+  const CaseDescription c = parse(no_particles + inlet);
+  CHECK(c.particles.empty());
+  REQUIRE(c.inlets.size() == 1);
+  CHECK(c.inlets[0].geometry.radius == 0.01);
+  CHECK(parse(no_particles + inlet + "particles: []\n").particles.empty());
+  CHECK(parse(kGood + inlet).particles.size() == 2);  // both kinds of source
+  check_error(no_particles, 1, "particles", "missing required key (or inlets)");
+  check_error(no_particles + "particles: []\n", line_of("particles:"), "particles", "needs at least one generator");
+  // An inlet's breakable ore needs the minimum global size too.
+  check_error(edit_in(no_particles + inlet, "  minimum_size: 0.5 mm", ""), line_of("settings:"), "settings",
+              "material 'copper_ore' breaks");
+}
+
+TEST_CASE("case file: errors of inlets, outlets, sensors and the domain name the line and the key", "[case_file][feed]") {
+  const std::string feeder = "inlets.feeder";
+  SECTION("size tables") {
+    check_feed_edit("        - [6 mm, 40 %]", "        - [4 mm, 40 %]", feeder + ".sizes.passing[1]",
+                    "row 1: sieve size 0.004 m is not above row 0's 0.004 m (sizes must increase strictly)");
+    check_feed_edit("        - [8 mm, 100]", "        - [8 mm, 30 %]", feeder + ".sizes.passing[2]",
+                    "cumulative passing cannot decrease");
+    check_feed_edit("        - [4 mm, 0 %]", "        - [4 mm, 10 %]", feeder + ".sizes.passing[0]", "must start at 0 % passing");
+    check_feed_edit("        - [8 mm, 100]", "        - [8 mm]", feeder + ".sizes.passing[2]",
+                    "a row must be [sieve size, % passing]");
+    check_feed_edit("        - [8 mm, 100]", "        - [8, 100]", feeder + ".sizes.passing[2][0]", "needs a unit");
+    check_feed_edit("      classes: [[4 mm, 6 mm, 0.25], [6, 8 mm, 0.75]]", "      classes: [[4 mm, 6 mm, 0.25], [6, 8 mm, 0.7]]",
+                    "inlets.drip.sizes.classes", "sum to 0.95, not 1");
+    check_feed_edit("      classes: [[4 mm, 6 mm, 0.25], [6, 8 mm, 0.75]]", "      classes: [[4 mm, 6 mm, 0.25], [5, 8 mm, 0.75]]",
+                    "inlets.drip.sizes.classes[1]", "size class 1: lower bound");
+    const std::string classes = "      classes: [[4 mm, 6 mm, 0.25], [6, 8 mm, 0.75]]";
+    check_error(edit_in(kFeed, classes, classes + "\n      passing: [[4 mm, 0 %], [8 mm, 100 %]]"), feed_line(classes) + 1,
+                "inlets.drip.sizes.passing", "give one of passing or classes, not both classes and passing");
+  }
+  SECTION("blend and shape mix") {
+    const std::string blend = "    blend:";
+    check_error(edit_in(kFeed, "      - { material: granulite, fraction: 0.4 }", "      - { material: granulite, fraction: 0.5 }"),
+                feed_line(blend), feeder + ".blend", "the mass fractions sum to 1.1, not 1 (within 1e-9)");
+    check_feed_edit("      - { material: granulite, fraction: 0.4 }", "      - { material: granite, fraction: 0.4 }",
+                    feeder + ".blend[1].material", "unknown material 'granite'");
+    check_feed_edit("      - { material: granulite, fraction: 0.4 }", "      - { material: copper_ore, fraction: 0.4 }",
+                    feeder + ".blend[1].material", "already in the blend");
+    check_feed_edit("      - { material: granulite, fraction: 0.4 }", "      - { material: granulite, fraction: 1.4 }",
+                    feeder + ".blend[1].fraction", "at most 1");
+    check_error(edit_in(kFeed, blend, "    material: steel\n" + blend), feed_line(blend) + 1, feeder + ".blend",
+                "give material or blend, not both");
+    const std::string mix = "    shape: [{ name: ore, fraction: 0.7 }, { name: ball, fraction: 0.3 }]";
+    check_feed_edit(mix, "    shape: [{ name: ore, fraction: 0.7 }, { name: ball, fraction: 0.2 }]", feeder + ".shape",
+                    "the number fractions sum to 0.9, not 1 (within 1e-9)");
+    check_feed_edit(mix, "    shape: [{ name: ore, fraction: 0.7 }, { name: bal, fraction: 0.3 }]", feeder + ".shape[1].name",
+                    "unknown shape 'bal'");
+  }
+  SECTION("rates, totals and times") {
+    check_feed_edit("    mass_rate: 5 t/h", "    mass_rate: 5 m/s", feeder + ".mass_rate", "expected a mass flow");
+    check_feed_edit("    count_rate: 200 1/s", "    count_rate: 200 rpm", "inlets.drip.count_rate", "frequency");
+    check_feed_edit("    mass_rate: 5 t/h", "    mass_rate: -5 t/h", feeder + ".mass_rate", "must be positive");
+    check_error(edit_in(kFeed, "    mass_rate: 5 t/h", "    mass_rate: 5 t/h\n    count_rate: 10 1/s"),
+                feed_line("    mass_rate: 5 t/h") + 1, feeder + ".count_rate", "give mass_rate or count_rate, not both");
+    check_error(edit_in(kFeed, "    mass_rate: 5 t/h", ""), feed_line("  feeder:"), feeder + ".mass_rate",
+                "missing required key (or count_rate)");
+    check_feed_edit("    total_mass: 10 kg", "    total_count: 10", feeder + ".total_count",
+                    "goes with count_rate (with mass_rate, give total_mass)");
+    check_feed_edit("    total_count: 1000", "    total_mass: 1 kg", "inlets.drip.total_mass", "goes with mass_rate");
+    check_feed_edit("    stop_time: 2 s", "    stop_time: 50 ms", feeder + ".stop_time", "must be later than start_time");
+    check_feed_edit("    insertion_interval: auto", "    insertion_interval: 0 s", feeder + ".insertion_interval",
+                    "must be positive");
+    check_feed_edit("    velocity_spread: 0.1 m/s", "    velocity_spread: -0.1 m/s", feeder + ".velocity_spread",
+                    "must not be negative");
+  }
+  SECTION("areas") {
+    const std::string rect = "      rectangle: { centre: [0, 0, 0.35 m], normal: [0, 0, -2], u_direction: [1, 0, 1], size: [0.1 m, 50 mm] }";
+    check_feed_edit(rect, "      rectangle: { centre: [0, 0, 0.35 m], normal: [0, 0, 0], size: [0.1 m, 50 mm] }",
+                    feeder + ".area.rectangle.normal", "a direction must not be zero");
+    check_feed_edit(rect, "      rectangle: { centre: [0, 0, 0.35 m], normal: [0, 0, -1], u_direction: [0, 0, 3], size: [0.1 m, 50 mm] }",
+                    feeder + ".area.rectangle.u_direction", "must not be parallel to the normal");
+    check_feed_edit(rect, "      rectangle: { centre: [0, 0, 0.35 m], normal: [0, 0, -1], size: [0.1 m, 0 mm] }",
+                    feeder + ".area.rectangle.size[1]", "must be positive");
+    check_error(edit_in(kFeed, rect, rect + "\n      disc: { centre: [0, 0, 0.35 m], normal: [0, 0, -1], radius: 1 mm }"),
+                feed_line(rect) + 1, feeder + ".area.disc", "give one of rectangle, disc or box, not both rectangle and disc");
+    check_feed_edit("    area: { disc: { centre: [0.1, 0, 0.3 m], normal: [0, 0, -1], radius: 20 mm } }",
+                    "    area: { disc: { centre: [0.1, 0, 0.3 m], normal: [0, 0, -1], radius: 0 mm } }",
+                    "inlets.drip.area.disc.radius", "must be positive");
+    check_feed_edit("    area: { box: { min: [-0.1, -0.1, 0.2 m], max: [0.1, 0.1, 0.3 m] } }",
+                    "    area: { box: { min: [-0.1, -0.1, 0.2 m], max: [0.1, 0.1, 0.1 m] } }", "inlets.cloud.area.box.max",
+                    "must be above min in every coordinate");
+    check_feed_edit("    area: { box: { min: [-0.1, -0.1, 0.2 m], max: [0.1, 0.1, 0.3 m] } }", "    area: { }",
+                    "inlets.cloud.area", "give one of rectangle, disc or box");
+  }
+  SECTION("an inlet outside every wall") {
+    const std::string disc = "    area: { disc: { centre: [0.1, 0, 0.3 m], normal: [0, 0, -1], radius: 20 mm } }";
+    check_feed_edit(disc, "    area: { disc: { centre: [0.5, 0, 0.3 m], normal: [0, 0, -1], radius: 20 mm } }", "inlets.drip.area",
+                    "the inlet lies outside every wall (walls' bounding box [-0.2 m, -0.2 m, 0 m] to [0.2 m, 0.2 m, 0.4 m]): "
+                    "particles would fall out of the domain (its centre is [0.5 m, 0 m, 0.3 m])");
+    check_feed_edit("    area: { box: { min: [-0.1, -0.1, 0.2 m], max: [0.1, 0.1, 0.3 m] } }",
+                    "    area: { box: { min: [-0.1, -0.1, 0.4 m], max: [0.1, 0.1, 0.5 m] } }", "inlets.cloud.area",
+                    "the inlet lies outside every wall");
+    // On the bounding box is inside.
+    CHECK_NOTHROW(parse(edit_in(kFeed, disc, "    area: { disc: { centre: [0.2, 0, 0.4 m], normal: [0, 0, -1], radius: 20 mm } }")));
+    // Only the floor: flat in z, so it does not bound the inlets' height.
+    const std::string walls = kFeed.substr(kFeed.find("walls:"), kFeed.find("inlets:") - kFeed.find("walls:"));
+    const std::string floor_only =
+        "walls:\n  floor:\n    material: steel\n    mesh: { type: plane, centre: [0, 0, 0], normal: [0, 0, 1], size: [1 m, 1 m] }\n";
+    std::string text = kFeed;
+    CHECK(parse(text.replace(text.find(walls), walls.size(), floor_only)).walls.size() == 1);
+    text = kFeed;
+    text.replace(text.find(walls), walls.size(), "");
+    check_error(text, line_in(text, "  feeder:") + 1, "inlets.feeder.area",
+                "the inlet lies outside every wall (the case has no walls)");
+  }
+  SECTION("outlets, sensors, domain") {
+    check_feed_edit("  chute: { box: { min: [-0.03, -0.03, -0.2 m], max: [0.03, 0.03, 0 m] } }",
+                    "  chute: { box: { min: [-0.03, -0.03, -0.2 m], max: [0.03, 0.03, -0.3 m] } }", "outlets.chute.box.max",
+                    "must be above min in every coordinate");
+    check_feed_edit("  below: { half_space: { point: [0, 0, -0.5 m], normal: [0, 0, -3] } }",
+                    "  below: { half_space: { point: [0, 0, -0.5 m], normal: [0, 0, 0] } }", "outlets.below.half_space.normal",
+                    "a direction must not be zero");
+    check_feed_edit("  below: { half_space: { point: [0, 0, -0.5 m], normal: [0, 0, -3] } }",
+                    "  below: { half_space: { point: [0, 0, -0.5 m] } }", "outlets.below.half_space.normal", "missing required key");
+    check_feed_edit("  below: { half_space: { point: [0, 0, -0.5 m], normal: [0, 0, -3] } }",
+                    "  below: { half_plane: { point: [0, 0, -0.5 m], normal: [0, 0, -3] } }", "outlets.below.half_plane",
+                    "did you mean 'half_space'?");
+    check_feed_edit("  level: { point: [0, 0, 0.1 m], normal: [0, 0, 1] }", "  level: { point: [0, 0, 0.1 m], normal: [0, 0, 0] }",
+                    "sensors.level.normal", "a direction must not be zero");
+    check_feed_edit("  level: { point: [0, 0, 0.1 m], normal: [0, 0, 1] }",
+                    "  level: { point: [0, 0, 0.1 m], normal: [0, 0, 1], radius: -1 mm }", "sensors.level.radius",
+                    "must not be negative");
+    check_feed_edit("  level: { point: [0, 0, 0.1 m], normal: [0, 0, 1] }", "  le vel: { point: [0, 0, 0.1 m], normal: [0, 0, 1] }",
+                    "sensors.le vel", "a sensor name may hold letters, digits");
+    check_feed_edit("  level: { point: [0, 0, 0.1 m], normal: [0, 0, 1] }", "  orifice: { point: [0, 0, 0.1 m], normal: [0, 0, 1] }",
+                    "sensors.orifice", "duplicate key");
+    check_feed_edit("  domain: { min: [-1, -1, -2 m], max: [1, 1, 2 m] }", "  domain: { min: [-1, -1, -2 m], max: [1, -1, 2 m] }",
+                    "settings.domain.max", "must be above min in every coordinate");
+    check_feed_edit("  domain: { min: [-1, -1, -2 m], max: [1, 1, 2 m] }", "  domain: everything", "settings.domain",
+                    "expected auto or { min: [x, y, z], max: [x, y, z] }");
+  }
+  SECTION("disc and annulus walls") {
+    const std::string floor =
+        "    mesh: { type: annulus, centre: [0, 0, 0.05 m], inner_radius: 30 mm, outer_radius: 0.15 m, segments: 24 }";
+    check_feed_edit(floor, "    mesh: { type: annulus, centre: [0, 0, 0.05 m], inner_radius: 0.15 m, outer_radius: 0.15 m }",
+                    "walls.floor.mesh.inner_radius", "must be below outer_radius");
+    check_feed_edit(floor, "    mesh: { type: annulus, inner_radius: 30 mm, outer_radius: 0.15 m, normal: [0, 0, 0] }",
+                    "walls.floor.mesh.normal", "a direction must not be zero");
+    check_feed_edit(floor, "    mesh: { type: annulus, inner_radius: 30 mm, outer_radius: 0.15 m, segments: 2 }",
+                    "walls.floor.mesh.segments", "must be between 3 and 100000");
+    check_feed_edit(floor, "    mesh: { type: annulus, inner_radius: 30 mm, outer_radius: 0.15 m, radius: 1 mm }",
+                    "walls.floor.mesh.radius", "unknown key");
+    check_feed_edit("    mesh: { type: disc, centre: [0, 0, 0.05 m], radius: 30 mm, segments: 24 }",
+                    "    mesh: { type: disk, radius: 30 mm }", "walls.plug.mesh.type", "did you mean 'disc'?");
+  }
 }
