@@ -8,6 +8,7 @@
 
 #include "core/DeviceCopy.hpp"
 #include "core/MassProperties.hpp"
+#include "core/Units.hpp"
 #include "core/ShapeGenerators.hpp"
 #include "engine/Simulation.hpp"
 
@@ -70,8 +71,9 @@ int Simulation::add_inlet(Inlet inlet) {
   for (const FeedShape& f : inlet.composition.shapes())
     if (f.fraction > 0) st.largest_radius = std::max(st.largest_radius, st.units[f.shape].bounding_radius * largest);
   if (!inlet.geometry.fits(st.largest_radius))
-    throw std::invalid_argument(who + "its largest particles (bounding diameter " + std::to_string(2e3 * st.largest_radius) +
-                                " mm) do not fit its area");
+    throw std::invalid_argument(who + "its largest particles (bounding diameter " +
+                                format_quantity(2 * st.largest_radius, Quantity::length, 4) + ") do not fit its " +
+                                (inlet.geometry.kind == InletArea::box ? "box" : "area"));
   inlets_.push_back(std::move(st));
   return static_cast<int>(inlets_.size()) - 1;
 }

@@ -262,8 +262,8 @@ class Simulation {
   const Inlet& inlet(int k) const { return inlets_[k].spec; }
   const InletProgress& inlet_progress(int k) const { return inlets_[k].progress; }
   /// \brief What inlet \p k owed at its last insertion and could not place: kg, or particles
-  /// when it feeds by count. Above half a particle only while it is blocked (choke feeding);
-  /// carried to its next insertion.
+  /// when it feeds by count. Below one particle unless it is blocked (choke feeding); carried to
+  /// its next insertion.
   double inlet_deficit(int k) const;
   const std::vector<std::string>& outlet_names() const { return outlet_names_; }
   const std::vector<std::string>& sensor_names() const { return sensor_names_; }
@@ -488,6 +488,7 @@ class Simulation {
   DomainBox domain_;
   Kokkos::View<int*, MemorySpace> exit_code_, sink_crossed_;  ///< per slot: what the sinks found (kernels/Sinks.hpp)
   std::vector<std::string> warnings_;  ///< not yet taken by take_warnings()
+  double integrated_dt_ = 0;           ///< the step the last integrate() took, s
   std::vector<DischargeRecord> discharges_;
   std::vector<CrossingRecord> crossings_;
   long long lost_count_ = 0;

@@ -24,7 +24,10 @@ struct SinkFlags {
   Kokkos::View<const SensorGeometry*, MemorySpace> sensors;
   DomainBox domain;
   int has_domain = 0;
-  double dt = 0;  ///< the step: the centre was at x - v dt before it (x advanced by v dt)
+  double dt = 0;  ///< the step the integrator took: the centre was at x - v dt before it (x advanced by v dt)
+  /// Per slot, 1 for a fragment made on this step (empty: none): it had no position before the
+  /// step, so it crosses no sensor on it.
+  Kokkos::View<const int*, MemorySpace> fresh;
   Kokkos::View<int*, MemorySpace> exit, crossed;
 
   KOKKOS_INLINE_FUNCTION void operator()(const int i, int& count) const {
@@ -34,7 +37,7 @@ struct SinkFlags {
       for (int k = 0; k < static_cast<int>(outlets.extent(0)) && e == 0; ++k)
         if (outlets(k).contains(xi)) e = k + 1;
       if (e == 0 && has_domain && !domain.contains(xi)) e = kLostExit;
-      if (sensors.extent(0) > 0) {
+      if (sensors.extent(0) > 0 && !(fresh.extent(0) > static_cast<std::size_t>(i) && fresh(i))) {
         const Vec3 before = xi - dt * v(i);
         for (int s = 0; s < static_cast<int>(sensors.extent(0)); ++s) {
           const int d = sensors(s).crossing(before, xi);

@@ -17,6 +17,7 @@ void Simulation::integrate() {
   auto alive = particles_.alive;
   const Vec3 g = settings_.gravity;
   const double dt = dt_;
+  integrated_dt_ = dt_;  // the sinks' "before the step" (a breakage later in the step may shorten dt_)
   // Also sums the work the contacts did on the particles over the step, F . v_mean + T . w_mean
   // (see account_energy).
   Kokkos::parallel_reduce(

@@ -25,8 +25,11 @@ void Simulation::discharge_particles() {
   }
   if (outlets_.extent(0) != outlets_host_.size()) outlets_ = to_device("oredem::outlets", outlets_host_);
   if (sensors_.extent(0) != sensors_host_.size()) sensors_ = to_device("oredem::sensors", sensors_host_);
+  // The step the integrator took (a breakage on this step may have shortened dt_ since), and the
+  // fragments made on it.
   SinkFlags flags{particles_.position, particles_.velocity, particles_.alive, outlets_, sensors_,
-                  domain_, has_domain_ ? 1 : 0, dt_, exit_code_, sink_crossed_};
+                  domain_, has_domain_ ? 1 : 0, integrated_dt_,
+                  fresh_pending_ ? fresh_ : Kokkos::View<int*, MemorySpace>(), exit_code_, sink_crossed_};
   int count = 0;
   Kokkos::parallel_reduce("oredem::sink_flags", Policy(0, n), flags, count);
   ++host_syncs_;

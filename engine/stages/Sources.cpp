@@ -213,7 +213,7 @@ std::vector<int> Simulation::feed_inlet(int k) {
     st.progress.warned = 1;
     warnings_.push_back("inlet '" + spec.name + "' is blocked at t = " + std::to_string(time_) +
                         " s: it found no room for its next particle, and what it owes is carried forward (its "
-                        "deficit is in series.csv, " + spec.name + "_deficit)");
+                        "deficit is in series.csv, inlet_" + spec.name + (spec.schedule.by_count ? "_deficit_particles)" : "_deficit_kg)"));
   }
   if (shapes_.needs_upload()) shapes_.upload();  // shape entries made for a particle placed or still pending
   if (specs.empty()) return {};

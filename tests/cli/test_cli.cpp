@@ -378,6 +378,12 @@ TEST_CASE("oredem run: a tiny case writes frames, series and a checkpoint", "[cl
     for (const char* k : {"force_x_N", "force_y_N", "force_z_N", "torque_x_N_m", "torque_y_N_m", "torque_z_N_m",
                           "spin_torque_N_m", "power_W", "work_J"})
       expected += std::string(",wall_") + w + "_" + k;
+  // Then the mass balance (io/FeedSeries.hpp), in all and for the one particle material.
+  for (const char* prefix : {"mass_", "ore_mass_"}) {
+    for (const char* k : {"initial_kg", "fed_kg", "in_dem_kg", "fines_kg", "discharged_kg", "lost_kg", "balance_residual"})
+      expected += std::string(",") + prefix + k;
+    if (std::string(prefix) == "mass_") expected += ",lost_particles";
+  }
   CHECK(header == expected);
   int rows = 0;
   for (char c : series) rows += c == '\n';
@@ -413,6 +419,118 @@ TEST_CASE("oredem run: a restarted run ends bit-identical to an uninterrupted on
   CHECK(read_text(d / "full" / "series.csv") == read_text(d / "split" / "series.csv"));
   CHECK(fs::is_regular_file(d / "split" / "particles_000004.h5"));
   CHECK(read_text(d / "split" / "particles.xmf").find("particles_000004.h5") != std::string::npos);
+}
+
+/// A feed case: an inlet of two materials and two shapes into a box whose floor has a hole, an
+/// outlet below it and a sensor across the box.
+const std::string kFeed = R"(# feed and discharge
+materials:
+  ore: { density: 2930 kg/m3, young_modulus: 1e7 Pa, breakage: unbreakable }
+  heavy: { density: 4500 kg/m3, young_modulus: 1e7 Pa, breakage: unbreakable }
+  steel: { density: 7800 kg/m3, young_modulus: 1e9 Pa, breakage: unbreakable }
+pairs:
+  - { materials: [ore, ore], static_friction: 0.5, dynamic_friction: 0.5, restitution: 0.3 }
+  - { materials: [ore, heavy], static_friction: 0.5, dynamic_friction: 0.5, restitution: 0.3 }
+  - { materials: [heavy, heavy], static_friction: 0.5, dynamic_friction: 0.5, restitution: 0.3 }
+  - { materials: [ore, steel], static_friction: 0.5, dynamic_friction: 0.5, restitution: 0.3 }
+  - { materials: [heavy, steel], static_friction: 0.5, dynamic_friction: 0.5, restitution: 0.3 }
+  - { materials: [steel, steel], static_friction: 0.3, dynamic_friction: 0.3, restitution: 0.3 }
+settings:
+  duration: 0.06 s
+  output_interval: 0.01 s
+  seed: 9
+shapes:
+  ore: { type: generated, preset: 1 }
+  ball: { type: sphere }
+walls:
+  floor:
+    material: steel
+    mesh: { type: annulus, centre: [0, 0, 0], normal: [0, 0, 1], inner_radius: 8 mm, outer_radius: 30 mm }
+  side: { material: steel, mesh: { type: cylinder, radius: 30 mm, height: 60 mm } }
+inlets:
+  top:
+    area: { disc: { centre: [0, 0, 50 mm], normal: [0, 0, -1], radius: 20 mm } }
+    mass_rate: 0.1 kg/s
+    sizes: { classes: [[3 mm, 4 mm, 0.5], [4 mm, 5 mm, 0.5]] }
+    shape: [{ name: ore, fraction: 0.5 }, { name: ball, fraction: 0.5 }]
+    blend: [{ material: ore, fraction: 0.7 }, { material: heavy, fraction: 0.3 }]
+    velocity: [0, 0, -1 m/s]
+outlets:
+  hole: { half_space: { point: [0, 0, -10 mm], normal: [0, 0, -1] } }
+sensors:
+  middle: { point: [0, 0, 20 mm], normal: [0, 0, -1] }
+)";
+
+TEST_CASE("oredem run: a feed case restarted mid-feed ends bit-identical; its ledger closes; bad entries give one line",
+          "[cli][feed]") {
+  const fs::path d = work_dir("feed");
+  write_case(d / "full.yaml", kFeed);
+  write_case(d / "half.yaml", replaced(kFeed, "duration: 0.06 s", "duration: 0.03 s"));
+  const Result full = run(d, "run full.yaml --out full --quiet");
+  INFO("stderr: " << full.err);
+  REQUIRE(full.code == 0);
+  CHECK(full.err.empty());  // a feasible rate: no inlet blocked, nothing lost
+  REQUIRE(run(d, "run half.yaml --out split --quiet").code == 0);
+  const Result r = run(d, "run full.yaml --out split --quiet --restart split/checkpoint.h5");
+  INFO("restart stderr: " << r.err);
+  REQUIRE(r.code == 0);
+  const Particles a = read_particles(d / "full" / "checkpoint.h5");
+  const Particles b = read_particles(d / "split" / "checkpoint.h5");
+  CHECK(a.slots > 30);  // the inlet fed, and fed after the restart too (below)
+  CHECK(b.slots == a.slots);
+  CHECK(same_bits(a.x, b.x));
+  CHECK(same_bits(a.v, b.v));
+  CHECK(same_bits(a.q, b.q));
+  for (const char* f : {"series.csv", "discharge.csv", "crossings.csv", "product_size_distribution.csv"})
+    CHECK(read_text(d / "full" / f) == read_text(d / "split" / f));
+
+  // The ledger's residual column is round-off at every row; something was fed after the
+  // restart's time and something discharged.
+  std::istringstream series(read_text(d / "full" / "series.csv"));
+  std::string line;
+  std::getline(series, line);
+  std::vector<std::string> columns;
+  {
+    std::stringstream h(line);
+    for (std::string c; std::getline(h, c, ',');) columns.push_back(c);
+  }
+  auto column = [&columns](const std::string& name) {
+    const auto it = std::find(columns.begin(), columns.end(), name);
+    REQUIRE(it != columns.end());
+    return static_cast<std::size_t>(it - columns.begin());
+  };
+  const std::size_t residual = column("mass_balance_residual"), fed = column("inlet_top_fed_kg"),
+                    out = column("mass_discharged_kg"), time = column("time_s");
+  double fed_at_half = -1, fed_end = 0, discharged = 0;
+  int rows = 0;
+  while (std::getline(series, line)) {
+    std::vector<double> v;
+    std::stringstream row(line);
+    for (std::string c; std::getline(row, c, ',');) v.push_back(std::stod(c));
+    REQUIRE(v.size() == columns.size());
+    CHECK(std::fabs(v[residual]) < 1e-12);
+    if (std::fabs(v[time] - 0.03) < 1e-4) fed_at_half = v[fed];
+    fed_end = v[fed];
+    discharged = v[out];
+    ++rows;
+  }
+  CHECK(rows == 7);
+  CHECK(fed_end > fed_at_half);
+  CHECK(fed_at_half > 0);
+  CHECK(discharged > 0);
+
+  // Bad entries: one line with the file, the line and the key, exit code 2.
+  write_case(d / "table.yaml", replaced(kFeed, "[[3 mm, 4 mm, 0.5], [4 mm, 5 mm, 0.5]]", "[[4 mm, 5 mm, 0.5], [3 mm, 4 mm, 0.5]]"));
+  check_one_line_error(d, "run table.yaml", "table.yaml:29: key 'inlets.top.sizes.classes");
+  write_case(d / "blend.yaml", replaced(kFeed, "fraction: 0.3 }]", "fraction: 0.4 }]"));
+  check_one_line_error(d, "run blend.yaml", "blend.yaml:31: key 'inlets.top.blend");
+  write_case(d / "outside.yaml", replaced(kFeed, "centre: [0, 0, 50 mm]", "centre: [0, 0, 500 mm]"));
+  check_one_line_error(d, "run outside.yaml", "outside.yaml:27: key 'inlets.top.area");
+  write_case(d / "unit.yaml", replaced(kFeed, "mass_rate: 0.1 kg/s", "mass_rate: 0.1 m/s"));
+  check_one_line_error(d, "run unit.yaml", "unit.yaml:28: key 'inlets.top.mass_rate'");
+  // Found when the scene is built: the inlet's largest particles do not fit its area.
+  write_case(d / "small.yaml", replaced(kFeed, "radius: 20 mm }", "radius: 2 mm }"));
+  check_one_line_error(d, "run small.yaml --quiet", "small.yaml:27: key 'inlets.top.area'");
 }
 
 TEST_CASE("oredem run: the shipped breakage example keeps its mass in particles plus tracked fines", "[cli][breakage]") {
