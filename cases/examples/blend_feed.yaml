@@ -40,13 +40,13 @@ shapes:
   ore: { type: generated, preset: 1, seed: 7 }   # spec shape #1
   cube: { type: regular, kind: cube }
 
-walls:                            # a 400 x 300 mm bin, 400 mm high, floor with a 160 mm slot
+walls:                            # a 400 x 300 mm bin, 400 mm high, floor with a 100 mm slot
   floor_left:
     material: steel
-    mesh: { type: plane, centre: [-140 mm, 0, 0], normal: [0, 0, 1], u_direction: [1, 0, 0], size: [120 mm, 300 mm] }
+    mesh: { type: plane, centre: [-125 mm, 0, 0], normal: [0, 0, 1], u_direction: [1, 0, 0], size: [150 mm, 300 mm] }
   floor_right:
     material: steel
-    mesh: { type: plane, centre: [140 mm, 0, 0], normal: [0, 0, 1], u_direction: [1, 0, 0], size: [120 mm, 300 mm] }
+    mesh: { type: plane, centre: [125 mm, 0, 0], normal: [0, 0, 1], u_direction: [1, 0, 0], size: [150 mm, 300 mm] }
   side_x0:
     material: steel
     mesh: { type: plane, centre: [-200 mm, 0, 200 mm], normal: [1, 0, 0], u_direction: [0, 1, 0], size: [300 mm, 400 mm] }
@@ -61,8 +61,8 @@ walls:                            # a 400 x 300 mm bin, 400 mm high, floor with 
     mesh: { type: plane, centre: [0, 150 mm, 200 mm], normal: [0, -1, 0], u_direction: [1, 0, 0], size: [400 mm, 400 mm] }
 
 inlets:
-  belt:                           # the end of a belt: particles leave it at 1.2 m/s along x
-    area: { rectangle: { centre: [-120 mm, 0, 350 mm], normal: [0, 0, -1], u_direction: [1, 0, 0], size: [140 mm, 260 mm] } }
+  belt:                           # the end of a belt: particles leave it at 0.4 m/s along x
+    area: { rectangle: { centre: [-130 mm, 0, 350 mm], normal: [0, 0, -1], u_direction: [1, 0, 0], size: [120 mm, 260 mm] } }
     mass_rate: 5 t/h
     start_time: 0 s
     stop_time: 1.2 s
@@ -70,7 +70,7 @@ inlets:
       passing: [[10 mm, 0 %], [12.5 mm, 30 %], [16 mm, 75 %], [20 mm, 100 %]]
     shape: [{ name: ore, fraction: 0.8 }, { name: cube, fraction: 0.2 }]   # number fractions
     blend: [{ material: ore_a, fraction: 0.6 }, { material: ore_b, fraction: 0.4 }]   # mass fractions
-    velocity: [1.2, 0, -0.3 m/s]
+    velocity: [0.4, 0, -0.3 m/s]
     velocity_spread: 0.05 m/s
 
 outlets:

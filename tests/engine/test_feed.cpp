@@ -326,8 +326,18 @@ TEST_CASE("an inlet feeds its mass rate over a window and stops at its total", "
   std::vector<std::pair<double, double>> insertions;
   double worst_deficit = 0;
   std::vector<std::string> warnings;
+  // Insertions and removals patch the lists (the path fragments take), never rebuild them: on a
+  // step with an insertion or a removal and no build due, the build count stays and the patch
+  // count grows.
+  int patched_steps = 0, rebuilt_on_change = 0;
   while (sim.time() < 0.13) {
+    const int builds = sim.rebuilds(), patches = sim.list_patches();
+    const long long fed = sim.inlet_progress(0).fed_count;
+    const std::size_t out = sim.discharges().size();
     sim.step();
+    const bool changed = sim.inlet_progress(0).fed_count != fed || sim.discharges().size() != out;
+    if (changed && sim.list_patches() > patches) ++patched_steps;
+    if (changed && sim.list_patches() == patches && sim.rebuilds() > builds) ++rebuilt_on_change;
     const InletProgress& p = sim.inlet_progress(0);
     if (p.last_time >= 0 && (insertions.empty() || p.last_time != insertions.back().first)) {
       insertions.push_back({p.last_time, p.fed_mass});
@@ -336,6 +346,11 @@ TEST_CASE("an inlet feeds its mass rate over a window and stops at its total", "
     for (std::string& w : sim.take_warnings()) warnings.push_back(w);
   }
   REQUIRE(insertions.size() > 20);
+  INFO(patched_steps << " steps patched their insertions or removals, " << rebuilt_on_change << " rebuilt instead");
+  CHECK(patched_steps > 20);
+  // A step can rebuild only because the skin ran out on it (the lists' own check), which the
+  // patch then finds refused: rare, not the rule.
+  CHECK(rebuilt_on_change <= patched_steps / 10);
   CHECK(warnings.empty());  // nothing blocked the chute: the rate is feasible
 
   // The window 0.03-0.09 s, between insertions. At each insertion the inlet feeds up to what is

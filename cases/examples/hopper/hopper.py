@@ -1,9 +1,9 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """The flat-bottomed hopper of cases/examples/hopper_discharge.yaml, for any orifice and shape,
 and the Beverloo study over them.
 
-    python3 cases/examples/hopper/hopper.py case --shape sphere --ratio 7 > my_hopper.yaml
-    python3 cases/examples/hopper/hopper.py study [--oredem build/apps/oredem] [--out out/hopper]
+    /usr/bin/python3 cases/examples/hopper/hopper.py case --shape sphere --ratio 7 > my_hopper.yaml
+    /usr/bin/python3 cases/examples/hopper/hopper.py study [--oredem build/apps/oredem] [--out out/hopper]
                                                  [--only sphere:5,sphere:7] [--report-only]
 
 The hopper: a vertical cylinder (radius 1.25 D, so the container is 2.5 orifice diameters across,
@@ -20,6 +20,7 @@ The study measures, per case:
 - the bulk density rho_b before opening: the particles' mass whose centres lie in a slab of the
   bed from 2 d above the floor to 2 d below the bed's surface (its mass from the particle count
   there and the run's mass per particle) over the slab's volume;
+a run whose flow stops for 0.1 s before that (an arch over the orifice) is marked clogged;
 and compares W with Beverloo's W_B = C rho_b sqrt(g) (D - k d)^(5/2), C = 0.58, k = 1.5 (and
 k = 1.4 beside it), writing results.csv, beverloo.png and RESULTS.md in this folder.
 """
@@ -158,10 +159,19 @@ def measure(folder, ratio):
     t = np.array([float(r["time_s"]) for r in out])
     m = np.cumsum([float(r["mass_kg"]) for r in out])
     window = (t >= t_open + 0.1) & (m <= 0.6 * mass)
+    # Clogged: an arch stopped the flow, no particle out for 0.1 s (tens of particle passages of
+    # a free flow) before 60 % of the bed left, or till the end of the run.
+    after = np.concatenate([t[(t >= t_open) & (m <= 0.6 * mass)], [end_time(folder)]])
+    clogged = bool(len(after) < 2 or np.max(np.diff(after)) > 0.1)
     if np.count_nonzero(window) < 10:
-        return rho_b, float("nan"), float(hi)
+        return rho_b, float("nan"), clogged
     slope = np.polyfit(t[window], m[window], 1)[0]
-    return rho_b, slope, float(hi)
+    return rho_b, slope, clogged
+
+
+def end_time(folder):
+    rows = list(csv.DictReader(open(os.path.join(folder, "series.csv"))))
+    return float(rows[-1]["time_s"])
 
 
 def beverloo(rho_b, ratio, k=K_BEVERLOO):
@@ -182,8 +192,8 @@ def study(args):
             folder, wall = run_case(args.oredem, shape, ratio, args.out)
         if not os.path.exists(os.path.join(folder, "discharge.csv")):
             continue
-        rho_b, w, _ = measure(folder, ratio)
-        results.append({"shape": shape, "D_over_d": ratio, "rho_b_kg_per_m3": rho_b, "W_kg_per_s": w,
+        rho_b, w, clogged = measure(folder, ratio)
+        results.append({"shape": shape, "D_over_d": ratio, "clogged": clogged, "rho_b_kg_per_m3": rho_b, "W_kg_per_s": w,
                         "W_beverloo_k1.5": beverloo(rho_b, ratio), "W_beverloo_k1.4": beverloo(rho_b, ratio, 1.4),
                         "ratio_k1.5": w / beverloo(rho_b, ratio), "ratio_k1.4": w / beverloo(rho_b, ratio, 1.4),
                         "wall_s": wall})
@@ -194,14 +204,17 @@ def study(args):
         for r in csv.DictReader(open(path)):
             old[(r["shape"], int(r["D_over_d"]))] = r
     for r in results:
-        old[(r["shape"], r["D_over_d"])] = r
-    keys = ["shape", "D_over_d", "rho_b_kg_per_m3", "W_kg_per_s", "W_beverloo_k1.5", "W_beverloo_k1.4", "ratio_k1.5",
+        key = (r["shape"], r["D_over_d"])
+        if math.isnan(r["wall_s"]) and key in old:  # --report-only: the run's own wall time stays
+            r["wall_s"] = old[key]["wall_s"]
+        old[key] = r
+    keys = ["shape", "D_over_d", "clogged", "rho_b_kg_per_m3", "W_kg_per_s", "W_beverloo_k1.5", "W_beverloo_k1.4", "ratio_k1.5",
             "ratio_k1.4", "wall_s"]
     with open(path, "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=keys)
         w.writeheader()
         for k in sorted(old):
-            w.writerow({c: old[k][c] for c in keys})
+            w.writerow({c: old[k].get(c, "") for c in keys})
     plot(list(old.values()))
 
 
@@ -215,7 +228,8 @@ def plot(rows):
         if not r:
             continue
         ax.loglog([float(x["W_beverloo_k1.5"]) for x in r], [float(x["W_kg_per_s"]) for x in r], marker,
-                  label=f"{shape} (D/d = " + ", ".join(str(x["D_over_d"]) for x in r) + ")")
+                  label=f"{shape} (D/d = " + ", ".join(str(x["D_over_d"]) + (" clogged" if str(x.get("clogged")) == "True" else "")
+                                                       for x in r) + ")")
     lim = [min(float(x["W_beverloo_k1.5"]) for x in rows) / 1.5, max(float(x["W_beverloo_k1.5"]) for x in rows) * 1.5]
     ax.plot(lim, lim, "k-", lw=1, label="measured = Beverloo (C 0.58, k 1.5)")
     ax.fill_between(lim, [0.85 * v for v in lim], [1.15 * v for v in lim], color="0.85", label="+-15 %")
