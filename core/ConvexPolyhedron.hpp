@@ -68,6 +68,11 @@ struct PrincipalFrameChange {
   double volume = 0;
 };
 
+/// \brief Moves \p poly into its principal frame (centroid at the origin, x, y, z along the
+/// principal axes of the smallest, middle and largest moment) and says how it was moved
+/// (defined in core/MassProperties.cpp).
+PrincipalFrameChange to_principal_frame(ConvexPolyhedron& poly);
+
 /// \brief Convex hull of a point cloud (quickhull with a distance tolerance).
 ///
 /// Points within \p relative_tolerance times the bounding-box diagonal of a face plane count as

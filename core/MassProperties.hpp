@@ -32,9 +32,8 @@ MassProperties sphere_mass_properties(double radius);
 /// \brief Principal moments and a right-handed frame of principal axes of an inertia tensor.
 PrincipalAxes principal_axes(const Eigen::Matrix3d& inertia);
 
-/// \brief Moves \p poly into its principal frame (centroid at the origin, x, y, z along the
-/// principal axes of the smallest, middle and largest moment) and says how it was moved.
-PrincipalFrameChange to_principal_frame(ConvexPolyhedron& poly);
+// to_principal_frame (declared in core/ConvexPolyhedron.hpp, beside PrincipalFrameChange, so that
+// device-compiled code can call it without Eigen's headers) is defined in MassProperties.cpp.
 
 /// \brief Quaternion of a proper rotation matrix.
 Quat quat_from_matrix(const Eigen::Matrix3d& rotation);

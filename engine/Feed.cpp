@@ -7,7 +7,6 @@
 #include <stdexcept>
 
 #include "core/DeviceCopy.hpp"
-#include "core/MassProperties.hpp"
 #include "core/Units.hpp"
 #include "core/ShapeGenerators.hpp"
 #include "engine/Simulation.hpp"
@@ -45,7 +44,8 @@ int Simulation::add_inlet(Inlet inlet) {
   if (!(sch.total > 0)) throw std::invalid_argument(who + "the total must be positive");
   if (!(sch.interval >= 0)) throw std::invalid_argument(who + "the insertion interval must not be negative");
 
-  InletState st{inlet, FeedStream(inlet.composition, inlet.seed), std::mt19937_64(inlet.seed ^ 0xA0761D6478BD642FULL)};
+  InletState st{inlet, FeedStream(inlet.composition, inlet.seed), std::mt19937_64(inlet.seed ^ 0xA0761D6478BD642FULL),
+                 InletProgress{}, {}, 0.0, {}};
   st.progress.next_time = sch.start_time;
   for (const FeedShape& f : inlet.composition.shapes()) {
     if (f.shape < 0 || f.shape >= static_cast<int>(inlet.prototypes.size()))

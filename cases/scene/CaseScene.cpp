@@ -256,7 +256,7 @@ void add_case_feed(const io::CaseDescription& c, Simulation& sim) {
         proto.polyhedron = shape.prototype;
         ConvexPolyhedron unit = shape.prototype;
         scale_to_sieve_size(unit, 1.0);
-        volume_per_size3 = mass_properties(unit).volume;
+        volume_per_size3 = to_principal_frame(unit).volume;
       }
       mix.push_back({shape.name, static_cast<int>(prototypes.size()), volume_per_size3, f.fraction});
       prototypes.push_back(std::move(proto));
