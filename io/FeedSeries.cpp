@@ -13,52 +13,53 @@ constexpr double kTonnesPerHour = 3.6;  // kg/s -> t/h
 
 }  // namespace
 
-FeedTotals feed_totals(const Simulation& sim, double t, std::vector<std::size_t>* discharged_fines) {
+FeedLedger::FeedLedger(const Simulation& sim) {
   const std::size_t nm = sim.materials().materials.size();
   const std::size_t no = sim.outlet_names().size(), ns = sim.sensor_names().size();
-  FeedTotals f;
-  f.time = t;
-  f.outlet.assign(no, std::vector<double>(nm, 0.0));
-  f.outlet_with_fines = f.outlet;
-  f.sensor.assign(ns, std::vector<double>(nm, 0.0));
-  f.sensor_with_fines = f.sensor;
-  // Fines waiting for a descendant of their original to leave (outlets) or cross (each sensor).
-  std::unordered_map<std::int64_t, std::vector<std::size_t>> pending_outlet;
-  std::vector<std::unordered_map<std::int64_t, double>> pending_sensor(ns);
+  totals_.time = -std::numeric_limits<double>::infinity();
+  totals_.outlet.assign(no, std::vector<double>(nm, 0.0));
+  totals_.outlet_with_fines = totals_.outlet;
+  totals_.sensor.assign(ns, std::vector<double>(nm, 0.0));
+  totals_.sensor_with_fines = totals_.sensor;
+  pending_sensor_.resize(ns);
+}
+
+void FeedLedger::advance(const Simulation& sim, double t) {
+  FeedTotals& f = totals_;
   const auto& fines = sim.fines();
   const auto& out = sim.discharges();
   const auto& cross = sim.crossings();
-  std::size_t i = 0, j = 0, k = 0;
   // Records in time order; at one time, fines first (the breakage stage runs before the sinks).
   for (;;) {
-    const double tf = i < fines.size() ? fines[i].time : std::numeric_limits<double>::infinity();
-    const double td = j < out.size() ? out[j].time : std::numeric_limits<double>::infinity();
-    const double tc = k < cross.size() ? cross[k].time : std::numeric_limits<double>::infinity();
+    const double tf = fines_ < fines.size() ? fines[fines_].time : std::numeric_limits<double>::infinity();
+    const double td = out_ < out.size() ? out[out_].time : std::numeric_limits<double>::infinity();
+    const double tc = crossed_ < cross.size() ? cross[crossed_].time : std::numeric_limits<double>::infinity();
     const double next = std::min({tf, td, tc});
     if (!(next <= t)) break;
     if (tf == next) {
-      pending_outlet[fines[i].origin].push_back(i);
-      for (auto& p : pending_sensor) p[fines[i].origin] += fines[i].mass;
-      ++i;
+      const FinesRecord& r = fines[fines_];
+      pending_outlet_[r.origin].push_back(fines_);
+      for (auto& p : pending_sensor_) p[r.origin] += r.mass;
+      ++fines_;
     } else if (td == next) {
-      const DischargeRecord& r = out[j++];
+      const DischargeRecord& r = out[out_++];
       if (r.outlet < 0) continue;
       f.outlet[r.outlet][r.material] += r.mass;
       f.outlet_with_fines[r.outlet][r.material] += r.mass;
-      const auto it = pending_outlet.find(r.origin);
-      if (it != pending_outlet.end()) {
+      const auto it = pending_outlet_.find(r.origin);
+      if (it != pending_outlet_.end()) {
         for (const std::size_t q : it->second) {
           f.outlet_with_fines[r.outlet][r.material] += fines[q].mass;
-          if (discharged_fines) discharged_fines->push_back(q);
+          discharged_fines_.push_back(q);
         }
-        pending_outlet.erase(it);
+        pending_outlet_.erase(it);
       }
     } else {
-      const CrossingRecord& c = cross[k++];
+      const CrossingRecord& c = cross[crossed_++];
       f.sensor[c.sensor][c.material] += c.direction * c.mass;
       f.sensor_with_fines[c.sensor][c.material] += c.direction * c.mass;
       if (c.direction > 0) {
-        auto& p = pending_sensor[c.sensor];
+        auto& p = pending_sensor_[c.sensor];
         const auto it = p.find(c.origin);
         if (it != p.end()) {
           f.sensor_with_fines[c.sensor][c.material] += it->second;
@@ -67,7 +68,7 @@ FeedTotals feed_totals(const Simulation& sim, double t, std::vector<std::size_t>
       }
     }
   }
-  return f;
+  f.time = t;
 }
 
 std::vector<int> feed_materials(const CaseDescription& c) {

@@ -12,7 +12,9 @@
 /// count nowhere. Everything here is a function of the run's records up to a time, so a restart
 /// gives the same rows.
 
+#include <cstdint>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "engine/Simulation.hpp"
@@ -27,9 +29,27 @@ struct FeedTotals {
   std::vector<std::vector<double>> sensor, sensor_with_fines;  ///< net: along the normal minus against it
 };
 
-/// \brief The totals of the records of \p sim with time <= \p t; with \p discharged_fines, also the
-/// indices in Simulation::fines() of the fines counted at an outlet.
-FeedTotals feed_totals(const Simulation& sim, double t, std::vector<std::size_t>* discharged_fines = nullptr);
+/// \brief The totals of a run's records, kept up to a time: advance() takes the records (fines,
+/// discharges, crossings) up to a later time, in time order, so that a series pays for each
+/// record once. Advanced over the same records to the same times it gives the same totals, so
+/// a restart that advances a new one to the last row's time continues the rows exactly.
+class FeedLedger {
+ public:
+  explicit FeedLedger(const Simulation& sim);
+  /// \brief Takes the records of \p sim with time <= \p t (t no earlier than the last call's).
+  void advance(const Simulation& sim, double t);
+  const FeedTotals& totals() const { return totals_; }
+  /// \brief Indices in Simulation::fines() of the fines counted at an outlet so far.
+  const std::vector<std::size_t>& discharged_fines() const { return discharged_fines_; }
+
+ private:
+  FeedTotals totals_;
+  std::size_t fines_ = 0, out_ = 0, crossed_ = 0;  // records taken so far
+  // Fines waiting for a descendant of their original to leave (outlets) or cross (each sensor).
+  std::unordered_map<std::int64_t, std::vector<std::size_t>> pending_outlet_;
+  std::vector<std::unordered_map<std::int64_t, double>> pending_sensor_;
+  std::vector<std::size_t> discharged_fines_;
+};
 
 /// \brief The particle materials a series reports per material: those of the case's particle
 /// generators and inlets' blends, ascending.

@@ -42,8 +42,9 @@ class DischargeOutput final : public RunOutput {
   void finish(const Simulation& sim) override {
     frame(sim);
     if (!wanted_) return;
-    std::vector<std::size_t> fines;
-    feed_totals(sim, sim.time(), &fines);
+    FeedLedger ledger(sim);
+    ledger.advance(sim, sim.time());
+    const std::vector<std::size_t>& fines = ledger.discharged_fines();
     std::vector<SizeRecord> records;
     for (const DischargeRecord& r : sim.discharges())
       if (r.outlet >= 0) records.push_back({r.mass, r.size, r.material, r.generation == 0 ? 0 : 1});

@@ -33,18 +33,21 @@ class SeriesOutput final : public RunOutput {
     } catch (const std::invalid_argument& e) {
       throw std::runtime_error(e.what());
     }
+    // A restart takes the records up to the last row's time again (NaN: no row yet, none).
     double last = std::numeric_limits<double>::quiet_NaN();
     if (resume && resume->size() == 2) std::memcpy(&last, &(*resume)[1], sizeof last);
-    last_ = feed_totals(sim, last);
+    ledger_.emplace(sim);
+    if (last == last) ledger_->advance(sim, last);
+    last_ = ledger_->totals();
     last_.time = last;
   }
   void frame(const Simulation& sim) override {
     std::vector<double> row = run_series_row(sim);
-    FeedTotals now = feed_totals(sim, sim.time());
-    const std::vector<double> feed = feed_series_row(sim, materials_, last_, now);
+    ledger_->advance(sim, sim.time());
+    const std::vector<double> feed = feed_series_row(sim, materials_, last_, ledger_->totals());
     row.insert(row.end(), feed.begin(), feed.end());
     series_->write(row);
-    last_ = std::move(now);
+    last_ = ledger_->totals();
   }
   std::vector<long long> progress() const override {
     long long bits = 0;
@@ -55,7 +58,8 @@ class SeriesOutput final : public RunOutput {
  private:
   std::optional<SeriesFile> series_;
   std::vector<int> materials_;
-  FeedTotals last_;
+  std::optional<FeedLedger> ledger_;
+  FeedTotals last_;  ///< the totals at the last row
 };
 
 }  // namespace oredem::io

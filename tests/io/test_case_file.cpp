@@ -2,6 +2,8 @@
 // path checked for file, line and key.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+
 #include <cmath>
 #include <string>
 
@@ -207,6 +209,20 @@ TEST_CASE("case file: the shipped examples parse", "[case_file]") {
     CHECK_FALSE(c.particles.empty());
     CHECK_FALSE(c.walls.empty());
   }
+  // The feed examples: inlets instead of (or beside) generators, an outlet each.
+  for (const char* name : {"blend_feed", "hopper_discharge"}) {
+    const CaseDescription c = read_case_file(kCases + "/examples/" + name + ".yaml");
+    CHECK(c.name == name);
+    CHECK(c.inlets.size() == 1);
+    CHECK(c.outlets.size() == 1);
+    CHECK_FALSE(c.walls.empty());
+  }
+  // hopper_discharge.yaml is what cases/examples/hopper/hopper.py writes for spheres at D/d = 7;
+  // its plug opens the orifice at 1 s.
+  const CaseDescription hopper = read_case_file(kCases + "/examples/hopper_discharge.yaml");
+  const auto plug = std::find_if(hopper.walls.begin(), hopper.walls.end(), [](const oredem::Wall& w) { return w.name == "plug"; });
+  REQUIRE(plug != hopper.walls.end());
+  CHECK(plug->off_time == 1.0);
 }
 
 TEST_CASE("case file: errors name the file, the line and the key", "[case_file]") {
