@@ -10,7 +10,8 @@ The hopper: a vertical cylinder (radius 1.25 D, so the container is 2.5 orifice 
 the least for which Beverloo's law holds without wall effects) on a flat annular floor with a
 round orifice of diameter D in its centre, plugged by a disc wall that is switched off at
 t_open. A disc inlet at the top fills it with particles of sieve size d (uniform mass in ln size
-between 0.9 d and 1.1 d, so the bed does not crystallize), they settle, the plug goes at t_open,
+between 0.9 d and 1.1 d, so the bed does not crystallize), they settle, the plug goes at t_open
+(1 s, or 1.6 s at D/d = 10),
 and an outlet below the orifice removes what falls out and records it (discharge.csv).
 
 The study measures, per case:
@@ -58,7 +59,9 @@ def case_text(shape, ratio):
     D, Rc, H_bed, H_cyl = geometry(ratio)
     d = D_PARTICLE
     mass = bed_mass(ratio, 1.0) * (1.0 if shape == "sphere" else 0.85)
-    t_open = 1.0
+    # The fill must be over and the bed at rest when the plug goes: it took 0.46-0.86 s up to
+    # D/d = 7 and 0.84 s (spheres) to 1.2 s (shape #1) at D/d = 10.
+    t_open = 1.0 if ratio <= 7 else 1.6
     duration = t_open + 0.9 if ratio <= 6 else t_open + 0.7
     shape_block = ("  grain: { type: sphere }\n" if shape == "sphere"
                    else "  grain: { type: generated, preset: 1, seed: 7 }   # spec shape #1\n")
@@ -137,13 +140,26 @@ def run_case(oredem, shape, ratio, out_root):
     return folder, time.time() - start
 
 
+def opening_time(folder):
+    """The plug's off_time in the run's case file."""
+    text = open(os.path.join(folder, "case.yaml")).read()
+    plug = text[text.index("  plug:"):]
+    return float(plug[plug.index("off_time:") + len("off_time:"):].split()[0])
+
+
 def measure(folder, ratio):
+    """Bulk density, discharge rate and whether the flow clogged; None when the inlet was still
+    feeding at the opening (the bed was not yet at rest: no measurement)."""
     import h5py
     import numpy as np
     D, Rc, H_bed, _ = geometry(ratio)
     d = D_PARTICLE
-    t_open = 1.0
+    t_open = opening_time(folder)
     rows = list(csv.DictReader(open(os.path.join(folder, "series.csv"))))
+    fed = float(rows[-1]["inlet_fill_fed_kg"])
+    filled = min(float(r["time_s"]) for r in rows if float(r["inlet_fill_fed_kg"]) >= fed - 1e-9)
+    if filled > t_open - 0.1:
+        return None
     before = [r for r in rows if float(r["time_s"]) <= t_open + 1e-9][-1]
     frame = rows.index(before)
     mass = float(before["mass_in_dem_kg"])
@@ -180,7 +196,7 @@ def beverloo(rho_b, ratio, k=K_BEVERLOO):
 
 
 def study(args):
-    cases = [("sphere", 5), ("sphere", 7), ("sphere", 10), ("shape1", 5), ("shape1", 7)]
+    cases = [("sphere", 5), ("sphere", 7), ("sphere", 10), ("shape1", 5), ("shape1", 7), ("shape1", 10)]
     if args.only:
         wanted = {tuple((s.split(":")[0], int(s.split(":")[1]))) for s in args.only.split(",")}
         cases = [c for c in cases if c in wanted]
@@ -192,7 +208,11 @@ def study(args):
             folder, wall = run_case(args.oredem, shape, ratio, args.out)
         if not os.path.exists(os.path.join(folder, "discharge.csv")):
             continue
-        rho_b, w, clogged = measure(folder, ratio)
+        measured = measure(folder, ratio)
+        if measured is None:
+            print(f"{shape} D/d = {ratio}: the inlet was still feeding 0.1 s before the opening: not measured", flush=True)
+            continue
+        rho_b, w, clogged = measured
         results.append({"shape": shape, "D_over_d": ratio, "clogged": clogged, "rho_b_kg_per_m3": rho_b, "W_kg_per_s": w,
                         "W_beverloo_k1.5": beverloo(rho_b, ratio), "W_beverloo_k1.4": beverloo(rho_b, ratio, 1.4),
                         "ratio_k1.5": w / beverloo(rho_b, ratio), "ratio_k1.4": w / beverloo(rho_b, ratio, 1.4),
