@@ -3,7 +3,7 @@
 /// \brief The host engine of a DEM run (shared/design/ARCHITECTURE.md): what a run holds, and
 /// its step as a list of named stages (Simulation::step, engine/Simulation.cpp), each in a file of
 /// its name under engine/stages/: lists, contact_forces, breakage_trigger, integrate, walls,
-/// clock, breakage. The stages launch the device kernels of kernels/; device data stays on the
+/// clock, breakage, sinks (outlets, sensors, the domain) and sources (inlets). The stages launch the device kernels of kernels/; device data stays on the
 /// device, and the host reads scalars only at the lists' checks, the breakage queue's count and
 /// output.
 
@@ -311,8 +311,9 @@ class Simulation {
   double rule_skin() const;
 
   // Stages of a step (in step()'s order: update_lists, compute_forces, trigger_breakage,
-  // integrate, update_walls, advance_clock, break_particles) and their parts, public because
-  // nvcc refuses device lambdas in private members.
+  // integrate, update_walls, advance_clock, break_particles, discharge_particles,
+  // feed_particles) and their parts, public because nvcc refuses device lambdas in private
+  // members.
   void upload_tables();
   /// \brief Stage `lists`: a build when lists_outrun().
   void update_lists();

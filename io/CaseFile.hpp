@@ -4,8 +4,8 @@
 /// settings, named shapes, named walls, particle generators, inlets, outlets and sensors);
 /// cases/scene/CaseScene.hpp builds the Simulation from it. Every error is a CaseError
 /// `FILE:LINE: key 'a.b': message` (one line).
-/// The shipped, commented examples are cases/examples/settling_bed.yaml and
-/// cases/examples/turntable.yaml.
+/// The shipped, commented examples are cases/examples/settling_bed.yaml,
+/// cases/examples/turntable.yaml and, for inlets, outlets and sensors, cases/examples/blend_feed.yaml.
 ///
 /// Schema (SI values with units everywhere a dimension applies; unknown keys are errors):
 ///
