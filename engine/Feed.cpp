@@ -13,7 +13,7 @@
 
 namespace oredem {
 
-double MassBalance::total(const std::vector<double>& v) const {
+double MassBalance::total(const std::vector<double>& v) {
   // Long double, in material order: the balance is checked to 1e-12 of masses summed over
   // thousands of particles.
   long double s = 0;
@@ -31,6 +31,25 @@ double MassBalance::residual(int m) const {
   return in > 0 ? static_cast<double>((in - out) / in) : static_cast<double>(out);
 }
 
+FeedUnitShape unit_shape(const FeedPrototype& prototype) {
+  FeedUnitShape u;
+  if (prototype.sphere) {
+    u.volume = M_PI / 6;
+    u.bounding_radius = 0.5;
+    u.inertia = (u.volume * 0.1) * Vec3{1, 1, 1};  // (2/5) m r^2 at r = 1/2
+  } else {
+    u.body = prototype.polyhedron;
+    scale_to_sieve_size(u.body, 1.0);
+    u.frame = to_principal_frame(u.body);
+    u.volume = u.frame.volume;
+    u.inertia = u.frame.principal_moments;
+    u.bounding_radius = u.body.bounding_radius();
+  }
+  return u;
+}
+
+double volume_per_size3(const FeedPrototype& prototype) { return unit_shape(prototype).volume; }
+
 int Simulation::add_inlet(Inlet inlet) {
   if (lists_built_) throw std::logic_error("add_inlet: add inlets before prepare()");
   const std::string who = "inlet '" + inlet.name + "': ";
@@ -47,25 +66,16 @@ int Simulation::add_inlet(Inlet inlet) {
   InletState st{inlet, FeedStream(inlet.composition, inlet.seed), std::mt19937_64(inlet.seed ^ 0xA0761D6478BD642FULL),
                  InletProgress{}, {}, 0.0, {}};
   st.progress.next_time = sch.start_time;
+  for (const FeedPrototype& proto : inlet.prototypes) st.units.push_back(unit_shape(proto));
+  // The composition draws materials by volume_per_size3; a value that is not the prototype's
+  // would feed the blend's materials in the wrong proportions.
   for (const FeedShape& f : inlet.composition.shapes()) {
     if (f.shape < 0 || f.shape >= static_cast<int>(inlet.prototypes.size()))
       throw std::invalid_argument(who + "shape '" + f.name + "' has no prototype");
-  }
-  for (const FeedPrototype& proto : inlet.prototypes) {
-    InletState::Unit u;
-    if (proto.sphere) {
-      u.volume = M_PI / 6;
-      u.bounding_radius = 0.5;
-      u.inertia = (u.volume * 0.1) * Vec3{1, 1, 1};  // (2/5) m r^2 at r = 1/2
-    } else {
-      u.body = proto.polyhedron;
-      scale_to_sieve_size(u.body, 1.0);
-      u.frame = to_principal_frame(u.body);
-      u.volume = u.frame.volume;
-      u.inertia = u.frame.principal_moments;
-      u.bounding_radius = u.body.bounding_radius();
-    }
-    st.units.push_back(std::move(u));
+    const double k = st.units[f.shape].volume;
+    if (!(std::fabs(f.volume_per_size3 - k) <= 1e-9 * k))
+      throw std::invalid_argument(who + "shape '" + f.name + "': volume_per_size3 " + std::to_string(f.volume_per_size3) +
+                                  " is not its prototype's " + std::to_string(k) + " (use volume_per_size3(prototype))");
   }
   const double largest = inlet.composition.sizes().max_size() * (1 + kFeedSizeStep);
   for (const FeedShape& f : inlet.composition.shapes())
@@ -112,7 +122,7 @@ int Simulation::inlet_shape(int k, int prototype, long long bin) {
   const auto it = st.shapes.find(key);
   if (it != st.shapes.end()) return it->second;
   const double size = feed_bin_size(st.spec.composition.sizes().min_size(), bin);
-  const InletState::Unit& u = st.units[prototype];
+  const FeedUnitShape& u = st.units[prototype];
   int id;
   if (st.spec.prototypes[prototype].sphere) {
     id = shapes_.add_sphere(0.5 * size);

@@ -39,6 +39,20 @@ struct FeedPrototype {
   ConvexPolyhedron polyhedron;  ///< empty for a sphere
 };
 
+/// \brief A prototype at sieve size 1, in its principal frame: what an inlet scales each of its
+/// particles' shapes from.
+struct FeedUnitShape {
+  ConvexPolyhedron body;       ///< empty for a sphere
+  PrincipalFrameChange frame;  ///< how the prototype (at sieve size 1) was moved into it
+  double volume = 0, bounding_radius = 0;  ///< at sieve size 1
+  Vec3 inertia;                            ///< principal moments at unit size and density
+};
+FeedUnitShape unit_shape(const FeedPrototype& prototype);
+
+/// \brief Volume over sieve size cubed of a prototype: the FeedShape::volume_per_size3 of the
+/// composition an Inlet carries for it (add_inlet refuses any other value).
+double volume_per_size3(const FeedPrototype& prototype);
+
 /// \brief An inlet as given (see core/FeedRegions.hpp and core/FeedComposition.hpp).
 struct Inlet {
   std::string name;
@@ -85,7 +99,7 @@ struct MassBalance {
   /// \brief (initial + fed) - (in_dem + fines + discharged + lost) over (initial + fed) (0 when
   /// both are 0), of material \p m or of the whole run (m < 0).
   double residual(int m = -1) const;
-  double total(const std::vector<double>& v) const;
+  static double total(const std::vector<double>& v);
 };
 
 /// \brief An inlet's progress, as a checkpoint keeps it.

@@ -331,9 +331,9 @@ class Simulation {
   void feed_particles();
   /// \brief Inserts what inlet \p k owes at the current time; returns the slots filled.
   std::vector<int> feed_inlet(int k);
-  /// \brief The live particles whose bounding spheres reach the box [lo, hi] grown by \p reach
-  /// (centres and bounding radii, host copies), and the active walls' triangles that do.
-  void obstacles_near(const Vec3& lo, const Vec3& hi, double reach, std::vector<Vec3>& centres,
+  /// \brief The live particles whose bounding spheres reach the box [lo, hi] (centres and
+  /// bounding radii, host copies), and the active walls' triangles that do.
+  void obstacles_near(const Vec3& lo, const Vec3& hi, std::vector<Vec3>& centres,
                       std::vector<double>& radii, std::vector<Triangle>& triangles) const;
   /// \brief Brings the neighbour lists and the per-pair data up to date: a full build, or, when
   /// \p changed lists the slots removed or inserted since the lists were made and the broad phase
@@ -469,13 +469,7 @@ class Simulation {
     FeedStream stream;
     std::mt19937_64 placement;
     InletProgress progress;
-    struct Unit {
-      ConvexPolyhedron body;
-      double volume = 0, bounding_radius = 0;  ///< at sieve size 1
-      Vec3 inertia;                            ///< principal moments at unit size and density
-      PrincipalFrameChange frame;
-    };
-    std::vector<Unit> units;
+    std::vector<FeedUnitShape> units;  ///< per prototype
     double largest_radius = 0;  ///< bounding radius of its largest particle, m
     std::map<std::pair<int, long long>, int> shapes;  ///< (prototype, size bin) -> shape store id
   };

@@ -91,7 +91,7 @@ struct SinkGather {
 };
 
 /// \brief Flags the live particles whose bounding spheres (radius(i)) reach the box [lo, hi]
-/// grown by `reach`, counting them; then ObstacleGather lists them.
+/// grown by `reach`, counting them (a scan of the flags, BreakageQueueFill, then lists them).
 struct ObstacleFlags {
   Kokkos::View<const Vec3*, MemorySpace> x;
   Kokkos::View<const double*, MemorySpace> radius;

@@ -11,7 +11,6 @@
 #include <vector>
 
 #include "cases/scene/ParticleDraws.hpp"
-#include "core/MassProperties.hpp"
 #include "core/SieveSize.hpp"
 #include "core/ShapeGenerators.hpp"
 #include "core/Units.hpp"
@@ -251,14 +250,8 @@ void add_case_feed(const io::CaseDescription& c, Simulation& sim) {
       const io::CaseShape& shape = c.shapes[f.shape];
       FeedPrototype proto;
       proto.sphere = shape.is_sphere();
-      double volume_per_size3 = M_PI / 6;
-      if (!proto.sphere) {
-        proto.polyhedron = shape.prototype;
-        ConvexPolyhedron unit = shape.prototype;
-        scale_to_sieve_size(unit, 1.0);
-        volume_per_size3 = to_principal_frame(unit).volume;
-      }
-      mix.push_back({shape.name, static_cast<int>(prototypes.size()), volume_per_size3, f.fraction});
+      if (!proto.sphere) proto.polyhedron = shape.prototype;
+      mix.push_back({shape.name, static_cast<int>(prototypes.size()), volume_per_size3(proto), f.fraction});
       prototypes.push_back(std::move(proto));
     }
     try {

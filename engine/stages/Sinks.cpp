@@ -5,7 +5,6 @@
 // where there is only a domain (a lost particle is rare, and a late removal changes nothing else).
 #include <chrono>
 
-#include "core/DeviceCopy.hpp"
 #include "engine/EngineDetail.hpp"
 #include "engine/Simulation.hpp"
 #include "kernels/Sinks.hpp"
@@ -23,8 +22,6 @@ void Simulation::discharge_particles() {
     exit_code_ = Kokkos::View<int*, MemorySpace>("oredem::sink_exit", particles_.capacity());
     sink_crossed_ = Kokkos::View<int*, MemorySpace>("oredem::sink_crossed", particles_.capacity());
   }
-  if (outlets_.extent(0) != outlets_host_.size()) outlets_ = to_device("oredem::outlets", outlets_host_);
-  if (sensors_.extent(0) != sensors_host_.size()) sensors_ = to_device("oredem::sensors", sensors_host_);
   // The step the integrator took (a breakage on this step may have shortened dt_ since), and the
   // fragments made on it.
   SinkFlags flags{particles_.position, particles_.velocity, particles_.alive, outlets_, sensors_,

@@ -16,7 +16,6 @@
 #include <cmath>
 #include <unordered_map>
 
-#include "core/DeviceCopy.hpp"
 #include "core/RandomDraws.hpp"
 #include "engine/EngineDetail.hpp"
 #include "engine/Simulation.hpp"
@@ -84,7 +83,7 @@ Vec3 in_ball(std::mt19937_64& rng, double r) {
 
 }  // namespace
 
-void Simulation::obstacles_near(const Vec3& lo, const Vec3& hi, double reach, std::vector<Vec3>& centres,
+void Simulation::obstacles_near(const Vec3& lo, const Vec3& hi, std::vector<Vec3>& centres,
                                 std::vector<double>& radii, std::vector<Triangle>& triangles) const {
   centres.clear();
   radii.clear();
@@ -94,7 +93,7 @@ void Simulation::obstacles_near(const Vec3& lo, const Vec3& hi, double reach, st
     Kokkos::View<int*, MemorySpace> near("oredem::inlet_near", n);
     int count = 0;
     Kokkos::parallel_reduce("oredem::inlet_obstacles", Policy(0, n),
-                            ObstacleFlags{particles_.position, radius_, particles_.alive, lo, hi, reach, near}, count);
+                            ObstacleFlags{particles_.position, radius_, particles_.alive, lo, hi, 0.0, near}, count);
     if (count > 0) {
       Kokkos::View<int*, MemorySpace> list("oredem::inlet_obstacle_slots", count);
       Kokkos::parallel_scan("oredem::inlet_obstacle_list", Policy(0, n), BreakageQueueFill{near, list});
@@ -126,7 +125,7 @@ void Simulation::obstacles_near(const Vec3& lo, const Vec3& hi, double reach, st
       bool apart = false;
       for (int d = 0; d < 3 && !apart; ++d) {
         const double tmin = std::min({tri.a[d], tri.b[d], tri.c[d]}), tmax = std::max({tri.a[d], tri.b[d], tri.c[d]});
-        apart = tmax < lo[d] - reach || tmin > hi[d] + reach;
+        apart = tmax < lo[d] || tmin > hi[d];
       }
       if (!apart) triangles.push_back(tri);
     }
@@ -151,7 +150,7 @@ std::vector<int> Simulation::feed_inlet(int k) {
   std::vector<Vec3> centres;
   std::vector<double> radii;
   std::vector<Triangle> triangles;
-  obstacles_near(lo, hi, 0.0, centres, radii, triangles);
+  obstacles_near(lo, hi, centres, radii, triangles);
   ClearanceGrid grid(R);
   for (std::size_t j = 0; j < centres.size(); ++j) grid.add(centres[j], radii[j]);
   auto clear_of_walls = [&triangles](const Vec3& x, double r) {
@@ -225,14 +224,17 @@ void Simulation::feed_particles() {
     InletState& st = inlets_[k];
     const InletSchedule& sch = st.spec.schedule;
     if (time_ < st.progress.next_time - 1e-6 * dt_) continue;
-    // Done once within half a (mean) particle of the total, or past stop_time with nothing owed.
+    // A gate that spares the obstacles' gather when less than half a mean particle is owed (the
+    // target is capped by the total and stops growing at stop_time); feed_inlet's own rule, on
+    // the particle next in the stream, decides what is placed.
     const double fed = sch.by_count ? static_cast<double>(st.progress.fed_count) : st.progress.fed_mass;
     const double half = 0.5 * (sch.by_count ? 1.0 : st.spec.composition.mean_particle_mass());
-    if (time_ < sch.start_time || fed >= sch.total - half || sch.target(time_) - fed < half) continue;
+    if (time_ < sch.start_time || sch.target(time_) - fed < half) continue;
     st.progress.next_time = time_ + st.progress.interval;
     const std::vector<int> slots = feed_inlet(k);
     if (slots.empty()) continue;
-    // Smaller particles may need a shorter step (the rule saw the inlet's smallest at prepare).
+    // The new slots patched into the lists (the timestep rule saw the inlet's smallest particle
+    // at prepare()).
     const auto start = std::chrono::steady_clock::now();
     build_lists(slots);
     list_update_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -29,13 +29,13 @@ class DischargeOutput final : public RunOutput {
     // stopped after its checkpoint had appended is written again, once.
     wanted_ = !sim.outlet_names().empty() || !sim.sensor_names().empty() || sim.num_inlets() > 0;
     written_ = crossed_ = 0;
-    if (wanted_) start(sim);
+    if (wanted_) start();
   }
   void frame(const Simulation& sim) override {
     if (!wanted_ && sim.discharges().empty()) return;
     if (!wanted_) {
       wanted_ = true;
-      start(sim);
+      start();
     }
     append(sim);
   }
@@ -76,7 +76,7 @@ class DischargeOutput final : public RunOutput {
     std::fputs(header, f.get());
     return f;
   }
-  void start(const Simulation&) {
+  void start() {
     discharge_ = create("discharge.csv",
                         "time_s,exit,material,mass_kg,sieve_size_mm,id,origin,generation,x_m,y_m,z_m,vx_m_per_s,"
                         "vy_m_per_s,vz_m_per_s\n");

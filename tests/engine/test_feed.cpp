@@ -21,7 +21,6 @@
 #include <unistd.h>
 #include <vector>
 
-#include "core/MassProperties.hpp"
 #include "core/ShapeGenerators.hpp"
 #include "core/TriangleMesh.hpp"
 #include "engine/Simulation.hpp"
@@ -80,14 +79,8 @@ Inlet make_inlet(const std::string& name, const InletGeometry& geometry, const I
   for (const MixEntry& e : mix_entries) {
     FeedPrototype proto;
     proto.sphere = e.sphere;
-    double volume_per_size3 = M_PI / 6;
-    if (!e.sphere) {
-      proto.polyhedron = generate_particle_shape(spec_particle_shape(1), e.seed);
-      ConvexPolyhedron unit = proto.polyhedron;
-      scale_to_sieve_size(unit, 1.0);
-      volume_per_size3 = mass_properties(unit).volume;
-    }
-    mix.push_back({e.sphere ? "sphere" : "shape1", static_cast<int>(prototypes.size()), volume_per_size3, e.fraction});
+    if (!e.sphere) proto.polyhedron = generate_particle_shape(spec_particle_shape(1), e.seed);
+    mix.push_back({e.sphere ? "sphere" : "shape1", static_cast<int>(prototypes.size()), volume_per_size3(proto), e.fraction});
     prototypes.push_back(std::move(proto));
   }
   Inlet inlet{name, geometry, schedule, FeedComposition(sizes, blend, mix), std::move(prototypes), velocity};
@@ -1143,4 +1136,23 @@ TEST_CASE("a sensor sees a crossing on the step a breakage shortens the timestep
   CHECK(down[0] == 1);
   CHECK(down[1] == 1);
   CHECK(up == 0);
+}
+
+TEST_CASE("an inlet refuses a shape mix whose volumes are not its prototypes'", "[feed]") {
+  // The blend's materials are drawn by volume_per_size3: a wrong value would feed them in the
+  // wrong mass proportions without any other sign.
+  const MaterialLibrary lib = feed_materials();
+  Simulation sim(lib, SimulationSettings{});
+  FeedPrototype polyhedron;
+  polyhedron.polyhedron = generate_particle_shape(spec_particle_shape(1), 3);
+  const double k = volume_per_size3(polyhedron);
+  REQUIRE(k > 0);
+  const FeedSizeDistribution sizes = FeedSizeDistribution::from_size_classes({{3 * mm, 4 * mm, 1.0}});
+  const std::vector<BlendComponent> blend{{lib.materials[0].name, 0, lib.materials[0].props.density, 1.0}};
+  Inlet right{"right", box_inlet({-0.05, -0.05, 0}, {0.05, 0.05, 0.1}), by_count(100, 10),
+              FeedComposition(sizes, blend, {{"shape1", 0, k, 1.0}}), {polyhedron}, {}};
+  CHECK_NOTHROW(sim.add_inlet(right));
+  Inlet wrong{"wrong", box_inlet({-0.05, -0.05, 0}, {0.05, 0.05, 0.1}), by_count(100, 10),
+              FeedComposition(sizes, blend, {{"shape1", 0, 1.01 * k, 1.0}}), {polyhedron}, {}};
+  CHECK_THROWS_WITH(sim.add_inlet(wrong), Catch::Contains("volume_per_size3"));
 }
